@@ -1,0 +1,32 @@
+"""drillstring — a 3D lumped-segment drill-string simulator with fluid damping and drag.
+
+Reproduces the 2022 reference 20-sim bond-graph model (preset
+``reference-2022``) and a corrected variant (preset ``corrected``). The core
+takes plain callables / compiled closures for the fluid damping and drag
+models, with declared input units, so a model from any source plugs in.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from drillstring.errors import SimulationError
+
+_LAZY = {
+    "StringConfig": "drillstring.config",
+    "simulate": "drillstring.simulate",
+    "SimulationResult": "drillstring.outputs",
+    "load_result": "drillstring.outputs",
+    "sweep": "drillstring.sweep",
+}
+_SUBMODULES = ("presets", "config", "fluid", "casestudy")
+
+__all__ = ["SimulationError", *_LAZY, *_SUBMODULES]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    if name in _SUBMODULES:
+        return importlib.import_module(f"drillstring.{name}")
+    raise AttributeError(f"module 'drillstring' has no attribute {name!r}")

@@ -1,0 +1,18 @@
+"""The single exception family of the :mod:`drillstring` package."""
+
+
+class SimulationError(RuntimeError):
+    """A simulation could not be set up or did not complete.
+
+    The message names the time, element and quantity (for a blow-up) or the
+    parameter and what would fix it (for a bad configuration). When a run
+    stops part-way, ``partial`` holds the :class:`~drillstring.SimulationResult`
+    computed up to that point.
+    """
+
+    #: The CLI prints these as one-line messages instead of a traceback.
+    user_facing = True
+
+    def __init__(self, message: str, partial=None):
+        super().__init__(message)
+        self.partial = partial

@@ -1,0 +1,60 @@
+"""rsm — design of experiments and response-surface modelling, Design-Expert style.
+
+The generic toolkit of drillrsm; it knows nothing about drilling.
+
+Stages (each also a ``drillrsm`` subcommand):
+
+* designs: :func:`box_behnken`, :func:`central_composite`, :func:`factorial`,
+  :func:`optimal_design`, :func:`evaluate` → :class:`Design`
+* decay traces: :mod:`rsm.decay` (``read``, ``analyze``, ``batch``)
+* fitting: :func:`fit` → :class:`FitResult`; :func:`box_cox`; :func:`load_model`
+* code generation: :mod:`rsm.codegen`
+* plots and reports: :mod:`rsm.plots`, :mod:`rsm.report`; data: :mod:`rsm.datasets`
+
+Examples
+--------
+>>> import rsm
+>>> rsm.Factor("tau", 0, 10, "Pa").to_coded(10)
+1.0
+"""
+
+from __future__ import annotations
+
+import importlib
+from importlib.metadata import PackageNotFoundError
+from importlib.metadata import version as _version
+
+from rsm.errors import RsmError
+from rsm.factors import Factor
+from rsm.model import ResponseModel
+from rsm.transform import Transform
+
+try:
+    __version__ = _version("drillrsm")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0+unknown"
+
+# Heavier parts load on first use so `import rsm` stays fast.
+_LAZY = {
+    "Design": "rsm.design",
+    "box_behnken": "rsm.design",
+    "central_composite": "rsm.design",
+    "factorial": "rsm.design",
+    "optimal_design": "rsm.design",
+    "evaluate": "rsm.design",
+    "fit": "rsm.fit",
+    "FitResult": "rsm.fit",
+    "box_cox": "rsm.fit",
+    "load_model": "rsm.fit",
+}
+_SUBMODULES = ("decay", "codegen", "plots", "report", "datasets", "design", "terms")
+
+__all__ = ["RsmError", "Factor", "ResponseModel", "Transform", *_LAZY, *_SUBMODULES]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    if name in _SUBMODULES:
+        return importlib.import_module(f"rsm.{name}")
+    raise AttributeError(f"module 'rsm' has no attribute {name!r}")

@@ -1,0 +1,54 @@
+"""The ``drillrsm`` command: a thin dispatcher over subcommand plugins.
+
+Subcommands are registered through the ``drillrsm.commands`` entry-point
+group (see pyproject.toml); each plugin module has ``register(subparsers)``
+that adds its parser and sets ``func``. Plugins keep heavy imports (numba,
+matplotlib) inside their ``func`` so ``drillrsm --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from importlib.metadata import entry_points, version
+
+#: Order in which subcommands are listed (the workflow's order).
+ORDER = ("design", "decay", "fit", "codegen", "simulate", "casestudy", "sweep")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="drillrsm",
+        description="Design experiments, analyse decay traces, fit response surfaces, "
+        "generate code and simulate drill strings with fluid damping and drag.",
+    )
+    parser.add_argument("--version", action="version", version=f"drillrsm {version('drillrsm')}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    eps = {ep.name: ep for ep in entry_points(group="drillrsm.commands")}
+    for name in sorted(eps, key=lambda n: (ORDER.index(n) if n in ORDER else len(ORDER), n)):
+        eps[name].load()(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except Exception as exc:
+        # Each package's exception family (rsm.RsmError, drillstring.SimulationError)
+        # marks itself user-facing: a clear one-line message, no traceback.
+        if not getattr(exc, "user_facing", False):
+            raise
+        print(f"drillrsm {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"drillrsm {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

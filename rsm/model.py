@@ -1,0 +1,277 @@
+"""The fitted-model data object and its JSON file: the contract between stages.
+
+A :class:`ResponseModel` is data only — factors with units and ranges, the
+response and its transform, the term list, coefficients (coded and/or
+actual), statistics and provenance. ``rsm.fit`` produces one (``FitResult.model``),
+``rsm.codegen`` and the simulator consume one, and a user with a model from
+Design-Expert writes the JSON by hand (coefficients in actual units only).
+The schema is ``rsm/schemas/model.schema.json``; files are never pickled or
+evaluated.
+
+Examples
+--------
+>>> from rsm.factors import Factor
+>>> m = ResponseModel(
+...     factors=(Factor("x", 0, 10),), response="y", terms=("Intercept", "x", "x^2"),
+...     coefficients_actual={"Intercept": 1.0, "x": 2.0, "x^2": 0.5})
+>>> float(m.predict({"x": [2.0]})[0])
+7.0
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from rsm.errors import RsmError
+from rsm.factors import Factor, check_factors, to_coded
+from rsm.fileio import write_text_atomic
+from rsm.terms import Term, intercept, model_matrix, parse_term, sort_terms, term_label
+from rsm.transform import Transform
+
+SCHEMA_ID = "drillrsm.model/1"
+
+
+@dataclass(frozen=True)
+class ResponseModel:
+    """A polynomial response-surface model in data form.
+
+    Parameters
+    ----------
+    factors:
+        The factors; their ``low``/``high`` define the coding (and the fitted box).
+    response:
+        Response name (identifier-like).
+    terms:
+        Term labels, ``Intercept`` first (coded-basis terms).
+    coefficients_coded:
+        Coefficients per term in coded units, or None (e.g. a published model).
+    coefficients_actual:
+        Coefficients per monomial in actual units; derived exactly from the coded
+        ones when not given.
+    transform:
+        Response transform; the polynomial predicts ``transform.forward(y)``.
+    """
+
+    factors: tuple[Factor, ...]
+    response: str
+    terms: tuple[str, ...]
+    coefficients_coded: Mapping[str, float] | None = None
+    coefficients_actual: Mapping[str, float] | None = None
+    transform: Transform = field(default_factory=Transform)
+    response_unit: str = ""
+    covariance_coded: tuple[tuple[float, ...], ...] | None = None
+    statistics: Mapping[str, Any] = field(default_factory=dict)
+    provenance: Mapping[str, Any] = field(default_factory=dict)
+    citation: str | None = None
+    notes: str | None = None
+
+    def __post_init__(self) -> None:
+        factors = check_factors(self.factors)
+        object.__setattr__(self, "factors", factors)
+        names = self.factor_names
+        term_tuples = [parse_term(t, names) for t in self.terms]
+        labels = tuple(term_label(t, names) for t in term_tuples)
+        object.__setattr__(self, "terms", labels)
+        if self.coefficients_coded is None and self.coefficients_actual is None:
+            raise RsmError(f"model for {self.response!r} has no coefficients (coded or actual)")
+        if self.coefficients_coded is not None:
+            coded = _normalise(self.coefficients_coded, names, "coded")
+            missing = [t for t in labels if t not in coded]
+            extra = [t for t in coded if t not in labels]
+            if missing or extra:
+                raise RsmError(
+                    f"coded coefficients do not match the terms: missing {missing}, extra {extra}"
+                )
+            object.__setattr__(self, "coefficients_coded", {t: coded[t] for t in labels})
+            if self.coefficients_actual is None:
+                object.__setattr__(self, "coefficients_actual", self._coded_to_actual())
+        actual = _normalise(self.coefficients_actual, names, "actual")
+        order = [term_label(t, names) for t in sort_terms([parse_term(x, names) for x in actual])]
+        object.__setattr__(self, "coefficients_actual", {t: actual[t] for t in order})
+        if self.coefficients_coded is None:
+            object.__setattr__(self, "terms", tuple(order))
+        if not isinstance(self.transform, Transform):
+            raise RsmError(f"transform must be an rsm.Transform, got {self.transform!r}")
+
+    @property
+    def factor_names(self) -> tuple[str, ...]:
+        return tuple(f.name for f in self.factors)
+
+    @property
+    def term_tuples(self) -> list[Term]:
+        return [parse_term(t, self.factor_names) for t in self.terms]
+
+    @property
+    def actual_term_tuples(self) -> list[Term]:
+        return [parse_term(t, self.factor_names) for t in self.coefficients_actual]
+
+    def _coded_to_actual(self) -> dict[str, float]:
+        # Exact expansion of prod((x - c)/h)^e in rational arithmetic: float
+        # inputs are exact binary fractions, so the only rounding is the final
+        # conversion of each coefficient to float64.
+        names = self.factor_names
+        centre = [Fraction(f.center) for f in self.factors]
+        half = [Fraction(f.half_range) for f in self.factors]
+        acc: dict[Term, Fraction] = {}
+        for label, beta in self.coefficients_coded.items():
+            term = parse_term(label, names)
+            poly = {intercept(len(names)): Fraction(beta)}
+            for i, e in enumerate(term):
+                for _ in range(e):
+                    nxt: dict[Term, Fraction] = {}
+                    for mono, c in poly.items():
+                        up = list(mono)
+                        up[i] += 1
+                        nxt[tuple(up)] = nxt.get(tuple(up), Fraction(0)) + c / half[i]
+                        nxt[mono] = nxt.get(mono, Fraction(0)) - c * centre[i] / half[i]
+                    poly = nxt
+            for mono, c in poly.items():
+                acc[mono] = acc.get(mono, Fraction(0)) + c
+        return {term_label(m, names): float(acc[m]) for m in sort_terms(list(acc))}
+
+    def frame_to_array(self, data) -> np.ndarray:
+        """Factor columns (actual units) from a DataFrame, mapping or (n, k) array."""
+        names = self.factor_names
+        if isinstance(data, pd.DataFrame | Mapping):
+            missing = [n for n in names if n not in data]
+            if missing:
+                raise RsmError(
+                    f"prediction input lacks factor column(s) {missing}; "
+                    f"the model needs {list(names)}"
+                )
+            cols = [np.atleast_1d(np.asarray(data[n], dtype=float)) for n in names]
+            return np.column_stack(np.broadcast_arrays(*cols))
+        arr = np.atleast_2d(np.asarray(data, dtype=float))
+        if arr.shape[1] != len(names):
+            raise RsmError(
+                f"prediction input has {arr.shape[1]} columns; the model needs {len(names)} "
+                f"in the order {list(names)}"
+            )
+        return arr
+
+    def linear_predictor(self, data) -> np.ndarray:
+        """The polynomial's value (on the transformed scale) at actual factor values."""
+        x = self.frame_to_array(data)
+        if self.coefficients_coded is not None:
+            beta = np.array(list(self.coefficients_coded.values()))
+            return model_matrix(to_coded(self.factors, x), self.term_tuples) @ beta
+        beta = np.array(list(self.coefficients_actual.values()))
+        return model_matrix(x, self.actual_term_tuples) @ beta
+
+    def predict(self, data) -> np.ndarray:
+        """Back-transformed response at actual factor values."""
+        return self.transform.inverse(self.linear_predictor(data))
+
+    def to_dict(self) -> dict:
+        return {
+            "schema": SCHEMA_ID,
+            "response": {
+                "name": self.response,
+                "unit": self.response_unit,
+                "transform": self.transform.to_dict(),
+            },
+            "factors": [f.to_dict() for f in self.factors],
+            "terms": list(self.terms),
+            "coefficients": {
+                "coded": None if self.coefficients_coded is None else dict(self.coefficients_coded),
+                "actual": dict(self.coefficients_actual),
+            },
+            "covariance_coded": None if self.covariance_coded is None
+            else [list(r) for r in self.covariance_coded],
+            "statistics": _jsonable(dict(self.statistics)),
+            "provenance": _jsonable(dict(self.provenance)),
+            "citation": self.citation,
+            "notes": self.notes,
+        }
+
+    @classmethod
+    def from_dict(cls, d: Mapping, source: str = "<dict>") -> ResponseModel:
+        if not isinstance(d, Mapping):
+            raise RsmError(f"{source}: a model file must hold a JSON object")
+        if d.get("schema") != SCHEMA_ID:
+            raise RsmError(
+                f"{source}: 'schema' is {d.get('schema')!r}; expected {SCHEMA_ID!r} "
+                "(see rsm/schemas/model.schema.json)"
+            )
+        try:
+            resp = d["response"]
+            coeffs = d["coefficients"]
+            cov = d.get("covariance_coded")
+            return cls(
+                factors=tuple(Factor.from_dict(f) for f in d["factors"]),
+                response=resp["name"],
+                response_unit=resp.get("unit", ""),
+                transform=Transform.from_dict(resp.get("transform")),
+                terms=tuple(d.get("terms") or coeffs.get("coded") or coeffs["actual"]),
+                coefficients_coded=coeffs.get("coded"),
+                coefficients_actual=coeffs.get("actual"),
+                covariance_coded=None if cov is None else tuple(tuple(map(float, r)) for r in cov),
+                statistics=d.get("statistics") or {},
+                provenance=d.get("provenance") or {},
+                citation=d.get("citation"),
+                notes=d.get("notes"),
+            )
+        except KeyError as exc:
+            raise RsmError(f"{source}: missing key {exc.args[0]!r} in the model file") from exc
+        except RsmError as exc:
+            raise RsmError(f"{source}: {exc}") from exc
+
+    def save(self, path: str | os.PathLike, force: bool = False) -> Path:
+        """Write the model JSON atomically; refuses to overwrite unless ``force``."""
+        text = json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n"
+        return write_text_atomic(path, text, force=force)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> ResponseModel:
+        p = Path(path)
+        try:
+            d = json.loads(p.read_text(encoding="utf-8"))
+        except FileNotFoundError as exc:
+            raise RsmError(f"{p}: model file not found") from exc
+        except json.JSONDecodeError as exc:
+            raise RsmError(f"{p}: not valid JSON (line {exc.lineno}, column {exc.colno})") from exc
+        return cls.from_dict(d, source=str(p))
+
+    def data_hash(self) -> str:
+        """SHA-256 of the canonical JSON of this model (stable identity for caches)."""
+        text = json.dumps(self.to_dict(), sort_keys=True, allow_nan=False)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _normalise(coeffs: Mapping[str, float], names: Sequence[str], which: str) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for label, value in coeffs.items():
+        lbl = term_label(parse_term(label, names), names)
+        try:
+            v = float(value)
+        except (TypeError, ValueError) as exc:
+            raise RsmError(f"{which} coefficient of {label!r} is not a number: {value!r}") from exc
+        if not math.isfinite(v):
+            raise RsmError(f"{which} coefficient of {label!r} is not finite: {value!r}")
+        if lbl in out:
+            raise RsmError(f"{which} coefficients list the term {lbl!r} twice")
+        out[lbl] = v
+    return out
+
+
+def _jsonable(obj):
+    if isinstance(obj, Mapping):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj

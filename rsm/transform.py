@@ -1,0 +1,157 @@
+"""Response transforms of the Box–Cox power family on ``y + k``.
+
+Design-Expert names: none (λ = 1), square root (0.5), natural log (0),
+base-10 log, inverse square root (−0.5), inverse (−1), or any power λ. The
+constant ``k`` is added before transforming (the paper's drag model uses
+``1/sqrt(F + 6)``). Fitting happens on the transformed scale; predictions and
+generated code return the back-transformed value.
+
+Examples
+--------
+>>> t = Transform("inverse-sqrt", k=6.0)
+>>> t.label("F")
+'1/sqrt(F + 6)'
+>>> round(float(t.inverse(t.forward(10.0))), 12)
+10.0
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rsm.errors import RsmError
+
+KINDS = ("none", "sqrt", "ln", "log10", "inverse-sqrt", "inverse", "power")
+#: λ of each named transform (``log10`` is λ = 0 on another scale).
+LAMBDA = {"none": 1.0, "sqrt": 0.5, "ln": 0.0, "log10": 0.0, "inverse-sqrt": -0.5, "inverse": -1.0}
+
+
+@dataclass(frozen=True)
+class Transform:
+    """A response transform ``g(y + k)``.
+
+    Parameters
+    ----------
+    kind:
+        One of ``none``, ``sqrt``, ``ln``, ``log10``, ``inverse-sqrt``,
+        ``inverse``, ``power``.
+    k:
+        Constant added to the response first (needed when ``min(y) <= 0``).
+    lam:
+        The power for ``kind="power"`` (λ = 0 means ln).
+    """
+
+    kind: str = "none"
+    k: float = 0.0
+    lam: float | None = None
+
+    def __post_init__(self) -> None:
+        kind = "none" if self.kind is None else str(self.kind).lower()
+        if kind not in KINDS:
+            raise RsmError(f"unknown transform {self.kind!r}; use one of {list(KINDS)}")
+        object.__setattr__(self, "kind", kind)
+        object.__setattr__(self, "k", float(self.k))
+        if kind == "power":
+            if self.lam is None:
+                raise RsmError("Transform('power') needs lam=, the Box–Cox exponent (e.g. 0.33)")
+            object.__setattr__(self, "lam", float(self.lam))
+        elif self.lam is not None and float(self.lam) != LAMBDA[kind]:
+            raise RsmError(
+                f"transform {kind!r} has λ = {LAMBDA[kind]}; lam={self.lam} contradicts it"
+            )
+        else:
+            object.__setattr__(self, "lam", LAMBDA[kind])
+
+    @classmethod
+    def from_lambda(cls, lam: float, k: float = 0.0) -> Transform:
+        """The named transform for a standard λ, else ``power``."""
+        for kind in ("none", "sqrt", "ln", "inverse-sqrt", "inverse"):
+            if float(lam) == LAMBDA[kind]:
+                return cls(kind, k=k)
+        return cls("power", k=k, lam=lam)
+
+    @property
+    def is_identity(self) -> bool:
+        return self.kind == "none" and self.k == 0.0
+
+    def check_domain(self, y, name: str = "response") -> None:
+        """Raise :class:`RsmError` when the transform is undefined for some ``y``."""
+        if self.kind == "none":
+            return
+        y = np.asarray(y, dtype=float) + self.k
+        strict = self.kind != "sqrt" and not (self.kind == "power" and self.lam > 0)
+        bad = np.flatnonzero(y <= 0) if strict else np.flatnonzero(y < 0)
+        if bad.size:
+            need = "> 0" if strict else ">= 0"
+            raise RsmError(
+                f"transform {self.kind!r} is undefined for {name} + k {need} fails at row "
+                f"{int(bad[0])} ({name} + k = {y[bad[0]]:g}); choose a constant k > "
+                f"{-float(np.min(y - self.k)):g} or another transform"
+            )
+
+    def forward(self, y):
+        """Response -> transformed scale."""
+        z = np.asarray(y, dtype=float) + self.k
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.kind == "none":
+                return z
+            if self.kind == "sqrt":
+                return np.sqrt(z)
+            if self.kind == "ln" or (self.kind == "power" and self.lam == 0.0):
+                return np.log(z)
+            if self.kind == "log10":
+                return np.log10(z)
+            if self.kind == "inverse-sqrt":
+                return 1.0 / np.sqrt(z)
+            if self.kind == "inverse":
+                return 1.0 / z
+            return z**self.lam
+
+    def inverse(self, w):
+        """Transformed scale -> response (``1/w² − k`` for the inverse square root)."""
+        w = np.asarray(w, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if self.kind == "none":
+                z = w
+            elif self.kind == "sqrt":
+                z = w**2
+            elif self.kind == "ln" or (self.kind == "power" and self.lam == 0.0):
+                z = np.exp(w)
+            elif self.kind == "log10":
+                z = 10.0**w
+            elif self.kind == "inverse-sqrt":
+                z = 1.0 / w**2
+            elif self.kind == "inverse":
+                z = 1.0 / w
+            else:
+                z = w ** (1.0 / self.lam)
+        return z - self.k
+
+    def label(self, response: str) -> str:
+        """The transformed response as printed in equations: ``1/sqrt(F + 6)``."""
+        if self.k == 0:
+            inner = response
+        else:
+            inner = f"{response} {'+' if self.k > 0 else '-'} {abs(self.k):g}"
+        wrapped = f"({inner})" if self.k != 0 else inner
+        return {
+            "none": wrapped if self.k else response,
+            "sqrt": f"sqrt({inner})",
+            "ln": f"ln({inner})",
+            "log10": f"log10({inner})",
+            "inverse-sqrt": f"1/sqrt({inner})",
+            "inverse": f"1/{wrapped}",
+            "power": f"{wrapped}^{self.lam:g}",
+        }[self.kind]
+
+    def to_dict(self) -> dict:
+        return {"kind": self.kind, "k": self.k, "lam": self.lam}
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> Transform:
+        if not d:
+            return cls()
+        kind = d.get("kind", "none")
+        return cls(kind, k=d.get("k", 0.0), lam=d.get("lam") if kind == "power" else None)
