@@ -26,7 +26,11 @@ __all__ = ["SimulationError", *_LAZY, *_SUBMODULES]
 
 def __getattr__(name: str):
     if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    if name in _SUBMODULES:
-        return importlib.import_module(f"drillstring.{name}")
-    raise AttributeError(f"module 'drillstring' has no attribute {name!r}")
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+    elif name in _SUBMODULES:
+        value = importlib.import_module(f"drillstring.{name}")
+    else:
+        raise AttributeError(f"module 'drillstring' has no attribute {name!r}")
+    # Bind it: the modules `simulate` and `sweep` share their function's name.
+    globals()[name] = value
+    return value

@@ -54,7 +54,12 @@ __all__ = ["RsmError", "Factor", "ResponseModel", "Transform", *_LAZY, *_SUBMODU
 
 def __getattr__(name: str):
     if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    if name in _SUBMODULES:
-        return importlib.import_module(f"rsm.{name}")
-    raise AttributeError(f"module 'rsm' has no attribute {name!r}")
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+    elif name in _SUBMODULES:
+        value = importlib.import_module(f"rsm.{name}")
+    else:
+        raise AttributeError(f"module 'rsm' has no attribute {name!r}")
+    # Bind it: importing the subpackage `rsm.fit` would otherwise leave the
+    # package, not the function, under the name `rsm.fit`.
+    globals()[name] = value
+    return value

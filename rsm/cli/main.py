@@ -26,8 +26,23 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     eps = {ep.name: ep for ep in entry_points(group="drillrsm.commands")}
     for name in sorted(eps, key=lambda n: (ORDER.index(n) if n in ORDER else len(ORDER), n)):
-        eps[name].load()(sub)
+        try:
+            register = eps[name].load()
+        except ImportError as exc:
+            # A broken plugin must not take the other subcommands down with it.
+            broken = sub.add_parser(name, help=f"(unavailable: {exc})")
+            broken.set_defaults(func=_unavailable(name, exc))
+            continue
+        register(sub)
     return parser
+
+
+def _unavailable(name: str, exc: Exception):
+    def run(_args) -> int:
+        print(f"drillrsm {name}: unavailable in this installation: {exc}", file=sys.stderr)
+        return 2
+
+    return run
 
 
 def main(argv: list[str] | None = None) -> int:
