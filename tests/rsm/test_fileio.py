@@ -1,0 +1,16 @@
+"""Atomic writes never clobber a user's file without force."""
+
+import pytest
+
+from rsm import RsmError
+from rsm.fileio import write_text_atomic
+
+
+def test_refuses_overwrite_without_force(tmp_path):
+    p = write_text_atomic(tmp_path / "sub" / "a.txt", "one")
+    with pytest.raises(RsmError, match="--force"):
+        write_text_atomic(p, "two")
+    assert p.read_text() == "one"
+    write_text_atomic(p, "two", force=True)
+    assert p.read_text() == "two"
+    assert [q.name for q in p.parent.iterdir()] == ["a.txt"]  # no temporary left behind
