@@ -34,3 +34,9 @@ def __getattr__(name: str):
     # Bind it: the modules `simulate` and `sweep` share their function's name.
     globals()[name] = value
     return value
+
+
+# Eager, so that `drillstring.sweep` is the function even after a submodule such as
+# `drillstring.sweep.store` is imported (importing a submodule binds the package here).
+# The package's own import is light: pandas, Dask and the simulator load when a sweep runs.
+from drillstring.sweep import sweep  # noqa: E402, F401

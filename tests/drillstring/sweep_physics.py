@@ -1,0 +1,43 @@
+"""Point functions for the sweep tests: a damped single-degree-of-freedom rotor under imbalance.
+
+m x'' + 2 ζ ω m x' + ω² m x = m e Ω² cos(Ω t). The steady-state amplitude is
+r = e (Ω/ω)² / √((1 − (Ω/ω)²)² + (2 ζ Ω/ω)²)
+(simulation-notes.md §5.7, the classic imbalance-response formula). These live
+in a plain module (not a test file) so Dask workers can import them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+#: Base configuration: natural frequency f_n (Hz), damping ratio zeta (fraction),
+#: imbalance eccentricity e (m), rotary speed rpm (rev/min), simulated periods.
+BASE = {"f_n": 2.0, "zeta": 0.05, "e": 1e-3, "rpm": 60.0, "periods": 60}
+
+
+def analytic_amplitude(c: dict) -> float:
+    """Steady-state imbalance amplitude, m."""
+    r = (c["rpm"] * 2 * math.pi / 60) / (2 * math.pi * c["f_n"])
+    return c["e"] * r**2 / math.sqrt((1 - r**2) ** 2 + (2 * c["zeta"] * r) ** 2)
+
+
+def imbalance_response(c: dict) -> dict[str, float]:
+    """Integrate the SDOF rotor and measure its steady-state amplitude (last 10 periods)."""
+    if c["zeta"] <= 0:
+        raise ValueError(f"zeta = {c['zeta']}: an undamped rotor has no steady state")
+    w = 2 * math.pi * c["f_n"]
+    big_w = c["rpm"] * 2 * math.pi / 60
+    period = 2 * math.pi / big_w
+
+    def rhs(t, y):
+        return [y[1], c["e"] * big_w**2 * math.cos(big_w * t) - 2 * c["zeta"] * w * y[1]
+                - w**2 * y[0]]
+
+    t_end = c["periods"] * period
+    t_eval = np.linspace(t_end - 10 * period, t_end, 2001)
+    sol = solve_ivp(rhs, (0.0, t_end), [0.0, 0.0], method="DOP853", rtol=1e-10, atol=1e-14,
+                    t_eval=t_eval)
+    return {"amplitude_m": float(np.max(np.abs(sol.y[0]))), "analytic_m": analytic_amplitude(c)}

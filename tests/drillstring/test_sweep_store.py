@@ -1,0 +1,133 @@
+"""The sweep store and runner: hashing, failures, resume, and a sweep killed mid-way."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import sweep_physics
+from sweep_physics import BASE, imbalance_response
+
+from drillstring.errors import SimulationError
+from drillstring.sweep import SweepStore, config_key, sweep
+
+HERE = Path(__file__).parent
+
+
+def test_key_is_the_hash_of_the_full_canonical_configuration():
+    # Same configuration written in another order or with an int for a float → same key;
+    # any changed field → another key.
+    assert config_key({"rpm": 60, "rho": 1200.0}) == config_key({"rho": 1200.0, "rpm": 60})
+    assert config_key({"rpm": 60}) != config_key({"rpm": 61})
+    with pytest.raises(SimulationError, match="finite number"):
+        config_key({"rpm": float("nan")})
+
+
+def test_serial_sweep_matches_the_analytic_imbalance_response(tmp_path):
+    # Resonance at rpm = 60 f_n = 120: r = e / (2 zeta) = 10 mm (simulation-notes.md §5.7).
+    res = sweep(BASE, grid={"rpm": [60, 120, 180]}, point=imbalance_response,
+                store=tmp_path / "s", scheduler="serial", progress=False)
+    assert (res.summary.succeeded, res.summary.failed, res.summary.skipped) == (3, 0, 0)
+    frame = res.frame
+    assert list(frame["rpm"]) == [60, 120, 180]
+    assert frame.loc[1, "amplitude_m"] == pytest.approx(BASE["e"] / (2 * BASE["zeta"]), rel=1e-4)
+    assert frame["amplitude_m"].to_numpy() == pytest.approx(frame["analytic_m"].to_numpy(),
+                                                            rel=1e-4)
+
+
+def test_a_failed_point_is_recorded_and_the_sweep_goes_on(tmp_path):
+    res = sweep(BASE, grid="zeta=0.05,0,0.1", point=imbalance_response, store=tmp_path / "s",
+                scheduler="serial", progress=False)
+    assert (res.summary.succeeded, res.summary.failed) == (2, 1)
+    bad = res.frame[res.frame["status"] == "failed"].iloc[0]
+    assert bad["zeta"] == 0
+    assert "ValueError: zeta = 0: an undamped rotor has no steady state" in bad["error"]
+    assert "sweep_physics.py" in bad["error"]
+    # On resume the failed point runs again; the finished ones are skipped.
+    again = sweep(BASE, grid="zeta=0.05,0,0.1", point=imbalance_response, store=tmp_path / "s",
+                  scheduler="serial", progress=False)
+    assert (again.summary.succeeded, again.summary.failed, again.summary.skipped) == (0, 1, 2)
+
+
+def test_resume_false_recomputes_only_with_force(tmp_path):
+    kw = dict(grid={"rpm": [60]}, point=imbalance_response, store=tmp_path / "s",
+              scheduler="serial", progress=False)
+    sweep(BASE, **kw)
+    with pytest.raises(SimulationError, match="already stored.*force"):
+        sweep(BASE, resume=False, **kw)
+    res = sweep(BASE, resume=False, force=True, **kw)
+    assert (res.summary.succeeded, res.summary.skipped) == (1, 0)
+
+
+def test_store_refuses_other_directories_and_other_point_functions(tmp_path):
+    (tmp_path / "user").mkdir()
+    (tmp_path / "user" / "notes.txt").write_text("mine")
+    with pytest.raises(SimulationError, match="not empty and is not a sweep store"):
+        SweepStore(tmp_path / "user", "m:f")
+    SweepStore(tmp_path / "s", "m:f")
+    with pytest.raises(SimulationError, match="point function 'm:f', not 'm:g'"):
+        SweepStore(tmp_path / "s", "m:g")
+    with pytest.raises(SimulationError, match=r"not in the configuration"):
+        sweep(BASE, grid="rpmm=60", point=imbalance_response, store=tmp_path / "t",
+              scheduler="serial", progress=False)
+
+
+def test_duplicate_points_run_once(tmp_path):
+    # 60 and 60.0 are the same configuration (same canonical JSON number).
+    res = sweep(BASE, points=[{"rpm": 60}, {"rpm": 60}, {"rpm": 90}], point=imbalance_response,
+                store=tmp_path / "s", scheduler="serial", progress=False)
+    assert res.summary.total == 2 and len(res.frame) == 2
+
+
+KILLED_RUN = """
+import sys
+sys.path.insert(0, {here!r})
+from sweep_physics import BASE, imbalance_response
+from drillstring.sweep import sweep
+if __name__ == "__main__":
+    sweep(dict(BASE, periods=400), grid={{"rpm": {rpms!r}}}, point=imbalance_response,
+          store={store!r}, scheduler="processes", workers=1, progress=False)
+"""
+
+
+def test_killed_sweep_resumes_without_losing_or_duplicating_points(tmp_path):
+    rpms = [30, 45, 60, 75, 90, 105, 120, 135, 150, 165]
+    base = dict(BASE, periods=400)
+    reference = sweep(base, grid={"rpm": rpms}, point=imbalance_response,
+                      store=tmp_path / "reference", scheduler="serial", progress=False)
+    store = tmp_path / "killed"
+    script = tmp_path / "run.py"
+    script.write_text(textwrap.dedent(KILLED_RUN.format(here=str(HERE), rpms=rpms,
+                                                        store=str(store))))
+    proc = subprocess.Popen([sys.executable, str(script)], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 90
+        while len(list((store / "points").glob("*.parquet"))) < 3:
+            assert proc.poll() is None, proc.stderr.read().decode()
+            assert time.monotonic() < deadline, "the sweep wrote no points in 90 s"
+            time.sleep(0.02)
+    finally:
+        # The whole session: the sweep and the Dask worker processes it started.
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=30)
+    finished = len(list((store / "points").glob("*.parquet")))
+    assert 3 <= finished < len(rpms), "kill the sweep while points are still to run"
+
+    resumed = sweep(base, grid={"rpm": rpms}, point=imbalance_response, store=store,
+                    scheduler="serial", progress=False)
+    assert resumed.summary.skipped == finished
+    assert resumed.summary.succeeded == len(rpms) - finished
+    files = sorted(p.stem for p in (store / "points").glob("*.parquet"))
+    assert files == sorted(resumed.frame["point_id"]) and len(set(files)) == len(rpms)
+    index = pd.read_parquet(store / "index.parquet")
+    assert sorted(index["point_id"]) == files
+    columns = ["point_id", "rpm", "amplitude_m", "analytic_m"]
+    pd.testing.assert_frame_equal(resumed.frame[columns], reference.frame[columns])
+    assert sweep_physics.analytic_amplitude(dict(base, rpm=120)) == pytest.approx(
+        float(resumed.frame.loc[rpms.index(120), "amplitude_m"]), rel=1e-4)
