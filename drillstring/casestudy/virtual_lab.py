@@ -1,0 +1,335 @@
+"""The virtual FSI lab: SYNTHETIC free-decay traces standing in for the paper's FSI runs.
+
+The paper's run table (its Table 2) is not public, so the case study makes its
+own "experiments": for each design run, the free decay of the fixed–fixed pipe
+repeating unit after a mid-span impulse, written as an ANSYS Fluent report file
+(``*.out``, decay-analysis.md §2.1) that :func:`rsm.decay.read` parses.
+
+Physics and assumptions (every one is repeated in the generated README):
+
+* **Damping ratio** from the published Eq. 6 with d_min in mm
+  (:func:`drillstring.casestudy.published.zeta_eq6_mm`); the lab's "truth".
+* **Natural frequency** of the first bending mode of a clamped–clamped
+  Euler–Bernoulli beam, f = (β₁L)²/(2πL²)·√(EI/μ_eff), β₁L = 4.730041
+  (simulation-notes.md §5.6), with
+
+  - the repeating unit of the reference model: L = 9.32 m, pipe body
+    r_o = 44.45 mm, r_i = 35.1 mm, mass per length 21.1159 kg/m (196.8 kg per
+    element, tool-joint mass included), E = 2×10¹¹ Pa (paper §2.1.2);
+  - fluid added mass μ_eff = μ + ρ·πr_i² (fluid inside) + C_a·ρ·πr_o², where
+    C_a = (r_w² + r_o²)/(r_w² − r_o²) is the potential-flow added-mass
+    coefficient of a cylinder in a concentric rigid annulus (Chen, Wambsganss
+    & Jendrzejczyk 1976), r_w = 0.1 m; eccentricity's effect on C_a is ignored;
+  - the flow-velocity softening of a clamped–clamped pipe conveying fluid,
+    f = f₀·√(1 − (u/2π)²), u = v·L·√(ρπr_i²/EI) (Païdoussis, *Fluid–Structure
+    Interactions* vol. 1, §3.3); below 10⁻⁴ relative at 1.5 m/s;
+  - no axial load (the FSI unit is not under tension).
+* **Response**: one mode (the second symmetric mode, ~24 Hz, lies above the
+  16.7 Hz Nyquist frequency of the 0.03 s step and is damped out by an
+  implicit structural integrator at that step). The impulse is the paper's
+  100 N mid-span force held for one time step; the response is the exact
+  modal response to that rectangular pulse (difference of two step
+  responses), modal mass μ_eff·L·∫φ²/φ(L/2)² = 0.396 μ_eff·L.
+* **Sampling** at the paper's 0.03 s structural time step for 3 s.
+* **Measurement noise**: white Gaussian, σ = 0.5 % of the trace's peak
+  displacement, drawn from a per-run generator seeded with (seed, run).
+
+Examples
+--------
+>>> unit = PipeUnit()
+>>> round(unit.natural_frequency(rho=0.0, v=0.0), 3)    # in air, E = 200 GPa
+5.461
+>>> t, x = decay_trace(zeta=0.05, f_n=4.0, noise=0.0)
+>>> round(float(t[1] - t[0]), 6), len(t)
+(0.03, 101)
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.integrate import quad
+
+from rsm.errors import RsmError
+from rsm.fileio import write_text_atomic
+
+#: Paper §2.1.2: "The time step for the simulation was 0.03 s".
+PAPER_TIME_STEP_S = 0.03
+#: Paper §2.1.2: "an impulse was given at the mid-span of the beam with a maximum amplitude
+#: of 100 N".
+PAPER_IMPULSE_N = 100.0
+#: First clamped–clamped beam eigenvalue β₁L (Blevins, Formulas for natural frequency, Table 8-1).
+BETA1_L = 4.730040744862704
+#: Name of the report definition in the Fluent report files written here.
+REPORT_NAME = "midspan-deflection-x"
+DEFAULT_SEED = 20221111
+DEFAULT_DURATION_S = 3.0
+DEFAULT_NOISE = 0.005
+
+
+def _clamped_mode_mass_ratio() -> float:
+    """∫₀¹ φ² dξ / φ(½)² for the first clamped–clamped mode (≈ 0.3965)."""
+    b = BETA1_L
+    s = (math.cosh(b) - math.cos(b)) / (math.sinh(b) - math.sin(b))
+
+    def phi(x: float) -> float:
+        return math.cosh(b * x) - math.cos(b * x) - s * (math.sinh(b * x) - math.sin(b * x))
+
+    return quad(lambda x: phi(x) ** 2, 0.0, 1.0)[0] / phi(0.5) ** 2
+
+
+MODE_MASS_RATIO = _clamped_mode_mass_ratio()
+
+
+@dataclass(frozen=True)
+class PipeUnit:
+    """The fixed–fixed FSI repeating unit (reference-model geometry, SI units)."""
+
+    length_m: float = 9.32
+    youngs_modulus_pa: float = 2.0e11
+    outer_radius_m: float = 0.04445
+    inner_radius_m: float = 0.0351
+    mass_per_length_kg_m: float = 196.8 / 9.32
+    wellbore_radius_m: float = 0.1
+
+    @property
+    def bending_stiffness_nm2(self) -> float:
+        ro, ri = self.outer_radius_m, self.inner_radius_m
+        return self.youngs_modulus_pa * math.pi * (ro**4 - ri**4) / 4
+
+    @property
+    def added_mass_coefficient(self) -> float:
+        rw2, ro2 = self.wellbore_radius_m**2, self.outer_radius_m**2
+        return (rw2 + ro2) / (rw2 - ro2)
+
+    def effective_mass_per_length(self, rho: float) -> float:
+        """Pipe + internal fluid + confined added mass, kg/m, for fluid density ``rho`` (kg/m³)."""
+        inner = rho * math.pi * self.inner_radius_m**2
+        added = self.added_mass_coefficient * rho * math.pi * self.outer_radius_m**2
+        return self.mass_per_length_kg_m + inner + added
+
+    def natural_frequency(self, rho: float, v: float) -> float:
+        """First bending natural frequency in Hz at density ``rho`` (kg/m³), flow ``v`` (m/s)."""
+        if rho < 0 or v < 0:
+            raise RsmError(f"virtual lab: rho={rho} kg/m^3 and v={v} m/s must be non-negative")
+        ei, length = self.bending_stiffness_nm2, self.length_m
+        f0 = BETA1_L**2 / (2 * math.pi * length**2) * math.sqrt(
+            ei / self.effective_mass_per_length(rho))
+        u = v * length * math.sqrt(rho * math.pi * self.inner_radius_m**2 / ei)
+        return f0 * math.sqrt(1.0 - (u / (2 * math.pi)) ** 2)
+
+    def modal_mass(self, rho: float) -> float:
+        """Mass of the first mode normalised to unit mid-span deflection, kg."""
+        return MODE_MASS_RATIO * self.effective_mass_per_length(rho) * self.length_m
+
+
+def _step_response(t: np.ndarray, zeta: float, omega: float) -> np.ndarray:
+    """Unit-static-deflection step response of an under-damped oscillator (zero for t < 0)."""
+    wd = omega * math.sqrt(1.0 - zeta**2)
+    tt = np.clip(t, 0.0, None)
+    x = 1.0 - np.exp(-zeta * omega * tt) * (
+        np.cos(wd * tt) + zeta / math.sqrt(1.0 - zeta**2) * np.sin(wd * tt))
+    return np.where(t >= 0, x, 0.0)
+
+
+def decay_trace(
+    zeta: float,
+    f_n: float,
+    modal_mass: float = 130.0,
+    duration: float = DEFAULT_DURATION_S,
+    dt: float = PAPER_TIME_STEP_S,
+    noise: float = DEFAULT_NOISE,
+    rng: np.random.Generator | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Mid-span deflection (m) after the paper's 100 N, one-step mid-span pulse.
+
+    Parameters
+    ----------
+    zeta:
+        Damping ratio as a fraction (0 < zeta < 1).
+    f_n:
+        Undamped natural frequency, Hz.
+    modal_mass:
+        Modal mass, kg (static deflection = 100 N / (modal_mass·ω²)).
+    duration, dt:
+        Trace length and sampling step, s. The pulse acts over the first step.
+    noise:
+        Standard deviation of the additive white noise relative to the peak deflection.
+    rng:
+        Generator for the noise (required when ``noise > 0``).
+    """
+    if not 0.0 < zeta < 1.0:
+        raise RsmError(f"virtual lab: damping ratio {zeta} must be a fraction in (0, 1)")
+    if f_n <= 0:
+        raise RsmError(f"virtual lab: natural frequency {f_n} Hz must be positive")
+    n = int(round(duration / dt)) + 1
+    t = np.round(np.arange(n) * dt, 10)
+    omega = 2 * math.pi * f_n
+    static = PAPER_IMPULSE_N / (modal_mass * omega**2)
+    x = static * (_step_response(t, zeta, omega) - _step_response(t - dt, zeta, omega))
+    if noise > 0:
+        if rng is None:
+            raise RsmError("virtual lab: pass rng= to draw measurement noise")
+        x = x + rng.normal(0.0, noise * float(np.max(np.abs(x))), size=n)
+    return t, x
+
+
+def fluent_report_text(t: np.ndarray, x: np.ndarray, name: str = REPORT_NAME) -> str:
+    """A transient Fluent report file (``*-rfile.out``) with columns Time Step, value, flow-time."""
+    lines = [
+        f'"{name}-rfile"',
+        f'"Time Step" "{name} etc.."',
+        f'("Time Step" "{name}" "flow-time")',
+    ]
+    lines += [f"{i} {xi:.10e} {ti:.10g}" for i, (ti, xi) in enumerate(zip(t, x))]
+    return "\n".join(lines) + "\n"
+
+
+def generate(
+    runs: pd.DataFrame,
+    out_dir: str | Path,
+    seed: int = DEFAULT_SEED,
+    noise: float = DEFAULT_NOISE,
+    duration: float = DEFAULT_DURATION_S,
+    unit: PipeUnit | None = None,
+    force: bool = False,
+    progress: bool = False,
+) -> pd.DataFrame:
+    """Write one Fluent report file per run into ``out_dir`` and return the generator's truth.
+
+    ``runs`` needs a ``run`` column and the five case-study factor columns
+    (dmin mm, tau Pa, kappa Pa·s^n, rho kg/m³, v m/s). The returned table has
+    ``run``, ``trace`` (file name), ``zeta_percent`` and ``f_n_hz`` — the values the
+    traces were generated from.
+    """
+    from tqdm import tqdm
+
+    from drillstring.casestudy.design import CASE_FACTORS
+    from drillstring.casestudy.published import zeta_eq6_mm
+
+    names = [f.name for f in CASE_FACTORS]
+    missing = [c for c in ["run", *names] if c not in runs.columns]
+    if missing:
+        raise RsmError(f"virtual lab: run table lacks column(s) {missing}; it needs run + {names}")
+    unit = unit or PipeUnit()
+    zeta_percent = zeta_eq6_mm().predict(runs[names])
+    out = Path(out_dir)
+    rows = []
+    items = list(zip(runs["run"], zeta_percent, runs["rho"], runs["v"]))
+    for run, z, rho, v in tqdm(items, desc="virtual FSI lab", unit="run", disable=not progress):
+        if not 0.0 < z < 100.0:
+            raise RsmError(
+                f"virtual lab: run {run}: Eq. 6 gives zeta = {z:.3f} % outside (0, 100) %; "
+                "keep the factors inside the case-study box"
+            )
+        f_n = unit.natural_frequency(float(rho), float(v))
+        rng = np.random.default_rng([seed, int(run)])
+        t, x = decay_trace(z / 100.0, f_n, unit.modal_mass(float(rho)), duration=duration,
+                           noise=noise, rng=rng)
+        name = f"run{int(run):03d}-rfile.out"
+        write_text_atomic(out / name, fluent_report_text(t, x), force=force)
+        rows.append({"run": int(run), "trace": name, "zeta_percent": float(z), "f_n_hz": f_n})
+    return pd.DataFrame(rows)
+
+
+def trace_set_readme(n_runs: int, seed: int, noise: float, duration: float) -> str:
+    """README of a generated trace set: SYNTHETIC label, how to regenerate, every assumption."""
+    physics = __doc__.split("Physics and assumptions", 1)[1].split("Examples\n", 1)[0]
+    return (
+        "# Virtual FSI lab traces — SYNTHETIC DATA\n\n"
+        "These are **not measurements and not FSI results**. They were generated by\n"
+        "`drillstring.casestudy.virtual_lab` to stand in for the FSI runs of Galagedarage Don &\n"
+        "Rideout (2022), whose run table is not public. Each file is a transient ANSYS Fluent\n"
+        f"report file (`*-rfile.out`) of the mid-span deflection (m) of the pipe unit.\n\n"
+        f"* runs: {n_runs} (`runs.csv`: run number, factors in actual units, trace file)\n"
+        f"* generator truth: `truth.csv` (ζ in percent from Eq. 6, f_n in Hz)\n"
+        f"* seed {seed}, noise σ = {noise:g} × peak deflection, {duration:g} s at "
+        f"{PAPER_TIME_STEP_S} s\n"
+        "* regenerate byte for byte: `python -m drillstring.casestudy.virtual_lab --force`\n\n"
+        "## Physics and assumptions" + physics.rstrip() + "\n"
+    )
+
+
+def write_trace_set(
+    runs: pd.DataFrame,
+    folder: str | Path,
+    seed: int = DEFAULT_SEED,
+    noise: float = DEFAULT_NOISE,
+    duration: float = DEFAULT_DURATION_S,
+    force: bool = False,
+    progress: bool = False,
+) -> Path:
+    """A complete trace set in ``folder``: traces, ``runs.csv``, ``truth.csv``, ``README.md``.
+
+    ``runs`` is a run sheet (``Design.to_frame()``: std_order, run_order, block,
+    factors); the run number is its ``run_order``. The folder loads with
+    :func:`rsm.datasets.load`-style tools (``runs.csv`` with a ``trace`` column).
+    """
+    from drillstring.casestudy.design import CASE_FACTORS
+
+    folder = Path(folder)
+    names = [f.name for f in CASE_FACTORS]
+    sheet = runs.rename(columns={"run_order": "run"}).sort_values("run", kind="stable")
+    truth = generate(sheet, folder, seed=seed, noise=noise, duration=duration, force=force,
+                     progress=progress)
+    table = sheet[["run", *[c for c in ("std_order", "block") if c in sheet], *names]].copy()
+    table["trace"] = truth["trace"].to_numpy()
+    write_text_atomic(folder / "runs.csv", table.to_csv(index=False), force=force)
+    write_text_atomic(folder / "truth.csv",
+                      truth[["run", "zeta_percent", "f_n_hz"]].to_csv(index=False), force=force)
+    write_text_atomic(folder / "README.md", trace_set_readme(len(table), seed, noise, duration),
+                      force=force)
+    return folder
+
+
+def write_bundled_set(folder: str | Path, seed: int = DEFAULT_SEED, force: bool = False,
+                      progress: bool = False) -> Path:
+    """The bundled ``virtual_fsi`` set: the case-study design and its trace set, from ``seed``."""
+    from drillstring.casestudy.design import case_study_design
+
+    folder = Path(folder)
+    design = case_study_design(seed)
+    design.save(folder / "design.csv", force=force)
+    return write_trace_set(design.to_frame(), folder, seed=seed, force=force, progress=progress)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Regenerate the bundled ``datasets/virtual_fsi/`` set, or traces for a given run sheet."""
+    parser = argparse.ArgumentParser(
+        prog="python -m drillstring.casestudy.virtual_lab",
+        description="Write SYNTHETIC virtual-FSI decay traces (Fluent report files). Without "
+        "--runs, regenerate the bundled set datasets/virtual_fsi byte for byte.")
+    parser.add_argument("-o", "--output", type=Path, default=None,
+                        help="target folder (default: the source tree's datasets/virtual_fsi)")
+    parser.add_argument("--runs", type=Path, default=None,
+                        help="run sheet CSV (std_order, run_order, block, dmin, tau, kappa, rho, "
+                        "v) to make traces for, e.g. the design.csv of `drillrsm design`")
+    parser.add_argument("--seed", type=int, default=DEFAULT_SEED,
+                        help=f"random seed of the design and the noise (default {DEFAULT_SEED})")
+    parser.add_argument("--force", action="store_true", help="overwrite existing files")
+    args = parser.parse_args(argv)
+    if args.runs is not None and args.output is None:
+        parser.error("--runs needs -o/--output")
+    try:
+        if args.runs is not None:
+            write_trace_set(pd.read_csv(args.runs), args.output, seed=args.seed,
+                            force=args.force, progress=True)
+        else:
+            target = args.output or Path(__file__).resolve().parents[2] / "datasets" / "virtual_fsi"
+            write_bundled_set(target, seed=args.seed, force=args.force, progress=True)
+    except RsmError as exc:
+        print(f"virtual_lab: error: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.output or 'datasets/virtual_fsi'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,109 @@
+"""The virtual FSI lab: beam physics, exact decay traces, Fluent report files, reproducibility."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.optimize import curve_fit
+
+from drillstring.casestudy import virtual_lab as lab
+from drillstring.casestudy.published import EQ6_COEFFICIENTS, zeta_eq6_mm
+from rsm.errors import RsmError
+
+
+def test_clamped_clamped_frequency_in_air_matches_the_analytic_reference():
+    # simulation-notes.md §5.6: clamped–clamped span L_e = 9.32 m, E = 207 GPa, μ = 21.1159 kg/m,
+    # T = 0: (4.730041/L_e)²·√(EI/μ)/2π = 5.5562 Hz.
+    unit = dataclasses.replace(lab.PipeUnit(), youngs_modulus_pa=207e9)
+    assert unit.natural_frequency(rho=0.0, v=0.0) == pytest.approx(5.5562, abs=5e-4)
+
+
+def test_first_mode_mass_ratio_of_a_clamped_beam():
+    # Blevins, Formulas for Natural Frequency and Mode Shape, clamped–clamped mode 1:
+    # ∫φ²dx / (L·φ(L/2)²) = 0.3965 (the effective-mass fraction at mid-span).
+    assert lab.MODE_MASS_RATIO == pytest.approx(0.3965, abs=1e-4)
+
+
+def test_added_mass_coefficient_tends_to_one_for_an_unconfined_cylinder():
+    # Potential flow: a cylinder in unbounded fluid has C_a = 1; confinement raises it.
+    wide = dataclasses.replace(lab.PipeUnit(), wellbore_radius_m=1e3)
+    assert wide.added_mass_coefficient == pytest.approx(1.0, abs=1e-5)
+    assert lab.PipeUnit().added_mass_coefficient > 1.0
+
+
+def test_fluid_lowers_the_frequency_as_the_added_mass_predicts():
+    unit = lab.PipeUnit()
+    ratio = unit.natural_frequency(1200.0, 0.0) / unit.natural_frequency(0.0, 0.0)
+    # f ∝ μ_eff^-1/2 for a beam (Euler–Bernoulli): the ratio is fixed by the masses alone.
+    assert ratio == pytest.approx(
+        math.sqrt(unit.mass_per_length_kg_m / unit.effective_mass_per_length(1200.0)), rel=1e-12)
+    # Flow softening at 1.5 m/s is negligible (clamped pipe conveying fluid, u_c = 2π).
+    assert unit.natural_frequency(1200.0, 1.5) / unit.natural_frequency(1200.0, 0.0) > 1 - 1e-4
+
+
+def _damped_sine(t, a, zeta, f, t0):
+    w = 2 * np.pi * f
+    return a * np.exp(-zeta * w * (t - t0)) * np.sin(w * np.sqrt(1 - zeta**2) * (t - t0) )
+
+
+@pytest.mark.parametrize("zeta", [0.03, 0.12, 0.26])
+def test_noise_free_trace_is_a_damped_sine_with_the_given_zeta_and_frequency(zeta):
+    t, x = lab.decay_trace(zeta, 4.2, modal_mass=130.0, noise=0.0)
+    assert t[1] - t[0] == pytest.approx(lab.PAPER_TIME_STEP_S)
+    after = t >= 2 * lab.PAPER_TIME_STEP_S  # free vibration once the one-step pulse is over
+    p, _ = curve_fit(_damped_sine, t[after], x[after], p0=[x.max() * 2, 0.1, 4.0, 0.0])
+    # Independent check with scipy's least squares on the closed-form free response.
+    assert p[1] == pytest.approx(zeta, rel=1e-6)
+    assert p[2] == pytest.approx(4.2, rel=1e-6)
+
+
+def test_noise_is_relative_to_the_peak_and_reproducible():
+    t, clean = lab.decay_trace(0.05, 4.0, noise=0.0)
+    _, noisy = lab.decay_trace(0.05, 4.0, noise=0.01, rng=np.random.default_rng(3))
+    _, again = lab.decay_trace(0.05, 4.0, noise=0.01, rng=np.random.default_rng(3))
+    assert np.array_equal(noisy, again)
+    assert np.std(noisy - clean) == pytest.approx(0.01 * np.abs(clean).max(), rel=0.2)
+
+
+def test_bad_inputs_name_the_quantity():
+    with pytest.raises(RsmError, match="damping ratio 1.5"):
+        lab.decay_trace(1.5, 4.0, noise=0.0)
+    with pytest.raises(RsmError, match="pass rng="):
+        lab.decay_trace(0.1, 4.0, noise=0.01)
+    with pytest.raises(RsmError, match="lacks column"):
+        lab.generate(pd.DataFrame({"run": [1]}), "unused")
+
+
+def test_fluent_report_layout():
+    # decay-analysis.md §2.1: quoted name, abbreviated line, Scheme tuple of columns, then rows.
+    text = lab.fluent_report_text(np.array([0.0, 0.03]), np.array([0.0, 1.5e-4]), name="d")
+    lines = text.splitlines()
+    assert lines[:3] == ['"d-rfile"', '"Time Step" "d etc.."', '("Time Step" "d" "flow-time")']
+    assert lines[4].split() == ["1", "1.5000000000e-04", "0.03"]
+
+
+def _runs():
+    return pd.DataFrame({"run": [1, 2], "dmin": [0.0, 36.5], "tau": [5.0, 10.0],
+                         "kappa": [1.0, 2.0], "rho": [800.0, 1500.0], "v": [0.0, 1.5]})
+
+
+def test_generate_writes_reproducible_traces_and_truth(tmp_path):
+    truth = lab.generate(_runs(), tmp_path / "a", seed=7)
+    lab.generate(_runs(), tmp_path / "b", seed=7)
+    lab.generate(_runs(), tmp_path / "c", seed=8)
+    for name in truth["trace"]:
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+        assert (tmp_path / "a" / name).read_bytes() != (tmp_path / "c" / name).read_bytes()
+    # Truth is paper Eq. 6 with d_min in mm: at d = 0 only the d-free terms count.
+    d0 = {k: v for k, v in EQ6_COEFFICIENTS.items() if "dmin" not in k}
+    x = {"tau": 5.0, "kappa": 1.0, "rho": 800.0, "v": 0.0}
+    expected = sum(c * math.prod(x[f] ** int(p or 1) for f, _, p in
+                                 (part.partition("^") for part in term.split("*")))
+                   for term, c in d0.items() if term != "Intercept") + d0["Intercept"]
+    assert truth.loc[0, "zeta_percent"] == pytest.approx(expected, rel=1e-12)
+    assert truth.loc[0, "zeta_percent"] == pytest.approx(
+        float(zeta_eq6_mm().predict(_runs().iloc[:1])[0]), rel=1e-12)
+    with pytest.raises(RsmError, match="exists"):
+        lab.generate(_runs(), tmp_path / "a", seed=7)
