@@ -1,0 +1,81 @@
+"""C99 single-header source: ``double NAME(double x1, …)`` and ``NAME_eta``.
+
+Include the header anywhere for the declarations; in exactly one
+translation unit define ``<NAME>_IMPLEMENTATION`` (upper case) before
+including it to get the definitions (the usual single-header pattern). Link
+with ``-lm``.
+
+Examples
+--------
+>>> from rsm.factors import Factor
+>>> from rsm.model import ResponseModel
+>>> m = ResponseModel(factors=(Factor("x", 0, 1),), response="y",
+...     terms=("Intercept", "x"), coefficients_actual={"Intercept": 1.0, "x": 2.0})
+>>> "double y(double x)" in c_source(m)
+True
+"""
+
+from __future__ import annotations
+
+from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines
+from rsm.codegen.expression import as_model, back_transform, horner, render
+from rsm.codegen.names import (
+    ascii_lines,
+    block_comment_text,
+    distinct,
+    identifier,
+    unique_identifiers,
+)
+
+
+def c_source(model, name: str | None = None) -> str:
+    """C99 header text for ``model``; the function is named ``name`` (default: the response)."""
+    m = as_model(model)
+    args = unique_identifiers(m.factor_names)
+    func = distinct(identifier(name or m.response, "function name"), args)
+    params = ", ".join(f"double {a}" for a in args)
+    guard = f"{func.upper()}_H"
+    impl = f"{func.upper()}_IMPLEMENTATION"
+    comment = [
+        f"{func}: response-surface model of {m.response} [{m.response_unit or 'no unit given'}]",
+        "",
+        "Equation (transformed scale, factors in actual units):",
+        *equation_lines(m, indent="  "),
+        "",
+        f"{func}() returns {back_transform(m.transform, f'{func}_eta()', 'c')}.",
+        "Arguments (actual units):",
+        *[f"  {line}" for line in factor_lines(m, args)],
+        "",
+        *provenance_lines(m),
+        f"Define {impl} in one translation unit before including this file.",
+    ]
+    lines = [
+        "/*",
+        *[f" * {block_comment_text(line)}".rstrip() for line in "\n".join(comment).split("\n")],
+        " */",
+        f"#ifndef {guard}",
+        f"#define {guard}",
+        "",
+        "#include <math.h>",
+        "",
+        "/* Polynomial on the transformed scale (Horner form). */",
+        f"double {func}_eta({params});",
+        f"/* Back-transformed response in {block_comment_text(m.response_unit or 'its unit')}. */",
+        f"double {func}({params});",
+        "",
+        f"#ifdef {impl}",
+        f"double {func}_eta({params})",
+        "{",
+        f"    return {render(horner(m), args)};",
+        "}",
+        "",
+        f"double {func}({params})",
+        "{",
+        f"    const double eta = {func}_eta({', '.join(args)});",
+        f"    return {back_transform(m.transform, 'eta', 'c')};",
+        "}",
+        f"#endif /* {impl} */",
+        "",
+        f"#endif /* {guard} */",
+    ]
+    return ascii_lines(lines)
