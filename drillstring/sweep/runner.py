@@ -108,7 +108,8 @@ def connect(scheduler: Any = None, workers: int | None = None) -> Iterator[Any]:
             "has its own workers"
         )
     try:
-        client = Client(scheduler, timeout="20s")
+        # The wait is Dask's own setting, distributed.comm.timeouts.connect.
+        client = Client(scheduler)
     except (OSError, TimeoutError) as exc:
         raise SimulationError(
             f"could not connect to the Dask scheduler at {scheduler}: {exc}; check the address "
