@@ -1,0 +1,150 @@
+"""Design evaluation for a chosen model: aliases, VIF, leverage, efficiency, FDS.
+
+What Design-Expert's "Evaluation" node shows before any response exists:
+
+* aliased terms — from :func:`rsm.estimability.alias_check` (blocks come right after
+  the intercept, so it is always a model term that is reported aliased);
+* VIF of each estimable term, leverage of each run;
+* D-efficiency, the average prediction variance (the I criterion) and I-efficiency
+  (definitions in :mod:`rsm.design.criteria`);
+* the fraction of design space (FDS) summary: the relative prediction variance
+  f(x)'(X'X)^-1 f(x) (in sigma^2) at which a given fraction of the region is at or below
+  it, estimated from uniform sample points; the region is the box spanned by the
+  design (coded +-1, or +-alpha for a circumscribed CCD), prediction at the average block.
+
+Examples
+--------
+>>> import rsm
+>>> fs = [rsm.Factor(n, -1, 1) for n in "ABC"]
+>>> ev = rsm.evaluate(rsm.box_behnken(fs, seed=1), "cubic")
+>>> len(ev.aliased), ev.aliased["A^3"]
+(5, [('A', 1.0)])
+>>> ev.vif["A"]
+1.0
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rsm.design.criteria import (
+    average_variance,
+    box_moments,
+    d_efficiency,
+    full_labels,
+    full_matrix,
+    i_efficiency,
+    pad_blocks,
+)
+from rsm.design.design import Design, check_count
+from rsm.errors import RsmError
+from rsm.estimability import AliasReport, alias_check
+from rsm.terms import model_terms
+
+#: Fractions of the design space at which the FDS summary reports the prediction variance.
+FDS_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 0.95, 1.0)
+
+
+@dataclass
+class DesignEvaluation:
+    """Result of :func:`evaluate`.
+
+    ``aliased`` maps each term the design cannot estimate to the estimable
+    terms it equals on these runs (``[(label, coefficient), ...]``).
+    ``fds`` maps a fraction of the design space to the relative prediction
+    variance (sigma^2 units) not exceeded over that fraction.
+    """
+
+    model: list[str]
+    estimable: list[str]
+    aliased: dict[str, list[tuple[str, float]]]
+    vif: dict[str, float]
+    leverage: np.ndarray
+    d_efficiency: float
+    average_variance: float
+    i_efficiency: float
+    fds: dict[float, float]
+    n_runs: int
+    alias_report: AliasReport = field(repr=False)
+
+    def __str__(self) -> str:
+        n_terms = len(self.model)
+        lines = [
+            f"Design evaluation: {n_terms} model terms, {self.n_runs} runs, "
+            f"{len(self.estimable)} estimable columns",
+            "Aliased terms: " + ("none" if not self.aliased else f"{len(self.aliased)}"),
+        ]
+        if self.aliased:
+            lines.extend("  " + line for line in self.alias_report.describe().splitlines())
+        lines.append("VIF:")
+        lines.extend(f"  {term:<24} {v:8.4g}" for term, v in self.vif.items())
+        lines.append(
+            f"Leverage: min {self.leverage.min():.4f}, mean {self.leverage.mean():.4f}, "
+            f"max {self.leverage.max():.4f}"
+        )
+        lines.append(f"D-efficiency: {self.d_efficiency:.2f} %")
+        lines.append(
+            f"Average prediction variance: {self.average_variance:.4g} sigma^2 "
+            f"(I-efficiency {self.i_efficiency:.2f} %)"
+        )
+        lines.append(
+            "Fraction of design space (prediction variance / sigma^2): "
+            + ", ".join(f"{frac:g}: {v:.4g}" for frac, v in self.fds.items())
+        )
+        return "\n".join(lines)
+
+
+def evaluate(
+    design: Design,
+    model: str | Sequence[str],
+    points: int = 20000,
+    seed: int = 0,
+) -> DesignEvaluation:
+    """Evaluate ``design`` for ``model`` (a model space name or term labels).
+
+    ``points`` uniform sample points (from ``seed``) estimate the FDS summary.
+    """
+    if not isinstance(design, Design):
+        raise RsmError(f"evaluate needs an rsm.Design, got {type(design).__name__}")
+    points = check_count(points, "points", minimum=10)
+    names = design.names
+    terms = model_terms(model, names)
+    X_all = full_matrix(design.coded, terms, design.block)
+    labels = full_labels(terms, names, design.block)
+    report = alias_check(X_all, labels)
+    X = X_all[:, report.kept_index]
+    XtX_inv = np.linalg.inv(X.T @ X)
+    leverage = np.einsum("ij,jk,ik->i", X, XtX_inv, X)
+    n_block_cols = design.n_blocks - 1
+    model_labels = set(labels) - set(labels[1 : 1 + n_block_cols]) - {"Intercept"}
+    centred = X - X.mean(axis=0)
+    vif = {
+        lbl: float(XtX_inv[j, j] * (centred[:, j] @ centred[:, j]))
+        for j, lbl in enumerate(report.kept) if lbl in model_labels
+    }
+    half = np.maximum(1.0, np.abs(design.coded).max(axis=0))
+    W = pad_blocks(box_moments(terms, half), n_block_cols)[np.ix_(report.kept_index,
+                                                                   report.kept_index)]
+    rng = np.random.default_rng(seed)
+    sample = rng.uniform(-half, half, size=(points, len(names)))
+    F = full_matrix(sample, terms, np.ones(points, dtype=int))
+    # Prediction at the average block: block codes zero, i.e. drop those columns.
+    F = np.column_stack([F[:, :1], np.zeros((points, n_block_cols)), F[:, 1:]])
+    F = F[:, report.kept_index]
+    variance = np.einsum("ij,jk,ik->i", F, XtX_inv, F)
+    return DesignEvaluation(
+        model=[lbl for lbl in labels if lbl not in labels[1 : 1 + n_block_cols]],
+        estimable=report.kept,
+        aliased=report.aliased,
+        vif=vif,
+        leverage=leverage,
+        d_efficiency=d_efficiency(X),
+        average_variance=average_variance(X, W),
+        i_efficiency=i_efficiency(X, W),
+        fds={frac: float(np.quantile(variance, frac)) for frac in FDS_FRACTIONS},
+        n_runs=design.n_runs,
+        alias_report=report,
+    )

@@ -1,0 +1,265 @@
+"""Full and fractional factorial designs, generators, resolution and alias chains.
+
+A fractional two-level cube is written with generators over the factor names,
+e.g. ``"v=dmin*tau*kappa*rho"`` (``v`` is set to the product of the other four:
+the 2^(5-1) half fraction with defining relation I = dmin*tau*kappa*rho*v).
+The pydoe word form (``"a b c d abcd"``) is accepted too. ``fraction="V"``
+(or ``"III"``, ``"IV"``, ... or an int) asks for the smallest fraction of that
+resolution, found by :func:`pydoe.fracfact_by_res`.
+
+Points come in Yates standard order: base factors as a full factorial with
+the first factor changing fastest, generated columns as products.
+
+Examples
+--------
+>>> names = ("dmin", "tau", "kappa", "rho", "v")
+>>> gens = resolve_fraction("V", names)
+>>> gens
+'v=dmin*tau*kappa*rho'
+>>> resolution(gens, names)
+5
+>>> two_level_cube(names, gens).shape
+(16, 5)
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from collections.abc import Sequence
+
+import numpy as np
+import pydoe
+
+from rsm.design.design import Design, build, check_count
+from rsm.errors import RsmError
+from rsm.factors import Factor, check_factors
+from rsm.terms import parse_term, sort_terms, term_label
+
+_ROMAN = {"III": 3, "IV": 4, "V": 5, "VI": 6, "VII": 7, "VIII": 8}
+
+#: One generator: (generated factor index, sign, indices of the base factors it multiplies).
+Generator = tuple[int, int, tuple[int, ...]]
+
+
+def factorial(
+    factors: Sequence[Factor],
+    levels: int = 2,
+    fraction: str | int | None = None,
+    center: int = 0,
+    replicates: int = 1,
+    randomize: bool = True,
+    seed: int | None = None,
+) -> Design:
+    """Full factorial (any number of levels) or fractional two-level factorial design.
+
+    Parameters
+    ----------
+    factors:
+        The factors; their low/high are the -1/+1 levels.
+    levels:
+        Levels per factor for a full factorial (equally spaced from low to high).
+    fraction:
+        ``None`` for the full factorial; a resolution (``"III"``, ``"IV"``, ``"V"``, ... or an
+        int) for the smallest regular fraction of it; or generators such as
+        ``"v=dmin*tau*kappa*rho"``. Two-level designs only.
+    center:
+        Centre points added after the factorial points.
+    replicates:
+        Copies of the whole design (points and centres).
+    randomize, seed:
+        Randomise the run order reproducibly from ``seed``.
+
+    Examples
+    --------
+    >>> from rsm import Factor
+    >>> fs = [Factor(n, -1, 1) for n in ("A", "B", "C", "D")]
+    >>> d = factorial(fs, fraction="D=A*B*C", randomize=False)
+    >>> d.n_runs, d.resolution
+    (8, 4)
+    >>> d.aliases[:2]
+    ['A = B*C*D', 'B = A*C*D']
+    """
+    factors = check_factors(factors)
+    names = tuple(f.name for f in factors)
+    levels = check_count(levels, "levels", minimum=2)
+    center = check_count(center, "center")
+    replicates = check_count(replicates, "replicates", minimum=1)
+    if levels == 2:
+        generators = resolve_fraction(fraction, names)
+        points = two_level_cube(names, generators)
+    elif fraction is not None:
+        raise RsmError(f"fraction is for two-level designs; use levels=2 (got levels={levels})")
+    else:
+        generators = None
+        grid = np.linspace(-1.0, 1.0, levels)
+        points = np.array(list(itertools.product(grid, repeat=len(names))))[:, ::-1]
+    one = np.vstack([points, np.zeros((center, len(names)))])
+    return build(
+        factors, np.tile(one, (replicates, 1)), None, "factorial", randomize, seed,
+        generators=generators,
+        resolution=resolution(generators, names) if generators else None,
+        center_points=(center * replicates,),
+        info={"levels": levels, "replicates": replicates},
+    )
+
+
+def resolve_fraction(fraction: str | int | None, names: Sequence[str]) -> str | None:
+    """Canonical generators (``"v=dmin*tau*kappa*rho"``) for a fraction spec, None for full."""
+    names = tuple(names)
+    if fraction is None:
+        return None
+    res = fraction if isinstance(fraction, int) else _ROMAN.get(str(fraction).strip().upper())
+    if res is not None:
+        if isinstance(res, bool) or res < 3:
+            raise RsmError(f"resolution {fraction!r} must be III or higher")
+        try:
+            matrix = pydoe.fracfact_by_res(len(names), int(res))
+        except ValueError as exc:
+            raise RsmError(f"no {len(names)}-factor fraction of resolution {res}: {exc}") from exc
+        gens = _generators_of_matrix(matrix)
+    else:
+        gens = parse_generators(str(fraction), names)
+    return format_generators(gens, names) if gens else None
+
+
+def parse_generators(text: str, names: Sequence[str]) -> list[Generator]:
+    """Parse ``"v=dmin*tau*kappa*rho"`` (comma/space separated) or pydoe words ``"a b c abc"``."""
+    names = tuple(names)
+    text = text.strip()
+    if "=" in text:
+        gens = []
+        for item in re.split(r"[,;]\s*|\s+(?=[A-Za-z_]\w*\s*=)", text):
+            target, _, rhs = item.partition("=")
+            target, rhs = target.strip(), rhs.strip()
+            sign = -1 if rhs.startswith("-") else 1
+            term = parse_term(rhs.lstrip("+-"), names)
+            if target not in names:
+                raise RsmError(f"generator {item!r}: {target!r} is not a factor of {list(names)}")
+            if max(term) > 1 or sum(term) < 2:
+                raise RsmError(
+                    f"generator {item!r}: the right side must multiply two or more distinct "
+                    "factors, e.g. 'v=dmin*tau*kappa*rho'"
+                )
+            gens.append((names.index(target), sign, tuple(i for i, e in enumerate(term) if e)))
+    else:
+        gens = _parse_pydoe_words(text, names)
+    _check_generators(gens, names)
+    return gens
+
+
+def _parse_pydoe_words(text: str, names: tuple[str, ...]) -> list[Generator]:
+    words = text.split()
+    if len(words) != len(names):
+        raise RsmError(
+            f"generators {text!r} have {len(words)} words for {len(names)} factors; write one "
+            "word per factor ('a b c d abcd') or name the generated factors ('v=dmin*tau*kappa')"
+        )
+    base = [i for i, w in enumerate(words) if len(w.lstrip("+-")) == 1]
+    letters = {words[i].lstrip("+-"): i for i in base}
+    gens = []
+    for i, word in enumerate(words):
+        if i in base:
+            continue
+        sign = -1 if word.startswith("-") else 1
+        try:
+            members = tuple(sorted(letters[c] for c in word.lstrip("+-")))
+        except KeyError as exc:
+            raise RsmError(
+                f"generator word {word!r}: letter {exc.args[0]!r} is not a base factor"
+            ) from exc
+        gens.append((i, sign, members))
+    return gens
+
+
+def _check_generators(gens: list[Generator], names: tuple[str, ...]) -> None:
+    targets = [g[0] for g in gens]
+    if len(set(targets)) != len(targets):
+        raise RsmError("a factor is generated twice; give each generated factor one generator")
+    for target, _, members in gens:
+        used = set(members) & set(targets)
+        if used:
+            raise RsmError(
+                f"generator for {names[target]!r} uses generated factor(s) "
+                f"{[names[u] for u in sorted(used)]}; build generators from base factors only"
+            )
+
+
+def format_generators(gens: list[Generator], names: Sequence[str]) -> str:
+    return ", ".join(
+        f"{names[t]}={'-' if s < 0 else ''}{'*'.join(names[i] for i in m)}"
+        for t, s, m in sorted(gens)
+    )
+
+
+def _generators_of_matrix(matrix: np.ndarray) -> list[Generator]:
+    """Recover generators from a regular two-level fraction (columns = +-products of base)."""
+    products: dict[tuple, tuple[int, ...]] = {(1.0,) * matrix.shape[0]: ()}
+    base: list[int] = []
+    gens: list[Generator] = []
+    for j in range(matrix.shape[1]):
+        col = tuple(matrix[:, j])
+        neg = tuple(-v for v in col)
+        if col in products or neg in products:
+            members = products[col] if col in products else products[neg]
+            gens.append((j, 1 if col in products else -1, tuple(sorted(members))))
+            continue
+        base.append(j)
+        products.update(
+            {tuple(np.multiply(p, col)): (*m, j) for p, m in list(products.items())}
+        )
+    return gens
+
+
+def two_level_cube(names: Sequence[str], generators: str | None) -> np.ndarray:
+    """Coded +-1 points of the full or fractional cube in Yates order."""
+    k = len(names)
+    gens = parse_generators(generators, names) if generators else []
+    generated = {t for t, _, _ in gens}
+    base = [j for j in range(k) if j not in generated]
+    m = len(base)
+    bits = (np.arange(2**m)[:, None] >> np.arange(m)) & 1
+    cube = np.empty((2**m, k))
+    cube[:, base] = 2.0 * bits - 1.0
+    for target, sign, members in gens:
+        cube[:, target] = sign * np.prod(cube[:, list(members)], axis=1)
+    return cube
+
+
+def _defining_words(generators: str, names: Sequence[str]) -> list[tuple[int, int]]:
+    """All (sign, factor bitmask) words of the defining relation except the identity."""
+    words = [(s, (1 << t) | sum(1 << i for i in m)) for t, s, m in parse_generators(generators,
+                                                                                  names)]
+    group = {0: 1}
+    for s, w in words:
+        group.update({mask ^ w: sign * s for mask, sign in list(group.items())})
+    return [(sign, mask) for mask, sign in group.items() if mask]
+
+
+def resolution(generators: str, names: Sequence[str]) -> int:
+    """Length of the shortest word in the defining relation."""
+    return min(bin(mask).count("1") for _, mask in _defining_words(generators, names))
+
+
+def alias_list(generators: str, names: Sequence[str]) -> list[str]:
+    """Alias chains of the main effects and two-factor interactions, e.g. ``'A = B*C*D'``."""
+    names = tuple(names)
+    k = len(names)
+    words = _defining_words(generators, names)
+
+    def label(mask: int) -> str:
+        return term_label(tuple((mask >> i) & 1 for i in range(k)), names)
+
+    effects = [sum(1 << i for i in c) for r in (1, 2) for c in itertools.combinations(range(k), r)]
+    shown: set[int] = set()
+    chains = []
+    for effect in effects:
+        if effect in shown:
+            continue
+        partners = {effect ^ w: s for s, w in words}
+        ordered = sort_terms([tuple((p >> i) & 1 for i in range(k)) for p in partners])
+        masks = [sum(e << i for i, e in enumerate(t)) for t in ordered]
+        shown.update(masks)
+        rhs = " = ".join(("-" if partners[p] < 0 else "") + label(p) for p in masks)
+        chains.append(f"{label(effect)} = {rhs}")
+    return chains
