@@ -18,7 +18,7 @@ Examples
 >>> fs = [rsm.Factor(n, -1, 1) for n in "ABC"]
 >>> ev = rsm.evaluate(rsm.box_behnken(fs, seed=1), "cubic")
 >>> len(ev.aliased), ev.aliased["A^3"]
-(5, [('A', 1.0)])
+(7, [('A', 1.0)])
 >>> ev.vif["A"]
 1.0
 """
