@@ -19,7 +19,7 @@ Examples
 >>> ev = rsm.evaluate(rsm.box_behnken(fs, seed=1), "cubic")
 >>> len(ev.aliased), ev.aliased["A^3"]
 (7, [('A', 1.0)])
->>> ev.vif["A"]
+>>> rsm.evaluate(rsm.box_behnken(fs, seed=1), "quadratic").vif["A"]
 1.0
 """
 
