@@ -1,0 +1,133 @@
+"""Design-Expert's ANOVA table and "Fit Statistics" block.
+
+Terms carry Type III (partial) sums of squares, each adjusted for every other
+column; blocks come first and are shown without an F test; the model SS is
+what the terms add to the blocks. Lack of fit is tested against pure error
+from replicated settings, within blocks (the pure-error model is blocks plus
+one level per distinct factor setting). Definitions:
+``shared/reference/rsm-definitions.md``.
+
+Examples
+--------
+>>> import numpy as np
+>>> pure_error(np.array([[0.0], [0.0], [1.0]]), None, np.array([1.0, 3.0, 5.0]))
+(2.0, 1)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+import scipy.special
+
+from rsm.fit.inputs import FitData
+from rsm.fit.modelspace import ModelSpace
+from rsm.fit.ols import LeastSquares
+
+COLUMNS = ["SS", "df", "MS", "F", "p", "note"]
+#: A leverage this close to 1 makes PRESS undefined (the run is fitted exactly).
+LEVERAGE_ONE = 1e-10
+
+
+def pure_error(
+    coded: np.ndarray, block_labels: np.ndarray | None, z: np.ndarray
+) -> tuple[float, int]:
+    """Pure-error SS and df: residual of blocks + one mean per distinct factor setting."""
+    settings = pd.factorize(pd.Series([tuple(r) for r in np.round(coded, 9)]))[0]
+    cols = [np.eye(settings.max() + 1)[settings]]
+    if block_labels is not None:
+        blocks = pd.factorize(pd.Series(block_labels))[0]
+        cols.append(np.eye(blocks.max() + 1)[blocks][:, 1:])
+    M = np.column_stack(cols)
+    rank = int(np.linalg.matrix_rank(M))
+    coef = np.linalg.lstsq(M, z, rcond=None)[0]
+    resid = z - M @ coef
+    return float(resid @ resid), len(z) - rank
+
+
+def anova_table(
+    space: ModelSpace, ls: LeastSquares, data: FitData, notes: Mapping[str, str] | None = None
+) -> pd.DataFrame:
+    """The ANOVA DataFrame: Block, Model, one row per term, Residual, Lack of Fit, Pure Error,
+    Cor Total; columns SS, df, MS, F, p and a ``note`` (e.g. terms kept for hierarchy)."""
+    notes = dict(notes or {})
+    z = data.z
+    n_base = 1 + space.n_block
+    sst = float(((z - z.mean()) ** 2).sum())
+    base_sse = LeastSquares.fit(space.X[:, :n_base], z).sse if space.n_block else sst
+    sse, df_res = ls.sse, ls.df_resid
+    ms_res = sse / df_res
+    rows: dict[str, list] = {}
+
+    def f_test(ss: float, df: int) -> list:
+        if df <= 0:
+            return [ss, df, math.nan, math.nan, math.nan, ""]
+        ms = ss / df
+        f = ms / ms_res if ms_res > 0 else math.inf
+        return [ss, df, ms, f, float(scipy.special.fdtrc(df, df_res, f)), ""]
+
+    if space.n_block:
+        ss_b = ls.group_ss(space.block_columns)
+        rows["Block"] = [ss_b, space.n_block, ss_b / space.n_block, math.nan, math.nan, ""]
+    df_model = len(space.terms) - 1
+    rows["Model"] = f_test(base_sse - sse, df_model)
+    partial = ls.partial_ss()
+    for i, label in enumerate(space.term_labels[1:], start=1):
+        rows[label] = f_test(float(partial[space.term_column(i)]), 1)
+        rows[label][5] = notes.get(label, "")
+    rows["Residual"] = [sse, df_res, ms_res, math.nan, math.nan, ""]
+    ss_pe, df_pe = pure_error(data.coded, data.block_labels, z)
+    df_lof = df_res - df_pe
+    if df_pe > 0 and df_lof > 0:
+        ss_lof = max(sse - ss_pe, 0.0)
+        ms_pe = ss_pe / df_pe
+        f = (ss_lof / df_lof) / ms_pe if ms_pe > 0 else math.inf
+        p = float(scipy.special.fdtrc(df_lof, df_pe, f))
+        rows["Lack of Fit"] = [ss_lof, df_lof, ss_lof / df_lof, f, p,
+                               "significant" if p < 0.10 else "not significant"]
+        rows["Pure Error"] = [ss_pe, df_pe, ms_pe, math.nan, math.nan, ""]
+    rows["Cor Total"] = [sst, len(z) - 1, math.nan, math.nan, math.nan, ""]
+    table = pd.DataFrame.from_dict(rows, orient="index", columns=COLUMNS)
+    table["df"] = table["df"].astype(int)
+    return table
+
+
+def fit_statistics(
+    table: pd.DataFrame, z: np.ndarray, fitted: np.ndarray, leverage: np.ndarray,
+    n_columns: int, pred_r2_base: str = "model",
+) -> dict:
+    """Std Dev, Mean, C.V. %, R², Adj R², Pred R², PRESS, Adeq Precision (Design-Expert).
+
+    ``pred_r2_base="model"`` divides PRESS by SS_model + SS_residual (current
+    Design-Expert); ``"total"`` by the corrected total (older versions).
+    PRESS and Pred R² are None when a run has leverage 1.
+    """
+    ss_model, df_model = table.loc["Model", "SS"], int(table.loc["Model", "df"])
+    ss_res, df_res = table.loc["Residual", "SS"], int(table.loc["Residual", "df"])
+    ms_res = ss_res / df_res
+    std_dev = math.sqrt(ms_res)
+    mean = float(np.mean(z))
+    denom = ss_model + ss_res
+    r2 = ss_model / denom if denom > 0 else math.nan
+    adj = 1 - ms_res / (denom / (df_model + df_res)) if denom > 0 else math.nan
+    resid = z - fitted
+    press = pred = None
+    note = ""
+    if np.all(leverage < 1 - LEVERAGE_ONE):
+        press = float(np.sum((resid / (1 - leverage)) ** 2))
+        base = denom if pred_r2_base == "model" else table.loc["Cor Total", "SS"]
+        pred = 1 - press / base if base > 0 else math.nan
+    else:
+        runs = (np.flatnonzero(leverage >= 1 - LEVERAGE_ONE) + 1).tolist()
+        note = f"PRESS and Pred R² undefined: leverage 1 at run(s) {runs}"
+    spread = float(np.max(fitted) - np.min(fitted))
+    adeq = spread / math.sqrt(n_columns * ms_res / len(z)) if ms_res > 0 else math.inf
+    return {
+        "std_dev": std_dev, "mean": mean,
+        "cv_percent": 100 * std_dev / mean if mean != 0 else math.nan,
+        "r2": r2, "adj_r2": adj, "pred_r2": pred, "press": press, "adeq_precision": adeq,
+        "pred_r2_base": pred_r2_base, "note": note,
+    }

@@ -1,0 +1,119 @@
+"""The Box–Cox plot: ln(residual SS) of the geometric-mean-scaled power transform versus λ.
+
+For each λ the response ``w = y + k`` is transformed to
+``(w^λ − 1) / (λ ġ^(λ−1))`` (``ġ ln w`` at λ = 0), ``ġ`` the geometric mean, so
+residual sums of squares are comparable across λ. The 95 % interval holds the
+λ with ``SS(λ) ≤ SS_min (1 + t²(α/2, df) / df)`` (Box & Draper; Design-Expert).
+The recommendation is "none" when λ = 1 is inside the interval, else the
+standard λ (0.5, 0, −0.5, −1) nearest the optimum inside it, else the optimum.
+
+Examples
+--------
+>>> import numpy as np, pandas as pd
+>>> from rsm.factors import Factor
+>>> x = np.linspace(-1, 1, 15)
+>>> y = np.exp(1 + 0.8 * x + np.random.default_rng(0).normal(0, 0.02, 15))
+>>> bc = box_cox(pd.DataFrame({"A": x, "y": y}), "y", [Factor("A", -1, 1)], model="linear")
+>>> bc.recommended.kind
+'ln'
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from rsm.errors import RsmError
+from rsm.fit.inputs import prepare
+from rsm.fit.modelspace import build
+from rsm.transform import LAMBDA, Transform
+
+STANDARD = (0.5, 0.0, -0.5, -1.0)
+
+
+@dataclass(frozen=True)
+class BoxCoxResult:
+    """The λ curve, its optimum and interval, and the recommended transform."""
+
+    lambdas: np.ndarray
+    ln_ss: np.ndarray
+    optimum: float
+    ci: tuple[float, float]
+    threshold: float
+    k: float
+    recommended: Transform
+
+    def frame(self) -> pd.DataFrame:
+        return pd.DataFrame({"lambda": self.lambdas, "ln_ss": self.ln_ss})
+
+    def __str__(self) -> str:
+        lo, hi = self.ci
+        return (
+            f"Box-Cox (k = {self.k:g}): best lambda {self.optimum:.4g}, 95% CI [{lo:.4g}, {hi:.4g}]"
+            f"; recommended transform: {self.recommended.kind}"
+        )
+
+
+def box_cox(
+    data: pd.DataFrame, response: str, factors, model: str | Sequence[str] = "quadratic",
+    k: float = 0.0, block: str | None = None, lambdas: Sequence[float] | None = None,
+    level: float = 0.95,
+) -> BoxCoxResult:
+    """Box–Cox analysis of ``response`` for a model (see the module docstring)."""
+    import scipy.optimize  # deferred: keeps `import rsm` fast
+
+    fd = prepare(data, response, factors, block=block)
+    w = fd.y + float(k)
+    if np.any(w <= 0):
+        i = int(np.flatnonzero(w <= 0)[0])
+        raise RsmError(
+            f"response column {response!r}: data row {i + 1} gives {response} + k = {w[i]:g} <= 0; "
+            f"Box-Cox needs k > {-float(fd.y.min()):g}"
+        )
+    space = build(fd.coded, fd.block_matrix(), fd.names, model, warn=False)
+    q, _ = np.linalg.qr(space.X)
+    df = fd.n - space.X.shape[1]
+    if df < 1:
+        raise RsmError(
+            f"{fd.n} runs leave no residual df for the {model} model; choose a smaller one"
+        )
+    gm = math.exp(float(np.mean(np.log(w))))
+
+    def ln_ss(lam: float) -> float:
+        t = gm * np.log(w) if abs(lam) < 1e-12 else (w**lam - 1) / (lam * gm ** (lam - 1))
+        r = t - q @ (q.T @ t)
+        return math.log(float(r @ r))
+
+    grid = np.linspace(-3, 3, 121) if lambdas is None else np.asarray(lambdas, dtype=float)
+    curve = np.array([ln_ss(lam) for lam in grid])
+    j = int(np.argmin(curve))
+    lo_b, hi_b = grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]
+    best = scipy.optimize.minimize_scalar(ln_ss, bounds=(lo_b, hi_b), method="bounded",
+                                          options={"xatol": 1e-8}) if hi_b > lo_b else None
+    opt = float(best.x) if best is not None else float(grid[j])
+    t = scipy.special.stdtrit(df, 1 - (1 - level) / 2)
+    threshold = ln_ss(opt) + math.log(1 + t**2 / df)
+    ci = (_crossing(ln_ss, threshold, opt, grid[0]), _crossing(ln_ss, threshold, opt, grid[-1]))
+    return BoxCoxResult(lambdas=grid, ln_ss=curve, optimum=opt, ci=ci, threshold=threshold,
+                        k=float(k), recommended=_recommend(opt, ci, float(k)))
+
+
+def _crossing(f, level: float, inside: float, edge: float) -> float:
+    import scipy.optimize
+    if f(edge) <= level:
+        return float(edge)
+    return float(scipy.optimize.brentq(lambda lam: f(lam) - level, *sorted((inside, edge))))
+
+
+def _recommend(opt: float, ci: tuple[float, float], k: float) -> Transform:
+    lo, hi = ci
+    if lo <= LAMBDA["none"] <= hi:
+        return Transform("none")
+    inside = [lam for lam in STANDARD if lo <= lam <= hi]
+    if inside:
+        return Transform.from_lambda(min(inside, key=lambda lam: abs(lam - opt)), k=k)
+    return Transform("power", k=k, lam=round(opt, 2))

@@ -1,0 +1,187 @@
+"""Checking and coding the data handed to :func:`rsm.fit`.
+
+Every problem a user can fix — a missing or non-numeric column, a NaN, a run
+far outside the factor ranges, a transform undefined for the data — raises
+:class:`rsm.RsmError` naming the column and the (1-based) data row.
+
+Examples
+--------
+>>> import pandas as pd
+>>> from rsm.factors import Factor
+>>> d = prepare(pd.DataFrame({"x": [0.0, 5.0, 10.0], "y": [1.0, 2.0, 4.0]}), "y",
+...             [Factor("x", 0, 10)])
+>>> d.coded[:, 0].tolist()
+[-1.0, 0.0, 1.0]
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import numbers
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from rsm.errors import RsmError
+from rsm.factors import Factor, check_factors, to_coded
+from rsm.transform import Transform
+
+#: Largest |coded| value accepted when the factors come without a design: the
+#: axial distance of a rotatable CCD on 16 cube points. A Design passes its own alpha.
+DEFAULT_MAX_CODED = 2.0
+
+
+@dataclass(frozen=True)
+class FitData:
+    """Validated runs: factor values actual and coded, the response raw and transformed."""
+
+    factors: tuple[Factor, ...]
+    response: str
+    actual: np.ndarray
+    coded: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    transform: Transform
+    block: str | None
+    block_labels: np.ndarray | None
+    block_levels: tuple
+    data_hash: str
+
+    @property
+    def n(self) -> int:
+        return len(self.y)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(f.name for f in self.factors)
+
+    def block_matrix(self) -> np.ndarray:
+        """Sum-to-zero block columns (n, b − 1): the intercept is the average over blocks."""
+        if self.block_labels is None:
+            return np.zeros((self.n, 0))
+        levels = self.block_levels
+        out = np.zeros((self.n, len(levels) - 1))
+        for j, level in enumerate(levels[:-1]):
+            out[self.block_labels == level, j] = 1.0
+        out[self.block_labels == levels[-1], :] = -1.0
+        return out
+
+
+def resolve_factors(factors) -> tuple[tuple[Factor, ...], float]:
+    """Factors from a list or a design-like object, and the largest |coded| value allowed."""
+    if hasattr(factors, "factors"):
+        alpha = getattr(factors, "alpha", None)
+        limit = max(1.0, float(alpha)) if isinstance(alpha, numbers.Real) else 1.0
+        return check_factors(factors.factors), limit
+    if isinstance(factors, Factor):
+        factors = [factors]
+    return check_factors(factors), DEFAULT_MAX_CODED
+
+
+def numeric_column(frame: pd.DataFrame, name: str, role: str) -> np.ndarray:
+    """A numeric, finite column as float64, or an RsmError naming the column and row."""
+    if name not in frame.columns:
+        raise RsmError(
+            f"{role} column {name!r} is not in the data; the columns are {list(frame.columns)} "
+            "(check the spelling or rename the column)"
+        )
+    raw = frame[name]
+    values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
+    bad = np.flatnonzero(~np.isfinite(values))
+    if bad.size:
+        i = int(bad[0])
+        what = ("is missing (NaN)" if pd.isna(raw.iloc[i])
+                else f"is not a finite number ({raw.iloc[i]!r})")
+        raise RsmError(
+            f"{role} column {name!r}: data row {i + 1} {what}; fix or remove that run"
+            + (f" ({bad.size} bad rows in all)" if bad.size > 1 else "")
+        )
+    return values
+
+
+def prepare(
+    data: pd.DataFrame,
+    response: str,
+    factors,
+    block: str | None = None,
+    transform: Transform | None = None,
+    max_coded: float | None = None,
+) -> FitData:
+    """Validate ``data`` and code the factors (see the module docstring)."""
+    if not isinstance(data, pd.DataFrame):
+        raise RsmError(
+            f"data must be a pandas DataFrame in actual units, got {type(data).__name__}"
+        )
+    factors, limit = resolve_factors(factors)
+    if max_coded is not None:
+        limit = float(max_coded)
+    transform = Transform() if transform is None else transform
+    if not isinstance(transform, Transform):
+        raise RsmError(f"transform must be an rsm.Transform, got {transform!r}")
+    if len(data) == 0:
+        raise RsmError("the data has no rows")
+    actual = np.column_stack([numeric_column(data, f.name, "factor") for f in factors])
+    y = numeric_column(data, response, "response")
+    coded = to_coded(factors, actual)
+    for j, f in enumerate(factors):
+        far = np.flatnonzero(np.abs(coded[:, j]) > limit * (1 + 1e-9))
+        if far.size:
+            i = int(far[0])
+            raise RsmError(
+                f"factor column {f.name!r}: data row {i + 1} has {actual[i, j]:g}, "
+                f"{abs(coded[i, j]):.3g} half-ranges from the centre of [{f.low:g}, {f.high:g}] "
+                f"(allowed: {limit:g}); check the value or declare the factor's low/high "
+                "(or pass the design, whose axial distance sets the limit)"
+            )
+    try:
+        transform.check_domain(y, name=response)
+    except RsmError as exc:
+        raise RsmError(f"response column {response!r}: {exc}") from exc
+    labels, levels = _blocks(data, block)
+    used = [f.name for f in factors] + [response] + ([block] if block else [])
+    digest = hashlib.sha256(data[used].to_csv(index=False).encode()).hexdigest()
+    return FitData(
+        factors=factors, response=response, actual=actual, coded=coded, y=y,
+        z=np.asarray(transform.forward(y), dtype=float), transform=transform, block=block,
+        block_labels=labels, block_levels=levels, data_hash=digest,
+    )
+
+
+def _blocks(data: pd.DataFrame, block: str | None) -> tuple[np.ndarray | None, tuple]:
+    if block is None:
+        return None, ()
+    if block not in data.columns:
+        raise RsmError(
+            f"block column {block!r} is not in the data; the columns are {list(data.columns)}"
+        )
+    col = data[block]
+    missing = np.flatnonzero(col.isna().to_numpy())
+    if missing.size:
+        raise RsmError(f"block column {block!r}: data row {int(missing[0]) + 1} has no block")
+    labels = col.to_numpy()
+    levels = tuple(sorted(pd.unique(col), key=_level_key))
+    if len(levels) < 2:
+        raise RsmError(
+            f"block column {block!r} has a single level ({levels[0]!r}); leave out block="
+        )
+    return labels, levels
+
+
+def _level_key(v) -> tuple:
+    if isinstance(v, numbers.Real) and not (isinstance(v, float) and math.isnan(v)):
+        return (0, float(v), "")
+    return (1, 0.0, str(v))
+
+
+def check_runs(n: int, p: int, what: Sequence[str]) -> None:
+    """At least one residual degree of freedom for ``p`` coefficients on ``n`` runs."""
+    if n <= p:
+        raise RsmError(
+            f"{n} runs for {p} model coefficients "
+            f"({', '.join(what[:6])}{', ...' if p > 6 else ''}) "
+            "leave no residual degrees of freedom; add runs or choose a smaller model "
+            "(e.g. model='quadratic' or 'reduced-cubic')"
+        )

@@ -1,0 +1,308 @@
+"""The result of :func:`rsm.fit`: tables, equations, predictions, diagnostics, the model file.
+
+A :class:`FitResult` wraps the data-only :class:`rsm.ResponseModel` (``.model``,
+what code generation and the simulator consume) with the ANOVA, the fit
+statistics, the coefficient table and the elimination history. ``save`` writes
+the model JSON with those tables inside ``statistics``; :func:`load_model`
+restores a result that predicts identically and prints the same tables (the
+per-run diagnostics need the data and are not stored).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import scipy.special
+
+from rsm.errors import RsmError
+from rsm.factors import to_coded
+from rsm.fit.diagnostics import run_diagnostics
+from rsm.fit.inputs import FitData
+from rsm.fit.modelspace import ModelSpace
+from rsm.fit.summary import sequential_summary
+from rsm.model import ResponseModel
+from rsm.terms import model_matrix
+
+STAT_LABELS = (
+    ("std_dev", "Std. Dev."), ("mean", "Mean"), ("cv_percent", "C.V. %"), ("r2", "R²"),
+    ("adj_r2", "Adjusted R²"), ("pred_r2", "Predicted R²"), ("press", "PRESS"),
+    ("adeq_precision", "Adeq Precision"),
+)
+
+
+def records(frame: pd.DataFrame, index_name: str) -> list[dict]:
+    """A DataFrame as JSON-ready records with its index under ``index_name``."""
+    out = []
+    for idx, row in frame.iterrows():
+        rec = {index_name: idx}
+        for col, v in row.items():
+            rec[str(col)] = v.item() if isinstance(v, np.generic) else v
+        out.append(rec)
+    return out
+
+
+def from_records(rows: Sequence[Mapping], index_name: str) -> pd.DataFrame:
+    """Inverse of :func:`records` (JSON nulls back to NaN in numeric columns)."""
+    if not rows:
+        return pd.DataFrame()
+    frame = pd.DataFrame(list(rows)).set_index(index_name)
+    frame.index.name = None
+    for col in frame.columns:
+        if col not in ("note", "action", "term"):
+            frame[col] = pd.to_numeric(frame[col], errors="coerce")
+    return frame
+
+
+class FitResult:
+    """A fitted response surface (see the module docstring).
+
+    Attributes
+    ----------
+    model: the :class:`rsm.ResponseModel` (coded coefficients, coded covariance,
+        statistics, provenance).
+    anova: DataFrame with rows ``Block``, ``Model``, one per term, ``Residual``,
+        ``Lack of Fit``, ``Pure Error``, ``Cor Total`` and columns SS, df, MS, F, p, note.
+    stats: dict of Design-Expert fit statistics (``std_dev``, ``mean``, ``cv_percent``,
+        ``r2``, ``adj_r2``, ``pred_r2``, ``press``, ``adeq_precision``).
+    steps: DataFrame of the selection history (step, action, term, p, criterion).
+    aliased: dict of removed (non-estimable) terms and their aliases.
+    """
+
+    def __init__(
+        self, model: ResponseModel, anova: pd.DataFrame, stats: dict, coef_table: pd.DataFrame,
+        steps: pd.DataFrame, aliased: Mapping, data: FitData | None = None,
+        space: ModelSpace | None = None,
+    ):
+        self.model = model
+        self.anova = anova
+        self.stats = stats
+        self._coef_table = coef_table
+        self.steps = steps
+        self.aliased = dict(aliased)
+        self._data = data
+        self._space = space
+        self._diagnostics: pd.DataFrame | None = None
+
+    @property
+    def terms(self) -> list[str]:
+        """Kept term labels, ``Intercept`` first."""
+        return list(self.model.terms)
+
+    @property
+    def response(self) -> str:
+        return self.model.response
+
+    @property
+    def residual_df(self) -> int:
+        return int(self.model.statistics["residual_df"])
+
+    @property
+    def sigma(self) -> float:
+        """σ̂, the residual standard deviation on the transformed scale."""
+        return float(self.model.statistics["sigma"])
+
+    @property
+    def hierarchy_terms(self) -> list[str]:
+        """Terms kept only because hierarchy needs them."""
+        return list(self.model.statistics.get("hierarchy_terms", []))
+
+    # ----------------------------------------------------------------- coefficients
+    def coefficients(self, coded: bool = True) -> pd.Series:
+        """Coefficients, ``Intercept`` first (coded factors, or actual units exactly converted)."""
+        coeffs = self.model.coefficients_coded if coded else self.model.coefficients_actual
+        return pd.Series(dict(coeffs), name="coefficient", dtype=float)
+
+    def coefficient_table(self, coded: bool = True, level: float = 0.95) -> pd.DataFrame:
+        """Estimate, standard error, t, p, CI and VIF (coded); estimate, SE and CI (actual).
+
+        In coded form the block effects (sum to zero over blocks) follow the
+        intercept. In actual units the standard errors come from the exact
+        linear map coded → actual applied to the coded covariance.
+        """
+        if coded:
+            table = self._coef_table.copy()
+            if level != 0.95:
+                half = scipy.special.stdtrit(self.residual_df, (1 + level) / 2) * table["std_error"]
+                table["ci_low"], table["ci_high"] = table["coef"] - half, table["coef"] + half
+            return table
+        actual = self.coefficients(coded=False)
+        out = pd.DataFrame({"coef": actual})
+        if self.model.covariance_coded is not None:
+            T = self._coded_to_actual_map(list(actual.index))
+            cov = T @ np.asarray(self.model.covariance_coded) @ T.T
+            out["std_error"] = np.sqrt(np.diag(cov))
+            half = scipy.special.stdtrit(self.residual_df, (1 + level) / 2) * out["std_error"]
+            out["ci_low"], out["ci_high"] = out["coef"] - half, out["coef"] + half
+        return out
+
+    def _coded_to_actual_map(self, actual_labels: list[str]) -> np.ndarray:
+        m = self.model
+        T = np.zeros((len(actual_labels), len(m.terms)))
+        for j, term in enumerate(m.terms):
+            unit = ResponseModel(factors=m.factors, response=m.response, terms=m.terms,
+                                 coefficients_coded={t: float(t == term) for t in m.terms})
+            for lbl, c in unit.coefficients_actual.items():
+                T[actual_labels.index(lbl), j] = c
+        return T
+
+    def equation(self, coded: bool = True, digits: int = 6) -> str:
+        """The final equation in the transformed response, Design-Expert style.
+
+        One line per term (``+0.9325 * Time``); ``coded=False`` gives it in
+        actual units. Full precision lives in :meth:`coefficients`.
+        """
+        lhs = self.model.transform.label(self.response)
+        lines = [f"{lhs} ="]
+        for label, c in self.coefficients(coded).items():
+            num = f"{c:+.{digits}g}"
+            lines.append(f"  {num}" if label == "Intercept" else f"  {num} * {label}")
+        return "\n".join(lines)
+
+    # ------------------------------------------------------------------ prediction
+    def predict(self, frame, interval: str | None = None, level: float = 0.95):
+        """Back-transformed predictions at actual factor values (blocks averaged out).
+
+        ``interval=None`` returns an array; ``"confidence"`` or ``"prediction"``
+        a DataFrame with ``prediction``, ``lower``, ``upper`` (the bounds are
+        computed on the fitted scale and back-transformed).
+        """
+        point = self.model.predict(frame)
+        if interval is None:
+            return point
+        if interval not in ("confidence", "prediction"):
+            raise RsmError(f"interval must be None, 'confidence' or 'prediction', not {interval!r}")
+        if self.model.covariance_coded is None:
+            raise RsmError("this model carries no covariance matrix; intervals are not available")
+        x = to_coded(self.model.factors, self.model.frame_to_array(frame))
+        X0 = model_matrix(x, self.model.term_tuples)
+        var = np.einsum("ij,jk,ik->i", X0, np.asarray(self.model.covariance_coded), X0)
+        if interval == "prediction":
+            var = var + self.sigma**2
+        lin = self.model.linear_predictor(frame)
+        half = scipy.special.stdtrit(self.residual_df, (1 + level) / 2) * np.sqrt(var)
+        a, b = self.model.transform.inverse(lin - half), self.model.transform.inverse(lin + half)
+        return pd.DataFrame({"prediction": point, "lower": np.minimum(a, b),
+                             "upper": np.maximum(a, b)})
+
+    # ------------------------------------------------------------- needs the data
+    def _require_data(self, what: str) -> FitData:
+        if self._data is None:
+            raise RsmError(
+                f"{what} needs the runs, which a saved model does not carry; refit with rsm.fit"
+            )
+        return self._data
+
+    @property
+    def diagnostics(self) -> pd.DataFrame:
+        """Per-run leverage, studentized residuals, Cook's D, DFFITS, DFBETAS (fitted scale)."""
+        if self._diagnostics is None:
+            self._require_data("diagnostics")
+            self._diagnostics = run_diagnostics(self._space.X, self._data.z, self._space.labels)
+        return self._diagnostics
+
+    @property
+    def data(self) -> FitData:
+        """The validated runs the model was fitted on."""
+        return self._require_data("data")
+
+    def fit_summary(self) -> pd.DataFrame:
+        """Sequential comparison mean → linear → 2FI → quadratic → cubic on these runs."""
+        data = self._require_data("fit_summary()")
+        return sequential_summary(data, self.stats.get("pred_r2_base", "model"))
+
+    # ------------------------------------------------------------------- storage
+    def save(self, path: str | os.PathLike, force: bool = False) -> Path:
+        """Write the model JSON (``drillrsm.model/1``); refuses to overwrite unless ``force``."""
+        return self.model.save(path, force=force)
+
+    @classmethod
+    def from_model(cls, model: ResponseModel) -> FitResult:
+        """A result from a model file's content (tables from its ``statistics``)."""
+        s = model.statistics
+        return cls(
+            model=model,
+            anova=from_records(s.get("anova", []), "source"),
+            stats=dict(s.get("fit_statistics", {})),
+            coef_table=from_records(s.get("coefficient_table", []), "term"),
+            steps=from_records(s.get("steps", []), "step"),
+            aliased=s.get("aliased", {}),
+        )
+
+    # ------------------------------------------------------------------ printing
+    def __repr__(self) -> str:
+        return f"<FitResult {self.response}: {len(self.terms)} terms, R² {self.stats.get('r2')}>"
+
+    def __str__(self) -> str:
+        return format_result(self)
+
+
+def _num(v) -> str:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return ""
+    if isinstance(v, int | np.integer):
+        return str(v)
+    return f"{v:.6g}" if abs(v) >= 1e-4 or v == 0 else f"{v:.4e}"
+
+
+def _pval(p) -> str:
+    if p is None or math.isnan(p):
+        return ""
+    return "< 0.0001" if p < 1e-4 else f"{p:.4f}"
+
+
+def format_anova(anova: pd.DataFrame, title: str) -> str:
+    """Design-Expert's ANOVA block as text."""
+    lines = [title, f"{'Source':<22}{'Sum of Squares':>16}{'df':>5}{'Mean Square':>14}"
+                    f"{'F-value':>12}{'p-value':>11}  "]
+    nested = {"Lack of Fit", "Pure Error"}
+    top = {"Block", "Model", "Residual", "Cor Total"}
+    for src, row in anova.iterrows():
+        name = f"  {src}" if src in nested or src not in top else str(src)
+        note = row.get("note", "") or ""
+        if src == "Model" and not math.isnan(row["p"]):
+            note = "significant" if row["p"] < 0.05 else "not significant"
+        lines.append(f"{name:<22}{_num(row['SS']):>16}{int(row['df']):>5}{_num(row['MS']):>14}"
+                     f"{_num(row['F']):>12}{_pval(row['p']):>11}  {note}".rstrip())
+    return "\n".join(lines)
+
+
+def format_stats(stats: Mapping) -> str:
+    """Design-Expert's "Fit Statistics" block as text."""
+    if not stats:
+        return ""
+    lines = ["Fit Statistics"]
+    for key, label in STAT_LABELS:
+        v = stats.get(key)
+        lines.append(f"  {label:<16}{'undefined' if v is None else _num(v):>14}")
+    if stats.get("note"):
+        lines.append(f"  Note: {stats['note']}")
+    return "\n".join(lines)
+
+
+def format_result(result: FitResult) -> str:
+    m = result.model
+    sel = m.statistics.get("selection", {})
+    shown = "none" if m.transform.is_identity else m.transform.label(m.response)
+    head = [f"Response: {m.response}" + (f" [{m.response_unit}]" if m.response_unit else "")
+            + f"   Transform: {shown}"]
+    if sel:
+        how = sel.get("select") or "no selection"
+        head.append(f"Model space: {sel.get('model')}; selection: {how}"
+                    + (f" (alpha out {sel.get('alpha_out')}, hierarchy {sel.get('hierarchy')})"
+                       if sel.get("select") else ""))
+    if result.aliased:
+        head.append(f"Aliased terms removed before fitting: {', '.join(result.aliased)}")
+    parts = ["\n".join(head)]
+    if not result.anova.empty:
+        parts.append(format_anova(result.anova, "ANOVA (Type III partial sum of squares)"))
+    if result.hierarchy_terms:
+        parts.append(f"Terms kept for hierarchy: {', '.join(result.hierarchy_terms)}")
+    parts.append(format_stats(result.stats))
+    parts.append("Final equation in terms of coded factors:\n" + result.equation(coded=True))
+    parts.append("Final equation in terms of actual factors:\n" + result.equation(coded=False))
+    return "\n\n".join(p for p in parts if p)
