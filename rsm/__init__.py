@@ -26,6 +26,7 @@ from importlib.metadata import version as _version
 
 from rsm.errors import RsmError
 from rsm.factors import Factor
+from rsm.fit import FitResult, box_cox, fit, load_model
 from rsm.model import ResponseModel
 from rsm.transform import Transform
 
@@ -42,14 +43,13 @@ _LAZY = {
     "factorial": "rsm.design",
     "optimal_design": "rsm.design",
     "evaluate": "rsm.design",
-    "fit": "rsm.fit",
-    "FitResult": "rsm.fit",
-    "box_cox": "rsm.fit",
-    "load_model": "rsm.fit",
 }
 _SUBMODULES = ("decay", "codegen", "plots", "report", "datasets", "design", "terms")
 
-__all__ = ["RsmError", "Factor", "ResponseModel", "Transform", *_LAZY, *_SUBMODULES]
+__all__ = [
+    "RsmError", "Factor", "ResponseModel", "Transform", "FitResult", "box_cox", "fit",
+    "load_model", *_LAZY, *_SUBMODULES,
+]
 
 
 def __getattr__(name: str):
