@@ -1,0 +1,123 @@
+"""``drillrsm codegen``: a model JSON → Python / C / Modelica / 20-sim / LaTeX.
+
+Examples
+--------
+>>> import argparse
+>>> sub = argparse.ArgumentParser(prog="drillrsm").add_subparsers()
+>>> register(sub).prog
+'drillrsm codegen'
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+SUFFIX = {"python": ".py", "c": ".h", "modelica": ".mo", "sidops": ".txt", "latex": ".tex"}
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the ``codegen`` parser to the ``drillrsm`` subcommands."""
+    p = subparsers.add_parser(
+        "codegen",
+        help="generate code (Python/numba, C, Modelica, 20-sim, LaTeX) from a model JSON",
+        description="Generate code from a fitted model file (drillrsm.model/1 JSON; data only, "
+        "never executed). Coefficients are written in actual units at full precision and "
+        "evaluated in Horner form.",
+    )
+    p.add_argument("model", help="model JSON file (from `drillrsm fit` or written by hand)")
+    p.add_argument(
+        "--target", choices=sorted(SUFFIX), default="python",
+        help="what to generate: a standalone numpy+numba module (python), a C99 single header "
+        "(c), a Modelica function (modelica), 20-sim equation text (sidops) or LaTeX (latex); "
+        "default: python",
+    )
+    p.add_argument(
+        "-o", "--output", metavar="PATH", default="-",
+        help="file to write (atomically; '-' or omitted prints to standard output). For "
+        "--target python the file stem is the module name",
+    )
+    p.add_argument(
+        "--name", default=None,
+        help="module/function name (sanitised into an identifier); default: the output file "
+        "stem for python, the response name otherwise",
+    )
+    p.add_argument(
+        "--audit", action="store_true",
+        help="audit the model over the box (range, negative fraction, transform pole, bound) "
+        "and print the report to standard error; for python the box and bound also become the "
+        "module's DOMAIN enforced by check_domain",
+    )
+    p.add_argument(
+        "--box", action="append", default=[], metavar="NAME=LOW:HIGH",
+        help="audit box of one factor in its model unit (repeatable), e.g. rho=0:1500, or "
+        "NAME=VALUE to hold it fixed (e.g. dmin=0.036); other factors keep their fitted range",
+    )
+    p.add_argument(
+        "--bound", type=float, default=None,
+        help="audit: upper bound of the response (its unit), e.g. 1930 for one element's "
+        "weight in N; reports the fraction of the box above it",
+    )
+    p.add_argument(
+        "--samples", type=int, default=2**16,
+        help="audit: number of Sobol sample points (rounded up to a power of two); default 65536",
+    )
+    p.add_argument(
+        "--json", action="store_true",
+        help="print the audit report as JSON instead of text",
+    )
+    p.add_argument("--force", action="store_true", help="overwrite an existing output file")
+    p.set_defaults(func=run)
+    return p
+
+
+def parse_box(specs: list[str]) -> dict[str, float | tuple[float, float]]:
+    """``["rho=0:1500", "dmin=0.036"]`` → ``{"rho": (0.0, 1500.0), "dmin": 0.036}``."""
+    from rsm.errors import RsmError
+
+    box: dict[str, float | tuple[float, float]] = {}
+    for spec in specs:
+        name, sep, value = spec.partition("=")
+        try:
+            if not sep:
+                raise ValueError
+            parts = [float(v) for v in value.split(":")]
+            if len(parts) not in (1, 2):
+                raise ValueError
+        except ValueError as exc:
+            raise RsmError(
+                f"--box {spec!r} must be NAME=LOW:HIGH or NAME=VALUE, e.g. rho=0:1500"
+            ) from exc
+        box[name.strip()] = parts[0] if len(parts) == 1 else (parts[0], parts[1])
+    return box
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    import rsm.codegen as cg
+    from rsm.fileio import write_text_atomic
+    from rsm.model import ResponseModel
+
+    model = ResponseModel.load(args.model)
+    report = None
+    if args.audit:
+        report = cg.audit(model, box=parse_box(args.box), bound=args.bound,
+                          samples=args.samples)
+        text = json.dumps(report.to_dict(), indent=2) if args.json else str(report)
+        print(text, file=sys.stderr)
+    to_stdout = args.output in ("-", "")
+    if args.target == "python":
+        name = args.name or ("model" if to_stdout else Path(args.output).stem)
+        source = cg.python_module(model, name, audit=report)
+    elif args.target == "latex":
+        source = cg.latex(model)
+    else:
+        source = cg.TARGETS[args.target](model, name=args.name)
+    if to_stdout:
+        sys.stdout.write(source)
+    else:
+        path = write_text_atomic(args.output, source, force=args.force)
+        print(f"wrote {path} ({args.target})", file=sys.stderr)
+    return 0
