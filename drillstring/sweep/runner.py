@@ -205,7 +205,7 @@ def _apply_mapping(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dic
     return {**base, **overrides}
 
 
-def _default_apply(config: Any) -> Callable[[Any, Mapping[str, Any]], Any]:
+def default_apply(config: Any) -> Callable[[Any, Mapping[str, Any]], Any]:
     if isinstance(config, Mapping):
         return _apply_mapping
     from drillstring.config import apply_overrides
@@ -229,7 +229,7 @@ def plan_points(
     planned = combine(gridded, list(samples) if samples else None)
     if points is not None:
         planned = [{**p, **q} for p in planned for q in points]
-    return planned
+    return planned or [{}]
 
 
 def sweep(
@@ -293,16 +293,38 @@ def sweep(
     >>> round(float(res.frame["stretch_m"].iloc[1]) * 1000, 3)  # mm (simulation-notes §5.3)
     7.626
     """
-    from drillstring.sweep.points import point_identity, simulate_point
-    from drillstring.sweep.store import SweepStore, config_key
+    from drillstring.sweep.points import simulate_point
 
     point = simulate_point if point is None else point
-    apply = _default_apply(config) if apply is None else apply
-    planned = plan_points(grid, samples, points) or [{}]
+    apply = default_apply(config) if apply is None else apply
+    planned = [(params, apply(config, params)) for params in plan_points(grid, samples, points)]
+    return run_planned(planned, store=store, point=point, scheduler=scheduler, workers=workers,
+                       resume=resume, force=force, series=series, progress=progress)
+
+
+def run_planned(
+    planned: Sequence[tuple[Point, Any]],
+    *,
+    store: str | os.PathLike,
+    point: Callable,
+    scheduler: Any = None,
+    workers: int | None = None,
+    resume: bool = True,
+    force: bool = False,
+    series: bool = False,
+    progress: bool = True,
+) -> SweepResult:
+    """Run ``(params, config)`` pairs (``params`` is what the store records about each point).
+
+    The engine under :func:`sweep` and :func:`drillstring.sweep.uncertainty.propagate`;
+    the keyword arguments mean what they mean there.
+    """
+    from drillstring.sweep.points import point_identity
+    from drillstring.sweep.store import SweepStore, config_key
+
     the_store = SweepStore(store, point_identity(point))
     wanted: dict[str, tuple[Point, Any]] = {}
-    for params in planned:
-        cfg = apply(config, params)
+    for params, cfg in planned:
         wanted.setdefault(config_key(cfg), (params, cfg))
     ok_keys = the_store.keys("ok")
     if not resume and not force:

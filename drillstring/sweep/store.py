@@ -53,10 +53,18 @@ def config_dict(config: Any) -> dict:
     )
 
 
+def _to_dict(obj: Any) -> Any:
+    # Nested data objects (an rsm.ResponseModel as a damping model) by their own canonical form.
+    if hasattr(obj, "to_dict"):
+        return obj.to_dict()
+    raise TypeError(f"{type(obj).__name__} is not JSON serializable and has no to_dict()")
+
+
 def canonical_json(data: Any) -> str:
     """Sorted, compact JSON; NaN/inf are refused (they would not round-trip)."""
     try:
-        return json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
+        return json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False,
+                          default=_to_dict)
     except (TypeError, ValueError) as exc:
         raise SimulationError(
             f"configuration is not canonical JSON ({exc}); every field of to_dict() must be a "

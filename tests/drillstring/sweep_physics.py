@@ -41,3 +41,13 @@ def imbalance_response(c: dict) -> dict[str, float]:
     sol = solve_ivp(rhs, (0.0, t_end), [0.0, 0.0], method="DOP853", rtol=1e-10, atol=1e-14,
                     t_eval=t_eval)
     return {"amplitude_m": float(np.max(np.abs(sol.y[0]))), "analytic_m": analytic_amplitude(c)}
+
+
+#: Fluid state (case-study factors, paper Eq. 6 units with d_min in mm) and rotor at resonance.
+FLUID = {"dmin": 18.25, "tau": 5.0, "kappa": 1.0, "rho": 1150.0, "v": 0.75}
+
+
+def fluid_damped_rotor(c: dict) -> dict[str, float]:
+    """The rotor with ζ (percent) from the damping model ``c["damping"]`` at the fluid state."""
+    zeta = float(c["damping"].predict({k: [c[k]] for k in FLUID})[0]) / 100.0
+    return {"zeta": zeta, **imbalance_response(dict(c, zeta=zeta))}
