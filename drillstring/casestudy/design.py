@@ -21,6 +21,7 @@ import itertools
 from collections.abc import Sequence
 
 import numpy as np
+import pandas as pd
 
 from rsm.estimability import alias_check
 from rsm.factors import Factor
@@ -74,12 +75,16 @@ def case_study_design(seed: int = DEFAULT_SEED):
     """
     import rsm
 
-    ccd = rsm.central_composite(CASE_FACTORS, alpha="face", center=CENTER_POINTS, seed=seed)
+    ccd = rsm.central_composite(CASE_FACTORS, face="faced", center=CENTER_POINTS, seed=seed)
     terms = reduced_cubic_terms()
     if estimable(ccd, terms):
         return ccd
     names = [f.name for f in CASE_FACTORS]
+    # Candidates on the CCD's own three levels keep the augmented design a three-level
+    # design, so "reduced cubic" means the same 51 terms before and after augmentation.
+    grid = itertools.product(*[(f.low, (f.low + f.high) / 2, f.high) for f in CASE_FACTORS])
     return rsm.optimal_design(
         CASE_FACTORS, model=[term_label(t, names) for t in terms],
-        n_runs=ccd.n_runs + AUGMENT_RUNS, augment=ccd, criterion="D", seed=seed,
+        n_runs=ccd.n_runs + AUGMENT_RUNS, augment=ccd, criterion="D",
+        candidates=pd.DataFrame(list(grid), columns=names), seed=seed,
     )
