@@ -164,7 +164,8 @@ def _coefficient_table(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,
                 c[idx[j]] = 1.0
             else:
                 c[idx] = -1.0
-            rows[f"Block {level}"] = [float(c @ beta), float(np.sqrt(c @ cov @ c))] + [np.nan] * 6
+            se_b = float(np.sqrt(c @ cov @ c))
+            rows[f"Block {level}"] = [float(c @ beta), se_b, 1] + [np.nan] * 5
     for k, label in enumerate(labels[1:], start=1):
         j = space.term_column(k)
         centred = X[:, j] - X[:, j].mean()

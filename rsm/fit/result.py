@@ -55,6 +55,8 @@ def from_records(rows: Sequence[Mapping], index_name: str) -> pd.DataFrame:
     for col in frame.columns:
         if col not in ("note", "action", "term"):
             frame[col] = pd.to_numeric(frame[col], errors="coerce")
+        if col == "df" and frame[col].notna().all():
+            frame[col] = frame[col].astype(int)
     return frame
 
 
