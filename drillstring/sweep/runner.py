@@ -61,12 +61,22 @@ class SweepResult:
 
     ``frame`` has one row per requested point in the order given: ``point_id``,
     ``status`` (``ok``/``failed``), the swept parameters, the metrics, ``error``,
-    ``elapsed_s`` (s) and ``worker``. ``store`` is the :class:`SweepStore`.
+    ``elapsed_s`` (s) and ``worker``. ``store`` is the :class:`SweepStore`;
+    ``parameters`` names the swept parameters (columns of ``frame``).
     """
 
     frame: pd.DataFrame
     summary: SweepSummary
     store: SweepStore
+    parameters: tuple[str, ...] = ()
+
+    @property
+    def metrics(self) -> list[str]:
+        """The metric columns of ``frame``."""
+        from drillstring.sweep.store import RECORD_COLUMNS
+
+        return [c for c in self.frame.columns if c not in RECORD_COLUMNS
+                and c not in self.parameters]
 
     def __str__(self) -> str:
         return f"sweep in {self.store.path}: {self.summary}"
@@ -337,4 +347,6 @@ def run_planned(
     todo = [(k, p, c) for k, (p, c) in wanted.items() if not (resume and k in ok_keys)]
     ok, failed = run_points(todo, the_store, point, scheduler, workers, series, progress)
     frame = the_store.frame().set_index("point_id").loc[list(wanted)].reset_index()
-    return SweepResult(frame, SweepSummary(ok, failed, len(wanted) - len(todo)), the_store)
+    parameters = tuple(dict.fromkeys(name for params, _ in planned for name in params))
+    return SweepResult(frame, SweepSummary(ok, failed, len(wanted) - len(todo)), the_store,
+                       parameters)

@@ -130,7 +130,6 @@ class UncertaintyResult:
     with a ``sample`` column. ``intervals()`` summarises them."""
 
     sweep: SweepResult
-    parameters: tuple[str, ...]
     level: float = 0.95
 
     @property
@@ -138,9 +137,13 @@ class UncertaintyResult:
         return self.sweep.frame
 
     @property
+    def parameters(self) -> tuple[str, ...]:
+        """The grid parameters (without ``sample``)."""
+        return tuple(p for p in self.sweep.parameters if p != SAMPLE)
+
+    @property
     def metrics(self) -> list[str]:
-        skip = {"point_id", "status", "error", "elapsed_s", "worker", SAMPLE, *self.parameters}
-        return [c for c in self.frame.columns if c not in skip]
+        return self.sweep.metrics
 
     def intervals(self, level: float | None = None) -> pd.DataFrame:
         """Per grid point and metric: n, mean, std, median and the central ``level`` interval.
@@ -218,4 +221,4 @@ def propagate(
     result = run_planned(planned, store=store, point=simulate_point if point is None else point,
                          scheduler=scheduler, workers=workers, resume=resume, force=force,
                          progress=progress)
-    return UncertaintyResult(result, tuple(grid_pts[0]), level)
+    return UncertaintyResult(result, level)

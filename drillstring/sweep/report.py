@@ -1,0 +1,192 @@
+"""Sweep reports: metric-vs-parameter plots (with intervals for uncertainty runs) and tables.
+
+:func:`write_report` writes one HTML page with PNG figures beside it
+(``<stem>_<metric>_vs_<parameter>.png``): for a plain sweep, each metric
+against each numeric swept parameter, one line per combination of the other
+parameters; for an uncertainty run, the median over coefficient samples with
+the central interval as a band (or, with no swept parameter, a histogram
+with the interval marked). Tables: the points (or the intervals) and the
+failed points with their errors.
+"""
+
+from __future__ import annotations
+
+import html
+import io
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from drillstring.errors import SimulationError
+from rsm.fileio import write_bytes_atomic, write_text_atomic
+
+#: Above this many combinations of the other parameters a plot shows their median.
+MAX_LINES = 8
+
+
+def _numeric(frame: pd.DataFrame, columns) -> list[str]:
+    return [c for c in columns if pd.api.types.is_numeric_dtype(frame[c])
+            and not pd.api.types.is_bool_dtype(frame[c]) and frame[c].nunique() > 1]
+
+
+def _save_png(fig, path: Path) -> Path:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    return write_bytes_atomic(path, buf.getvalue(), force=True)
+
+
+def _lines(frame: pd.DataFrame, x: str, others: list[str]):
+    if not others:
+        yield "", frame
+        return
+    groups = list(frame.groupby(others, sort=True))
+    if len(groups) > MAX_LINES:
+        yield f"median over {', '.join(others)}", None
+        return
+    for key, group in groups:
+        key = key if isinstance(key, tuple) else (key,)
+        yield ", ".join(f"{n}={v:g}" if isinstance(v, float) else f"{n}={v}"
+                        for n, v in zip(others, key)), group
+
+
+def plot_sweep(frame: pd.DataFrame, x: str, metric: str, params: list[str]):
+    """Figure of ``metric`` against ``x`` for succeeded points; one line per other-parameter set."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ok = frame[frame["status"] == "ok"]
+    others = [p for p in params if p != x]
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    for label, group in _lines(ok, x, others):
+        if group is None:
+            stats = ok.groupby(x)[metric].agg(["median", "min", "max"]).sort_index()
+            ax.plot(stats.index, stats["median"], "o-", label=label)
+            ax.fill_between(stats.index, stats["min"], stats["max"], alpha=0.25, label="min–max")
+            continue
+        group = group.sort_values(x)
+        ax.plot(group[x], group[metric], "o-", label=label or None)
+    ax.set_xlabel(x)
+    ax.set_ylabel(metric)
+    ax.grid(True, alpha=0.3)
+    if others:
+        ax.legend(fontsize="small")
+    return fig
+
+
+def plot_intervals(intervals: pd.DataFrame, x: str, metric: str, params: list[str], level: float):
+    """Median and central interval of ``metric`` over coefficient samples against ``x``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = intervals[intervals["metric"] == metric]
+    others = [p for p in params if p != x]
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    for label, group in _lines(rows, x, others):
+        if group is None:
+            group = rows.groupby(x)[["median", "lower", "upper"]].median().reset_index()
+        group = group.sort_values(x)
+        (line,) = ax.plot(group[x], group["median"], "o-", label=label or "median")
+        ax.fill_between(group[x], group["lower"], group["upper"], color=line.get_color(),
+                        alpha=0.25)
+    ax.set_xlabel(x)
+    ax.set_ylabel(f"{metric} (median, {level:.0%} interval)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return fig
+
+
+def plot_distribution(frame: pd.DataFrame, metric: str, interval: pd.Series, level: float):
+    """Histogram of ``metric`` over the coefficient samples with its central interval."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    values = frame.loc[frame["status"] == "ok", metric].to_numpy(dtype=float)
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    ax.hist(values, bins=max(5, int(np.sqrt(values.size))), alpha=0.7)
+    for edge in (interval["lower"], interval["upper"]):
+        ax.axvline(edge, color="k", linestyle="--")
+    ax.axvline(interval["median"], color="k")
+    ax.set_xlabel(metric)
+    ax.set_ylabel("samples")
+    ax.set_title(f"median and {level:.0%} interval over {values.size} samples")
+    return fig
+
+
+def _table(frame: pd.DataFrame) -> str:
+    return frame.to_html(index=False, float_format=lambda v: f"{v:.6g}", border=0,
+                         classes="table", na_rep="")
+
+
+def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> Path:
+    """Write the HTML report of a :class:`SweepResult` or :class:`UncertaintyResult` to ``path``.
+
+    Figures go beside it as PNG files. Returns the HTML path; refuses to
+    overwrite an existing report unless ``force``.
+    """
+    import matplotlib.pyplot as plt
+
+    from drillstring.sweep.uncertainty import UncertaintyResult
+
+    out = Path(path)
+    if out.exists() and not force:
+        raise SimulationError(f"{out} exists; pass force=True (CLI: --force) to overwrite it")
+    uncertain = isinstance(result, UncertaintyResult)
+    sweep_result = result.sweep if uncertain else result
+    frame = sweep_result.frame
+    params = list(result.parameters)
+    metrics = sweep_result.metrics
+    figures: list[tuple[str, str]] = []
+    if uncertain:
+        level = result.level
+        intervals = result.intervals()
+        xs = _numeric(intervals, params)
+        for metric in metrics:
+            for x in xs:
+                fig = plot_intervals(intervals, x, metric, params, level)
+                figures.append((f"{metric} vs {x}", _figure(fig, out, f"{metric}_vs_{x}")))
+            if not xs:
+                fig = plot_distribution(frame, metric,
+                                        intervals[intervals["metric"] == metric].iloc[0], level)
+                figures.append((f"{metric} distribution", _figure(fig, out, metric)))
+        table_title, table = f"{level:.0%} intervals over coefficient samples", intervals
+    else:
+        ok = frame[frame["status"] == "ok"]
+        for metric in metrics:
+            for x in _numeric(ok, params) if len(ok) else []:
+                fig = plot_sweep(frame, x, metric, params)
+                figures.append((f"{metric} vs {x}", _figure(fig, out, f"{metric}_vs_{x}")))
+        table_title, table = "Points", frame[["status", *params, *metrics]]
+    plt.close("all")
+    failed = frame.loc[frame["status"] == "failed", [*params, "error"]]
+    parts = [
+        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>drillrsm sweep report</title>",
+        "<style>body{font-family:sans-serif;max-width:70em;margin:auto}"
+        "table{border-collapse:collapse}td,th{padding:2px 8px;border-bottom:1px solid #ddd}"
+        "</style></head><body>",
+        "<h1>Sweep report</h1>",
+        f"<p>Store <code>{html.escape(str(sweep_result.store.path))}</code>: "
+        f"{html.escape(str(sweep_result.summary))}.</p>",
+    ]
+    for title, name in figures:
+        parts.append(f"<h2>{html.escape(title)}</h2><img src='{html.escape(name)}' "
+                     f"alt='{html.escape(title)}'>")
+    parts += [f"<h2>{html.escape(table_title)}</h2>", _table(table)]
+    if len(failed):
+        parts += ["<h2>Failed points</h2>", _table(failed)]
+    parts.append("</body></html>\n")
+    return write_text_atomic(out, "\n".join(parts), force=True)
+
+
+def _figure(fig, out: Path, name: str) -> str:
+    png = out.with_name(f"{out.stem}_{name}.png")
+    _save_png(fig, png)
+    return png.name

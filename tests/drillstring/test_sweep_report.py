@@ -1,0 +1,53 @@
+"""Sweep reports: figures and tables from a plain sweep and from an uncertainty run."""
+
+import re
+
+import pytest
+from sweep_physics import BASE, FLUID, fluid_damped_rotor, imbalance_response
+
+from drillstring.errors import SimulationError
+from drillstring.sweep import sweep
+from drillstring.sweep.report import write_report
+from drillstring.sweep.uncertainty import propagate
+from rsm import Factor, ResponseModel
+
+
+def test_report_of_a_two_parameter_sweep(tmp_path):
+    res = sweep(BASE, grid="rpm=60,120,180,zeta=0.05,0.1,0", point=imbalance_response,
+                store=tmp_path / "s", scheduler="serial", progress=False)
+    page = write_report(res, tmp_path / "report.html")
+    text = page.read_text()
+    assert "9 points: 6 succeeded, 3 failed, 0 skipped" in text
+    pngs = sorted(p.name for p in tmp_path.glob("report_*.png"))
+    # Two metrics against the two swept parameters.
+    assert pngs == ["report_amplitude_m_vs_rpm.png", "report_amplitude_m_vs_zeta.png",
+                    "report_analytic_m_vs_rpm.png", "report_analytic_m_vs_zeta.png"]
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in tmp_path.glob("*.png"))
+    assert set(re.findall(r"src='([^']+)'", text)) == set(pngs)
+    assert "Failed points" in text and "undamped rotor has no steady state" in text
+    # Resonance row of the table: e / (2 zeta) = 10 mm at zeta 0.05 (simulation-notes.md §5.7).
+    assert "<td>0.01</td>" in text
+    with pytest.raises(SimulationError, match="exists.*force"):
+        write_report(res, page)
+
+
+def test_report_of_an_uncertainty_run_shows_intervals(tmp_path):
+    # A one-factor damping model with a known covariance (ζ in percent over rho).
+    model = ResponseModel(factors=(Factor("rho", 800, 1500, "kg/m^3"),), response="zeta",
+                          terms=("Intercept", "rho"), response_unit="%",
+                          coefficients_coded={"Intercept": 5.0, "rho": 1.0},
+                          covariance_coded=((0.04, 0.0), (0.0, 0.01)))
+    config = {**BASE, **FLUID, "rpm": 120.0, "periods": 20, "damping": model}
+    res = propagate(config, {"damping": model}, 6, grid={"rho": [800.0, 1500.0]},
+                    store=tmp_path / "s", point=fluid_damped_rotor, scheduler="serial",
+                    progress=False)
+    intervals = res.intervals()
+    assert list(intervals["n"].unique()) == [6]
+    page = write_report(res, tmp_path / "u.html")
+    text = page.read_text()
+    assert "95% intervals over coefficient samples" in text
+    assert (tmp_path / "u_zeta_vs_rho.png").exists()
+    single = propagate(config, {"damping": model}, 6, store=tmp_path / "t",
+                       point=fluid_damped_rotor, scheduler="serial", progress=False)
+    write_report(single, tmp_path / "one.html")
+    assert (tmp_path / "one_zeta.png").exists()
