@@ -39,4 +39,6 @@ def __getattr__(name: str):
 # Eager, so that `drillstring.sweep` is the function even after a submodule such as
 # `drillstring.sweep.store` is imported (importing a submodule binds the package here).
 # The package's own import is light: pandas, Dask and the simulator load when a sweep runs.
+# Likewise `simulate`: the module drillstring.simulate shares the function's name.
+from drillstring.simulate import simulate  # noqa: E402, F401
 from drillstring.sweep import sweep  # noqa: E402, F401

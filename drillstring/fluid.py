@@ -1,0 +1,265 @@
+"""Fluid adapters: inputs over time and damping/drag models, with explicit units.
+
+This is the one place where a fitted model meets the simulator. A model is
+flattened into arrays the compiled kernel evaluates at every step (exponent
+matrix over the simulator quantities d_min, τ, κ, ρ, v; actual-unit
+coefficients; transform code; per-input SI → model-unit scale factors), so the
+kernel stays ``cache=True`` whatever the model.
+
+Accepted model sources: an ``rsm.ResponseModel``, anything with a ``.model``
+attribute holding one (an ``rsm.FitResult``, a generated module exposing
+``model``/``MODEL``), or a path to a model JSON file. Factors are matched to
+simulator quantities by name (:data:`FACTOR_ALIASES`) and their declared units
+converted by :data:`UNIT_SCALES`; an unknown name or unit raises
+:class:`~drillstring.SimulationError` naming it.
+
+Examples
+--------
+>>> from rsm.factors import Factor
+>>> from rsm.model import ResponseModel
+>>> m = ResponseModel(factors=(Factor("dmin", 0, 40, "mm"), Factor("rho", 0, 1500, "kg/m^3")),
+...                   response="zeta", response_unit="%", terms=("Intercept", "dmin", "rho"),
+...                   coefficients_actual={"Intercept": 10.0, "dmin": 0.1, "rho": 0.001})
+>>> exps, coefs, mpar = model_arrays(m, units="declared", role="damping")
+>>> exps.tolist(), mpar[4:].tolist()
+([[0, 0, 0, 0, 0], [1, 0, 0, 0, 0], [0, 0, 0, 1, 0]], [1000.0, 1.0, 1.0, 1.0, 1.0])
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from drillstring.errors import SimulationError
+from drillstring.kernel.layout import (
+    M_K,
+    M_LAM,
+    M_OUT,
+    M_SCALE,
+    M_TRANSFORM,
+    MODEL_INPUTS,
+    N_MPAR,
+    OUT_COEFFICIENT,
+    OUT_FORCE,
+    OUT_FRACTION,
+    OUT_PERCENT,
+    TRANSFORM_CODES,
+)
+
+#: Factor names understood for each simulator quantity (case-insensitive).
+FACTOR_ALIASES = {
+    "dmin": ("dmin", "d_min", "d", "gap", "min_gap"),
+    "tau": ("tau", "tau_y", "yield_stress", "ty"),
+    "kappa": ("kappa", "k", "consistency", "consistency_index"),
+    "rho": ("rho", "density"),
+    "v": ("v", "velocity", "flow_velocity", "u"),
+}
+#: Multiply an SI value by this to express it in the named unit (SI first per quantity).
+UNIT_SCALES = {
+    "dmin": {"m": 1.0, "mm": 1.0e3, "cm": 1.0e2, "in": 1.0 / 0.0254},
+    "tau": {"pa": 1.0, "kpa": 1.0e-3, "lbf/100ft^2": 1.0 / 0.478803},
+    "kappa": {"pa*s^n": 1.0, "pa·s^n": 1.0, "pa.s^n": 1.0, "pa*s": 1.0, "pa·s": 1.0,
+              "pa.s": 1.0, "kg/m s": 1.0, "kg/(m*s)": 1.0, "mpa*s": 1.0e3, "cp": 1.0e3},
+    "rho": {"kg/m^3": 1.0, "kg/m3": 1.0, "kg/m³": 1.0, "g/cm^3": 1.0e-3, "g/cm3": 1.0e-3},
+    "v": {"m/s": 1.0, "mm/s": 1.0e3, "ft/s": 1.0 / 0.3048},
+}
+#: Response units → how the kernel reads the model output.
+RESPONSE_KINDS = {
+    "damping": {"%": OUT_PERCENT, "percent": OUT_PERCENT, "": OUT_FRACTION, "1": OUT_FRACTION,
+                "-": OUT_FRACTION, "n*s/m": OUT_COEFFICIENT, "n·s/m": OUT_COEFFICIENT,
+                "ns/m": OUT_COEFFICIENT},
+    "drag": {"n": OUT_FORCE, "": OUT_FORCE},
+}
+#: The published models (paper Eq. 6 and Eq. 7) in the bundled datasets.
+PUBLISHED = {"eq6": "models/zeta_eq6", "eq7": "models/drag_eq7"}
+
+
+def resolve_model(source: Any):
+    """An ``rsm.ResponseModel`` from a model, a FitResult/module with ``.model``, or a path.
+
+    ``"eq6"`` / ``"eq7"`` name the published models in the bundled datasets.
+    """
+    from rsm.errors import RsmError
+    from rsm.model import ResponseModel
+
+    if isinstance(source, ResponseModel):
+        return source
+    for attr in ("model", "MODEL"):
+        inner = getattr(source, attr, None)
+        if isinstance(inner, ResponseModel):
+            return inner
+    if isinstance(source, str) and source in PUBLISHED:
+        from rsm import datasets
+
+        try:
+            return ResponseModel.load(datasets.path(PUBLISHED[source]))
+        except RsmError as exc:
+            raise SimulationError(
+                f"published model {source!r} is not available ({exc}); pass the model "
+                "object or a model JSON path instead"
+            ) from exc
+    if isinstance(source, str | os.PathLike):
+        try:
+            return ResponseModel.load(Path(source))
+        except RsmError as exc:
+            raise SimulationError(f"cannot load the fluid model: {exc}") from exc
+    raise SimulationError(
+        f"unsupported fluid model {source!r}: give an rsm.ResponseModel, a FitResult, a "
+        "generated module exposing `model`, a model JSON path, or 'eq6'/'eq7'"
+    )
+
+
+def _quantity(name: str) -> str:
+    low = name.lower()
+    for q, aliases in FACTOR_ALIASES.items():
+        if low in aliases:
+            return q
+    raise SimulationError(
+        f"model factor {name!r} is not a simulator input; name factors after one of "
+        f"{ {q: a[0] for q, a in FACTOR_ALIASES.items()} } (aliases {FACTOR_ALIASES})"
+    )
+
+
+def _scale(quantity: str, unit: str, factor: str) -> float:
+    table = UNIT_SCALES[quantity]
+    key = unit.strip().lower().replace(" ", "")
+    for name, scale in table.items():
+        if name.replace(" ", "") == key:
+            return scale
+    raise SimulationError(
+        f"model factor {factor!r} declares unit {unit!r}, which the fluid adapter cannot "
+        f"convert; use one of {list(table)}"
+    )
+
+
+def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.ndarray,
+                                                                np.ndarray]:
+    """Flatten a model for the kernel: ``(exps (terms×5), coefs, mpar)``.
+
+    ``units="declared"`` converts each SI input to the unit the factor
+    declares; ``units="metres"`` does the same except that d_min is fed in
+    metres whatever the model declares (the reference file's slip, spec §8.5).
+    ``role`` is ``"damping"`` or ``"drag"`` and decides how the response unit
+    is read.
+    """
+    if units not in ("declared", "metres"):
+        raise SimulationError(f"model_units {units!r}: use 'declared' or 'metres'")
+    model = resolve_model(source)
+    columns = []
+    scales = np.ones(len(MODEL_INPUTS))
+    for f in model.factors:
+        q = _quantity(f.name)
+        k = MODEL_INPUTS.index(q)
+        if k in columns:
+            raise SimulationError(f"model has two factors for {q!r}: rename one")
+        columns.append(k)
+        if not (units == "metres" and q == "dmin"):
+            scales[k] = _scale(q, f.unit, f.name) if f.unit else 1.0
+    terms = model.actual_term_tuples
+    exps = np.zeros((len(terms), len(MODEL_INPUTS)), np.int64)
+    for r, term in enumerate(terms):
+        for i, e in enumerate(term):
+            exps[r, columns[i]] = e
+    coefs = np.array(list(model.coefficients_actual.values()), dtype=float)
+    unit = model.response_unit.strip().lower().replace(" ", "")
+    kinds = RESPONSE_KINDS[role]
+    if unit not in kinds:
+        raise SimulationError(
+            f"{role} model response {model.response!r} has unit {model.response_unit!r}; "
+            f"the simulator reads {list(kinds)}"
+        )
+    mpar = np.zeros(N_MPAR)
+    tr = model.transform
+    mpar[M_TRANSFORM] = TRANSFORM_CODES[tr.kind]
+    mpar[M_K] = tr.k
+    mpar[M_LAM] = tr.lam if tr.lam is not None else 1.0
+    mpar[M_OUT] = kinds[unit]
+    mpar[M_SCALE:] = scales
+    return exps, coefs, mpar
+
+
+def no_model() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Empty model arrays (fixed values or no drag)."""
+    return np.zeros((0, len(MODEL_INPUTS)), np.int64), np.zeros(0), np.zeros(N_MPAR)
+
+
+def noise_knots(amplitude: float, frequency: float, seed: int, t_end: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Knots of the reference random input: uniform[−A, A] draws every 1/f s from t = 0.
+
+    The draws are ``A·u`` with ``u`` uniform on [−1, 1] from
+    ``numpy.random.default_rng(seed)``, so inputs sharing a seed share their
+    normalised draws (20-sim's rule, spec §8.1). The abs() is applied by the
+    kernel after the interpolation.
+
+    >>> t, x = noise_knots(10.0, 0.75, 5, 4.0)
+    >>> t.tolist(), bool(abs(x).max() <= 10.0)
+    ([0.0, 1.3333333333333333, 2.6666666666666665, 4.0, 5.333333333333333], True)
+    """
+    if frequency <= 0 or amplitude < 0:
+        raise SimulationError(
+            f"noise input: frequency {frequency} Hz must be > 0 and amplitude {amplitude} >= 0"
+        )
+    count = int(np.floor(t_end * frequency + 1e-9)) + 2
+    times = np.arange(count) / frequency
+    draws = np.random.default_rng(seed).uniform(-1.0, 1.0, count)
+    return times, amplitude * draws
+
+
+def input_knots(fluid, t_end: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(times (4×K), values (4×K), counts (4), take_abs (4))`` for the kernel (SI units)."""
+    if fluid.kind == "constant":
+        values = [np.array([float(x)]) for x in (fluid.tau, fluid.kappa, fluid.rho, fluid.v)]
+        tables = [(np.zeros(1), x) for x in values]
+        absolute = 0
+    elif fluid.kind == "series":
+        if not fluid.series:
+            raise SimulationError("fluid.kind 'series' needs fluid.series rows (t, τ, κ, ρ, v)")
+        arr = np.asarray(fluid.series, dtype=float)
+        if arr.ndim != 2 or arr.shape[1] != 5 or np.any(np.diff(arr[:, 0]) <= 0):
+            raise SimulationError(
+                "fluid.series must be rows (t, tau, kappa, rho, v) with increasing t"
+            )
+        tables = [(arr[:, 0], arr[:, 1 + k]) for k in range(4)]
+        absolute = 0
+    elif fluid.kind == "noise":
+        tables = [noise_knots(a, f, s, t_end)
+                  for a, f, s in zip(fluid.amplitudes, fluid.frequencies, fluid.seeds)]
+        absolute = 1
+    else:
+        raise SimulationError(f"fluid.kind {fluid.kind!r}: use 'constant', 'series' or 'noise'")
+    width = max(len(t) for t, _ in tables)
+    times = np.zeros((4, width))
+    values = np.zeros((4, width))
+    counts = np.zeros(4, np.int64)
+    for k, (t, x) in enumerate(tables):
+        times[k, :len(t)] = t
+        values[k, :len(t)] = x
+        counts[k] = len(t)
+    return times, values, counts, np.full(4, absolute, np.int64)
+
+
+def series_inputs(frame, base=None):
+    """:class:`~drillstring.config.FluidInputs` from a DataFrame with columns t, tau, kappa, rho, v.
+
+    Units: t in s, tau in Pa, kappa in Pa·s^n, rho in kg/m³, v in m/s.
+
+    >>> import pandas as pd
+    >>> f = series_inputs(pd.DataFrame({"t": [0, 1], "tau": [5, 6], "kappa": [1, 1],
+    ...                                 "rho": [1000, 1100], "v": [0.7, 0.8]}))
+    >>> f.kind, f.series[1]
+    ('series', (1.0, 6.0, 1.0, 1100.0, 0.8))
+    """
+    from dataclasses import replace
+
+    from drillstring.config import FluidInputs
+
+    cols = ["t", "tau", "kappa", "rho", "v"]
+    missing = [c for c in cols if c not in frame.columns]
+    if missing:
+        raise SimulationError(f"fluid series lacks column(s) {missing}; it needs {cols}")
+    rows = tuple(tuple(float(x) for x in row) for row in frame[cols].to_numpy())
+    return replace(base or FluidInputs(), kind="series", series=rows)

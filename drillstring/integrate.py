@@ -1,0 +1,392 @@
+"""Stiff integrators for the drill-string kernel.
+
+Methods (``method=``):
+
+* ``"rosw"`` (``"auto"``): compiled, error-controlled Rosenbrock-W method
+  ROS34PW2 (Rang & Angermann 2005; 4 stages, order 3, embedded order 2,
+  L-stable, stiffly accurate). A W-method keeps its order with any
+  approximation of the Jacobian, so the band Jacobian (coloured differences,
+  :mod:`drillstring.kernel.banded`) and its LU factors are reused over many
+  steps and step-size changes (the W matrix built with h_W stands for
+  T = (h_W/h)·J) and refreshed after a rejection, every ``jac_every`` steps or
+  when h/h_W leaves [0.8, 1.25]. Error norm: RMS of
+  err/(atol + rtol·max(|y_n|, |y_n+1|)), as in 20-sim and scipy. Dense
+  output by cubic Hermite interpolation; steps land on the breakpoints
+  (pulse edges, end of the set-point ramp). ∂f/∂t is not used (W-method).
+* ``"rosw-fixed"``: the same stepper at a fixed step ``h`` (default 1 ms)
+  without error control, the fast scheme.
+* ``"bdf"``: ``scipy.integrate.solve_ivp(method="BDF")`` with the compiled
+  right-hand side and the compiled band Jacobian as a sparse matrix (an
+  independent cross-check).
+* ``"bdf-dense"``: the same with scipy's dense finite-difference Jacobian
+  (the benchmark baseline).
+
+Examples
+--------
+>>> sorted(METHODS)
+['auto', 'bdf', 'bdf-dense', 'rosw', 'rosw-fixed']
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from drillstring.errors import SimulationError
+from drillstring.kernel.banded import band_factor, band_jacobian, band_matvec_add, band_solve
+from drillstring.kernel.rhs import rhs
+
+METHODS = ("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense")
+
+# ROS34PW2 (Rang & Angermann, BIT 45 (2005) 761–787): α_ij, γ_ij, b, b̂.
+_GAMMA = 0.435866521508459
+_ALPHA = np.array([
+    [0.0, 0.0, 0.0, 0.0],
+    [0.87173304301691801, 0.0, 0.0, 0.0],
+    [0.84457060015369423, -0.11299064236484185, 0.0, 0.0],
+    [0.0, 0.0, 1.0, 0.0]])
+_GAMMA_IJ = np.array([
+    [0.0, 0.0, 0.0, 0.0],
+    [-0.87173304301691801, 0.0, 0.0, 0.0],
+    [-0.90338057013044082, 0.054180672388095326, 0.0, 0.0],
+    [0.24212380706095346, -1.2232505839045147, 0.54526025533510214, 0.0]])
+_B = np.array([0.24212380706095346, -1.2232505839045147, 1.5452602553351020, _GAMMA])
+_BHAT = np.array([0.37810903145819369, -0.096042292212423178, 0.5, 0.2179332607542295])
+_C = _ALPHA.sum(axis=1)
+
+# integrator state vector ``st``
+(ST_T, ST_H, ST_HW, ST_AGE, ST_STEPS, ST_REJECT, ST_JAC, ST_LU, ST_RHS, ST_STATUS, ST_BAD,
+ ST_NEED_JAC) = range(12)
+N_ST = 12
+OK, NON_FINITE, STEP_COLLAPSE, SINGULAR = 0, 1, 2, 3
+# buffer rows
+_K0, _Y, _F, _R, _YN, _ERR, _YT, _FT, _F1 = 0, 4, 5, 6, 7, 8, 9, 10, 11
+N_BUF = 12
+
+
+@njit(cache=True)
+def _all_finite(x) -> int:
+    for i in range(x.shape[0]):
+        if not math.isfinite(x[i]):
+            return i
+    return -1
+
+
+@njit(cache=True)
+def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
+               jac_every, kl, ku, jb, ab, piv, buf, breaks, st, alpha, gam_ij, b, bhat, c,
+               gamma):
+    """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k."""
+    n = y.shape[0]
+    empty = np.zeros(0)
+    t = st[ST_T]
+    h = st[ST_H]
+    nout = t_out.shape[0]
+    adaptive = fixed_h <= 0.0
+    while t < t_stop and st[ST_STATUS] == OK:
+        hstep = min(h, hmax, t_stop - t) if adaptive else min(fixed_h, t_stop - t)
+        for bp in breaks:
+            if t < bp < t + hstep * (1.0 + 1e-12):
+                hstep = bp - t
+        if hstep < 1e-14 * max(1.0, abs(t)):
+            st[ST_STATUS] = STEP_COLLAPSE
+            break
+        if st[ST_NEED_JAC] != 0.0:
+            st[ST_RHS] += band_jacobian(t, y, f0, model, kl, ku, jb, buf[_YT], buf[_FT], empty)
+            st[ST_JAC] += 1
+            st[ST_AGE] = 0
+            st[ST_NEED_JAC] = 0.0
+            st[ST_HW] = 0.0
+        ratio = st[ST_HW] / hstep
+        if ratio < 0.8 or ratio > 1.25:
+            if not band_factor(jb, gamma * hstep, kl, ku, ab, piv):
+                st[ST_STATUS] = SINGULAR
+                break
+            st[ST_HW] = hstep
+            st[ST_LU] += 1
+        hw = st[ST_HW]
+        for s in range(4):
+            ys, fs, r = buf[_Y], buf[_F], buf[_R]
+            for i in range(n):
+                ys[i] = y[i]
+                r[i] = 0.0
+            for j in range(s):
+                a, g = alpha[s, j], gam_ij[s, j]
+                kj = buf[_K0 + j]
+                for i in range(n):
+                    ys[i] += a * kj[i]
+                    r[i] += g * kj[i]
+            if s == 0:
+                for i in range(n):
+                    fs[i] = f0[i]
+            else:
+                rhs(t + c[s] * hstep, ys, fs, model, empty)
+                st[ST_RHS] += 1
+            ks = buf[_K0 + s]
+            for i in range(n):
+                ks[i] = 0.0
+            if s > 0:
+                band_matvec_add(jb, kl, ku, r, hw, ks)
+            for i in range(n):
+                ks[i] += hstep * fs[i]
+            band_solve(ab, piv, kl, ku, ks)
+        yn, err = buf[_YN], buf[_ERR]
+        for i in range(n):
+            yn[i] = y[i]
+            err[i] = 0.0
+        for s in range(4):
+            ks = buf[_K0 + s]
+            for i in range(n):
+                yn[i] += b[s] * ks[i]
+                err[i] += (b[s] - bhat[s]) * ks[i]
+        en = 0.0
+        for i in range(n):
+            sc = atol + rtol * max(abs(y[i]), abs(yn[i]))
+            en += (err[i] / sc) ** 2
+        en = math.sqrt(en / n)
+        if not math.isfinite(en):
+            en = 1.0e10
+        if adaptive and en > 1.0:
+            st[ST_REJECT] += 1
+            h = hstep * max(0.2, 0.9 * en ** (-1.0 / 3.0))
+            if st[ST_AGE] > 0:
+                st[ST_NEED_JAC] = 1.0
+            if h < 1e-12 * max(1.0, abs(t)):
+                st[ST_STATUS] = STEP_COLLAPSE
+            continue
+        f1 = buf[_F1]
+        rhs(t + hstep, yn, f1, model, empty)
+        st[ST_RHS] += 1
+        bad = _all_finite(f1)
+        if bad < 0:
+            bad = _all_finite(yn)
+        if bad >= 0:
+            if adaptive and hstep > 1e-10:
+                st[ST_REJECT] += 1
+                h = 0.25 * hstep
+                st[ST_NEED_JAC] = 1.0
+                continue
+            st[ST_STATUS] = NON_FINITE
+            st[ST_BAD] = bad
+            break
+        tn = t + hstep
+        while k_out < nout and t_out[k_out] <= tn * (1.0 + 1e-14) + 1e-14:
+            th = (t_out[k_out] - t) / hstep
+            h00 = (1.0 + 2.0 * th) * (1.0 - th) ** 2
+            h10 = th * (1.0 - th) ** 2
+            h01 = th * th * (3.0 - 2.0 * th)
+            h11 = th * th * (th - 1.0)
+            for i in range(n):
+                y_out[k_out, i] = (h00 * y[i] + h10 * hstep * f0[i] + h01 * yn[i]
+                                   + h11 * hstep * f1[i])
+            k_out += 1
+        t = tn
+        for i in range(n):
+            y[i] = yn[i]
+            f0[i] = f1[i]
+        st[ST_STEPS] += 1
+        st[ST_AGE] += 1
+        if st[ST_AGE] >= jac_every:
+            st[ST_NEED_JAC] = 1.0
+        if adaptive:
+            fac = 4.0 if en == 0.0 else min(4.0, max(0.2, 0.9 * en ** (-1.0 / 3.0)))
+            # a step clipped to a breakpoint or chunk end must not shrink the next one
+            h = max(h, hstep * fac) if (hstep < h and fac >= 1.0) else hstep * fac
+    st[ST_T] = t
+    st[ST_H] = h
+    return k_out
+
+
+@njit(cache=True)
+def signals_at(t_out, y_out, model, sig_out) -> None:
+    """Derived signals at every output sample."""
+    n = y_out.shape[1]
+    dy = np.zeros(n)
+    for k in range(t_out.shape[0]):
+        rhs(t_out[k], y_out[k], dy, model, sig_out[k])
+
+
+@dataclass
+class Solution:
+    """Output samples ``t`` (s) and states ``y`` (rows) up to where the run got."""
+
+    t: np.ndarray
+    y: np.ndarray
+    stats: dict = field(default_factory=dict)
+    message: str | None = None
+
+
+def band_structure(km, rng_seed: int = 0) -> tuple[int, int]:
+    """(kl, ku) of the Jacobian, from dense differences at two generic states."""
+    n = km.n_states
+    rng = np.random.default_rng(rng_seed)
+    empty = np.zeros(0)
+    kl = ku = 0
+    for scale in (1e-3, 5e-2):
+        y = rng.normal(0.0, scale, n)
+        f0 = np.empty(n)
+        rhs(0.15, y, f0, km.arrays, empty)
+        f1 = np.empty(n)
+        for j in range(n):
+            yp = y.copy()
+            yp[j] += 1e-7 * max(abs(y[j]), 1e-2)
+            rhs(0.15, yp, f1, km.arrays, empty)
+            rows = np.flatnonzero(f1 != f0)
+            if rows.size:
+                kl = max(kl, int(rows.max()) - j)
+                ku = max(ku, j - int(rows.min()))
+    return kl, ku
+
+
+def _state_message(km, index: int, t: float, what: str) -> str:
+    name = km.state_names[index] if 0 <= index < km.n_states else "?"
+    return f"{what} at t = {t:.6g} s in state {name!r} (state {index})"
+
+
+def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
+              atol: float | None = None, output_rate: float = 100.0, progress: bool = False,
+              y0: np.ndarray | None = None, h: float | None = None, jac_every: int = 40,
+              hmax: float = 0.05) -> Solution:
+    """Integrate the kernel model ``km`` from rest (or ``y0``) to ``t_end`` s.
+
+    ``atol`` defaults to ``rtol`` (20-sim's absolute = relative tolerance);
+    ``h`` is the fixed step of ``"rosw-fixed"`` (s). On a blow-up the returned
+    :class:`Solution` holds the samples up to it and ``message`` says what
+    happened (:func:`drillstring.simulate` turns that into a SimulationError).
+    """
+    if method not in METHODS:
+        raise SimulationError(f"method {method!r}: use one of {list(METHODS)}")
+    if not (t_end > 0 and output_rate > 0 and rtol > 0):
+        raise SimulationError(
+            f"t_end = {t_end}, output_rate = {output_rate}, rtol = {rtol}: all must be > 0")
+    atol = rtol if atol is None else atol
+    n_out = int(math.floor(t_end * output_rate + 1e-9)) + 1
+    t_out = np.arange(n_out) / output_rate
+    y = np.zeros(km.n_states) if y0 is None else np.array(y0, dtype=float)
+    start = time.perf_counter()
+    if method in ("bdf", "bdf-dense"):
+        sol = _scipy_bdf(km, y, t_out, t_end, rtol, atol, method == "bdf")
+    else:
+        fixed = 0.0 if method in ("auto", "rosw") else (1e-3 if h is None else float(h))
+        sol = _rosw(km, y, t_out, t_end, rtol, atol, fixed, jac_every, hmax, progress)
+    sol.stats["wall_time"] = time.perf_counter() - start
+    sol.stats["method"] = "rosw" if method == "auto" else method
+    return sol
+
+
+def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress) -> Solution:
+    n = km.n_states
+    kl, ku = band_structure(km)
+    jb = np.zeros((n, kl + ku + 1))
+    ab = np.zeros((n, 2 * kl + ku + 1))
+    piv = np.zeros(n, np.int64)
+    buf = np.zeros((N_BUF, n))
+    st = np.zeros(N_ST)
+    st[ST_H] = 1e-5 if fixed_h <= 0 else fixed_h
+    st[ST_NEED_JAC] = 1.0
+    f0 = np.empty(n)
+    rhs(0.0, y, f0, km.arrays, np.zeros(0))
+    y_out = np.full((t_out.size, n), np.nan)
+    y_out[0] = y
+    k_out = 1
+    breaks = np.array(km.breakpoints, dtype=float)
+    chunks = max(1, min(200, int(math.ceil(t_end / 0.1))))
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=float(t_end), unit="s", desc="simulate", leave=False)
+    message = None
+    try:
+        for c in range(1, chunks + 1):
+            t_stop = t_end * c / chunks
+            k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
+                               fixed_h, jac_every, kl, ku, jb, ab, piv, buf, breaks, st, _ALPHA,
+                               _GAMMA_IJ, _B, _BHAT, _C, _GAMMA)
+            if bar is not None:
+                bar.update(st[ST_T] - bar.n)
+            status = int(st[ST_STATUS])
+            if status != OK:
+                message = {
+                    NON_FINITE: _state_message(km, int(st[ST_BAD]), st[ST_T],
+                                               "non-finite value (NaN/Inf)"),
+                    STEP_COLLAPSE: f"step size collapsed at t = {st[ST_T]:.6g} s",
+                    SINGULAR: f"singular iteration matrix at t = {st[ST_T]:.6g} s",
+                }[status]
+                break
+            runaway = _runaway(km, y)
+            if runaway is not None:
+                message = _state_message(km, runaway, st[ST_T],
+                                         "runaway displacement beyond 1 m (energy growth)")
+                break
+    finally:
+        if bar is not None:
+            bar.close()
+    stats = {"steps": int(st[ST_STEPS]), "rejected": int(st[ST_REJECT]),
+             "jacobians": int(st[ST_JAC]), "factorizations": int(st[ST_LU]),
+             "rhs_evaluations": int(st[ST_RHS]), "bandwidth": (kl, ku)}
+    return Solution(t_out[:k_out], y_out[:k_out], stats, message)
+
+
+def _runaway(km, y) -> int | None:
+    lay = km.lay
+    n = int(lay[0])
+    for i in range(n):
+        eo = int(lay[5 + i])
+        if abs(y[eo + 6]) > 1.0 or abs(y[eo + 7]) > 1.0 or abs(y[eo + 8]) > 1.0:
+            return eo + 6 + int(np.argmax(np.abs(y[eo + 6:eo + 9])))
+    return None
+
+
+def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
+    from scipy import sparse
+    from scipy.integrate import solve_ivp
+
+    n = km.n_states
+    empty = np.zeros(0)
+    calls = [0]
+
+    def fun(t, y):
+        dy = np.empty(n)
+        rhs(t, y, dy, km.arrays, empty)
+        calls[0] += 1
+        return dy
+
+    jac = None
+    if banded:
+        kl, ku = band_structure(km)
+        jb = np.zeros((n, kl + ku + 1))
+        ytmp, ftmp = np.empty(n), np.empty(n)
+        offsets = np.arange(-kl, ku + 1)
+
+        def jac(t, y):
+            f0 = fun(t, y)
+            calls[0] += band_jacobian(t, y, f0, km.arrays, kl, ku, jb, ytmp, ftmp, empty)
+            diags = [np.roll(jb[:, d + kl], d) for d in offsets]
+            return sparse.dia_matrix((np.array(diags), offsets), shape=(n, n)).tocsc()
+
+    edges = [0.0, *km.breakpoints, t_end]
+    ts, ys = [], []
+    y = y0
+    message = None
+    nsteps = 0
+    for a, b in zip(edges[:-1], edges[1:]):
+        mask = (t_out >= a) & ((t_out < b) if b < t_end else (t_out <= b))
+        res = solve_ivp(fun, (a, b), y, method="BDF", rtol=rtol, atol=atol, jac=jac,
+                        t_eval=np.append(t_out[mask], b))
+        keep = res.t < b if b < t_end else res.t <= b
+        ts.append(res.t[keep])
+        ys.append(res.y.T[keep])
+        if res.status != 0:
+            message = f"scipy BDF failed at t = {res.t[-1] if res.t.size else a:.6g} s: " \
+                      f"{res.message}"
+            break
+        y = res.y[:, -1]
+        nsteps += res.nfev
+    stats = {"rhs_evaluations": calls[0], "scipy_nfev": nsteps}
+    return Solution(np.concatenate(ts), np.vstack(ys), stats, message)
+

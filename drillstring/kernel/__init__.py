@@ -1,0 +1,20 @@
+"""numba kernels of the drill-string model (the MuJoCo "model/data" split).
+
+Everything here is pure and compiled with ``cache=True``: flat parameter
+arrays (built once by :mod:`drillstring.kernel.layout` from a
+:class:`~drillstring.StringConfig`) plus a state vector in, derivatives (and
+optionally the derived output signals) out, no Python objects and no
+allocation per call.
+
+Modules: ``layout`` (parameter indices, state and signal layout),
+``kinematics`` (rotation matrix, Euler-angle rates, cross products),
+``fluid`` (fluid inputs over time, polynomial response models),
+``element`` (per-element kinematics and field forces), ``contact``
+(wellbore contact), ``joints`` (element-to-element springs), ``topdrive``
+(PID speed source), ``rhs`` (the assembled right-hand side), ``banded``
+(band Jacobian by coloured differences and band LU).
+
+Note: numba's cache is keyed on each function's own source file; after
+editing a kernel module delete ``drillstring/kernel/__pycache__`` so callers
+in other modules recompile.
+"""

@@ -1,0 +1,142 @@
+"""Build the kernel's flat arrays from a :class:`~drillstring.StringConfig` (Python side).
+
+Examples
+--------
+>>> from drillstring.config import StringConfig
+>>> km = build_model(StringConfig(), t_end=1.0)
+>>> km.n_states, len(km.signal_names)
+(402, 495)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from drillstring import fluid
+from drillstring.errors import SimulationError
+from drillstring.kernel import layout as L
+
+
+@dataclass(frozen=True)
+class KernelModel:
+    """The compiled kernel's inputs: ``arrays`` (the ``model`` tuple) plus names."""
+
+    arrays: tuple
+    state_names: tuple[str, ...]
+    signal_names: tuple[str, ...]
+    breakpoints: tuple[float, ...]
+
+    @property
+    def n_states(self) -> int:
+        return len(self.state_names)
+
+    @property
+    def par(self) -> np.ndarray:
+        return self.arrays[0]
+
+    @property
+    def lay(self) -> np.ndarray:
+        return self.arrays[1]
+
+
+def _choice(value: str, allowed: tuple[str, ...], name: str) -> int:
+    if value not in allowed:
+        raise SimulationError(f"{name} = {value!r}: use one of {list(allowed)}")
+    return allowed.index(value)
+
+
+def _element(number: int, n: int, name: str) -> int:
+    if not 0 <= number <= n:
+        raise SimulationError(f"{name} = {number}: give an element 1..{n}, or 0 for none")
+    return number - 1
+
+
+def build_model(config, t_end: float) -> KernelModel:
+    """Flatten ``config`` (fluid inputs generated up to ``t_end`` s)."""
+    g, c, ct = config.geometry, config.compliance, config.contact
+    s, td, pu, ub, mo = (config.supports, config.top_drive, config.pulse, config.unbalance,
+                         config.models)
+    n = int(g.n_elements)
+    if n < 2:
+        raise SimulationError(f"geometry.n_elements = {n}: the string needs at least 2 elements")
+    for name, value in (("geometry.mass", g.mass), ("geometry.length", g.length),
+                        ("compliance.axial", c.axial), ("compliance.bending", c.bending),
+                        ("compliance.shear", c.shear), ("compliance.torsion", c.torsion),
+                        ("top_drive.beta", td.beta), ("top_drive.tau_d", td.tau_d),
+                        ("top_drive.tau_i", td.tau_i)):
+        if not value > 0:
+            raise SimulationError(f"{name} = {value}: must be > 0")
+    if td.kp / td.beta == 1.0:
+        raise SimulationError("top_drive: kp/beta = 1 makes the speed-source loop singular")
+    par = np.zeros(L.N_PAR)
+    par[L.P_N] = n
+    par[L.P_M] = g.mass
+    par[L.P_L] = g.length
+    par[L.P_G] = g.gravity
+    par[L.P_GRAVITY_ON] = 1.0
+    par[L.P_IXX] = g.mass * g.length ** 2 / 12.0
+    par[L.P_IZZ] = 0.5 * g.mass * (g.r_pipe_inner ** 2 + g.r_pipe_outer ** 2)
+    par[L.P_KS] = 1.0 / c.shear
+    par[L.P_KA] = 1.0 / c.axial
+    par[L.P_KB] = 1.0 / c.bending
+    par[L.P_KT] = 1.0 / c.torsion
+    par[L.P_RB] = c.joint_damping
+    par[L.P_RT] = c.joint_damping
+    par[L.P_RWB] = ct.wall_damping
+    par[L.P_RWB_ALWAYS] = 1.0 if ct.wall_damping_always else 0.0
+    par[L.P_KW] = ct.stiffness
+    clear = _choice(ct.clearance, ("pipe", "upset"), "contact.clearance")
+    par[L.P_CW] = g.r_well - (g.r_pipe_outer, g.r_upset_outer)[clear]
+    par[L.P_CONTACT_LAW] = _choice(ct.law, ("componentwise", "radial"), "contact.law")
+    par[L.P_KTOP] = s.top_stiffness
+    par[L.P_RTOP] = s.top_damping
+    par[L.P_KBOT] = s.bottom_stiffness
+    par[L.P_RBOT] = s.bottom_damping
+    par[L.P_BOTTOM_FRAME] = _choice(s.bottom_frame, ("body", "inertial"), "supports.bottom_frame")
+    par[L.P_KP], par[L.P_TD], par[L.P_BETA], par[L.P_TI] = td.kp, td.tau_d, td.beta, td.tau_i
+    par[L.P_WSET] = td.speed
+    par[L.P_RAMP] = td.ramp
+    par[L.P_PULSE_ELEM] = _element(pu.element, n, "pulse.element")
+    par[L.P_PULSE_T0], par[L.P_PULSE_T1] = pu.start, pu.stop
+    par[L.P_PULSE_FX], par[L.P_PULSE_FY], par[L.P_PULSE_FZ] = pu.force
+    ue = _element(ub.element, n, "unbalance.element")
+    if ue >= 0 and not ub.mass > 0:
+        raise SimulationError(f"unbalance.mass = {ub.mass}: must be > 0 (or element = 0)")
+    par[L.P_UNB_ELEM] = ue
+    par[L.P_MU] = ub.mass
+    par[L.P_KU] = ub.stiffness
+    par[L.P_RU] = ub.damping
+    par[L.P_RCX], par[L.P_RCY], par[L.P_RCZ] = ub.radius, 0.0, 0.5 * g.length
+    # d_min uses one clearance: the file's upset radius unless contact says otherwise
+    fluid_radius = g.r_upset_outer if (ct.clearance == "upset" or mo.dmin == "signed") \
+        else g.r_pipe_outer
+    par[L.P_FLUID_CLEARANCE] = g.r_well - fluid_radius
+    par[L.P_DMIN_MODE] = _choice(mo.dmin, ("signed", "radial"), "models.dmin")
+    par[L.P_VOLUME] = g.volume
+    par[L.P_BUOYANCY] = 1.0 if mo.buoyancy else 0.0
+    # "critical damping" of the file: 2·sqrt(k_shear·m) (spec §1, §12-14)
+    par[L.P_CC] = 2.0 * math.sqrt(g.mass / c.shear)
+    par[L.P_DAMP_MODE] = _choice(mo.damping, ("fixed", "zeta", "model"), "models.damping")
+    par[L.P_DAMP_VALUE] = mo.damping_value
+    if mo.damping == "model":
+        if mo.damping_model is None:
+            raise SimulationError("models.damping = 'model' needs models.damping_model")
+        damping = fluid.model_arrays(mo.damping_model, mo.model_units, "damping")
+    else:
+        damping = fluid.no_model()
+    if mo.drag_model is not None:
+        par[L.P_DRAG_MODE] = L.DRAG_MODEL
+        drag = fluid.model_arrays(mo.drag_model, mo.model_units, "drag")
+    else:
+        drag = fluid.no_model()
+    par[L.P_DRAG_GUARD] = 0.0 if mo.drag_guard is None else float(mo.drag_guard)
+    times, values, counts, take_abs = fluid.input_knots(config.fluid, t_end)
+    lay, state_names = L.build_layout(n, ue)
+    wk = np.zeros((n, L.N_SLOTS, 3))
+    aux = np.zeros((5, 5))
+    arrays = (par, lay, times, values, counts, take_abs, *damping, *drag, wk, aux)
+    breaks = sorted({x for x in (pu.start, pu.stop, td.ramp) if 0.0 < x < t_end})
+    return KernelModel(arrays, tuple(state_names), tuple(L.signal_names(n)), tuple(breaks))

@@ -1,0 +1,169 @@
+"""One rigid pipe element: kinematics and the field forces at its centre of mass (spec §3, §8).
+
+Translational momentum p is inertial, angular momentum h is body-frame; the
+end points A (top) and B (bottom) sit at r_A = (0, 0, −L/2) and
+r_B = (0, 0, +L/2). The contact displacements are algebraic,
+s_P = X_G + (A − I)·r_P (exact: ṡ_P = v_P, spec §11).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from drillstring.kernel.fluid import back_transform, beyond_pole, linear_predictor
+from drillstring.kernel.kinematics import angle_rates, cross_add, mat_t_vec, mat_vec, rotation
+from drillstring.kernel.layout import (
+    DAMP_FIXED_R,
+    DAMP_FIXED_ZETA,
+    DMIN_RADIAL,
+    DRAG_MODEL,
+    M_OUT,
+    OUT_COEFFICIENT,
+    OUT_FRACTION,
+    OUT_PERCENT,
+    P_BUOYANCY,
+    P_CC,
+    P_DAMP_MODE,
+    P_DAMP_VALUE,
+    P_DMIN_MODE,
+    P_DRAG_GUARD,
+    P_DRAG_MODE,
+    P_FLUID_CLEARANCE,
+    P_G,
+    P_GRAVITY_ON,
+    P_IXX,
+    P_IZZ,
+    P_L,
+    P_M,
+    P_VOLUME,
+    W_A,
+    W_OM,
+    W_SA,
+    W_SB,
+    W_VA,
+    W_VAB,
+    W_VB,
+    W_VBB,
+    W_VG,
+    W_VGB,
+)
+
+
+@njit(cache=True)
+def kinematics(i: int, y, dy, eo: int, ho: int, par, omega_top, wk) -> None:
+    """Fill element ``i``'s scratch slots and write Θ̇ and Ẋ_G into ``dy``."""
+    m, half = par[P_M], 0.5 * par[P_L]
+    a = wk[i, W_A:W_A + 3]
+    rotation(y[eo], y[eo + 1], y[eo + 2], a)
+    w = wk[i, W_OM]
+    if ho < 0:
+        w[0], w[1], w[2] = omega_top[0], omega_top[1], omega_top[2]
+    else:
+        w[0] = y[ho] / par[P_IXX]
+        w[1] = y[ho + 1] / par[P_IXX]
+        w[2] = y[ho + 2] / par[P_IZZ]
+    vg = wk[i, W_VG]
+    for c in range(3):
+        vg[c] = y[eo + 3 + c] / m
+    vgb = wk[i, W_VGB]
+    mat_t_vec(a, vg[0], vg[1], vg[2], vgb, 0)
+    # ω × r with r = (0, 0, ∓L/2): (ω_y·r_z, −ω_x·r_z, 0)
+    vab, vbb = wk[i, W_VAB], wk[i, W_VBB]
+    vab[0] = vgb[0] - w[1] * half
+    vab[1] = vgb[1] + w[0] * half
+    vab[2] = vgb[2]
+    vbb[0] = vgb[0] + w[1] * half
+    vbb[1] = vgb[1] - w[0] * half
+    vbb[2] = vgb[2]
+    mat_vec(a, vab[0], vab[1], vab[2], wk[i, W_VA], 0)
+    mat_vec(a, vbb[0], vbb[1], vbb[2], wk[i, W_VB], 0)
+    sa, sb = wk[i, W_SA], wk[i, W_SB]
+    for c in range(3):
+        tilt = a[c, 2] - (1.0 if c == 2 else 0.0)
+        sa[c] = y[eo + 6 + c] - half * tilt
+        sb[c] = y[eo + 6 + c] + half * tilt
+    angle_rates(y[eo + 1], y[eo + 2], w[0], w[1], w[2], dy, eo)
+    for c in range(3):
+        dy[eo + 6 + c] = vg[c]
+
+
+@njit(cache=True)
+def gaps(x: float, y: float, par) -> tuple[float, float]:
+    """(d_min,x, d_min,y) in m: the file's signed gaps or the radial gap twice (spec §8.2)."""
+    clearance = par[P_FLUID_CLEARANCE]
+    if int(par[P_DMIN_MODE]) == DMIN_RADIAL:
+        d = clearance - math.sqrt(x * x + y * y)
+        return d, d
+    return clearance - x, clearance - y
+
+
+@njit(cache=True)
+def damping_coefficient(d: float, tau: float, kappa: float, rho: float, v: float, par,
+                        exps, coefs, mpar) -> float:
+    """Lateral damper R (N·s/m) from a fixed value, a fixed ζ or the model (spec §8.3)."""
+    mode = int(par[P_DAMP_MODE])
+    if mode == DAMP_FIXED_R:
+        return par[P_DAMP_VALUE]
+    if mode == DAMP_FIXED_ZETA:
+        return 0.01 * par[P_DAMP_VALUE] * par[P_CC]
+    out = back_transform(linear_predictor(exps, coefs, mpar, d, tau, kappa, rho, v), mpar)
+    kind = int(mpar[M_OUT])
+    if kind == OUT_PERCENT:
+        return 0.01 * out * par[P_CC]
+    if kind == OUT_FRACTION:
+        return out * par[P_CC]
+    if kind == OUT_COEFFICIENT:
+        return out
+    return math.nan
+
+
+@njit(cache=True)
+def axial_drag(d: float, tau: float, kappa: float, rho: float, v: float, par, exps, coefs,
+               mpar) -> float:
+    """Upward axial drag F_a (N per element); the optional guard caps |F_a| (spec §8.4)."""
+    if int(par[P_DRAG_MODE]) != DRAG_MODEL:
+        return 0.0
+    w = linear_predictor(exps, coefs, mpar, d, tau, kappa, rho, v)
+    guard = par[P_DRAG_GUARD]
+    if guard > 0.0 and beyond_pole(w, mpar):
+        return guard
+    f = back_transform(w, mpar)
+    if guard > 0.0:
+        return min(max(f, -guard), guard)
+    return f
+
+
+@njit(cache=True)
+def field_forces(y, eo: int, tau: float, kappa: float, rho: float, v: float, par,
+                 dm_e, dm_c, dm_p, dr_e, dr_c, dr_p, force, diag) -> None:
+    """Weight − buoyancy − drag and the lateral fluid damper at G, added to ``force``.
+
+    ``diag`` receives (d_min,x, d_min,y, R_x, R_y, F_a).
+    """
+    m, g = par[P_M], par[P_G]
+    dx, dyy = gaps(y[eo + 6], y[eo + 7], par)
+    rx = damping_coefficient(dx, tau, kappa, rho, v, par, dm_e, dm_c, dm_p)
+    ry = damping_coefficient(dyy, tau, kappa, rho, v, par, dm_e, dm_c, dm_p)
+    fa = axial_drag(dx, tau, kappa, rho, v, par, dr_e, dr_c, dr_p)
+    buoyancy = par[P_VOLUME] * rho * g if par[P_BUOYANCY] != 0.0 else 0.0
+    force[0] -= rx * y[eo + 3] / m
+    force[1] -= ry * y[eo + 4] / m
+    force[2] += par[P_GRAVITY_ON] * m * g - buoyancy - fa
+    diag[0], diag[1], diag[2], diag[3], diag[4] = dx, dyy, rx, ry, fa
+
+
+@njit(cache=True)
+def point_load(i: int, f0: float, f1: float, f2: float, at_b: bool, par, wk, force,
+               moment) -> None:
+    """Add an inertial force at end A or B: to ``force`` and its moment (body) to ``moment``."""
+    a = wk[i, W_A:W_A + 3]
+    force[0] += f0
+    force[1] += f1
+    force[2] += f2
+    b0 = a[0, 0] * f0 + a[1, 0] * f1 + a[2, 0] * f2
+    b1 = a[0, 1] * f0 + a[1, 1] * f1 + a[2, 1] * f2
+    b2 = a[0, 2] * f0 + a[1, 2] * f1 + a[2, 2] * f2
+    rz = 0.5 * par[P_L] if at_b else -0.5 * par[P_L]
+    cross_add(0.0, 0.0, rz, b0, b1, b2, 1.0, moment, 0)

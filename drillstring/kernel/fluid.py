@@ -1,0 +1,100 @@
+"""Fluid inputs over time and polynomial response models, compiled.
+
+Inputs: four knot tables (τ, κ, ρ, v in SI units) interpolated linearly and,
+for the reference noise, passed through abs() after the interpolation (spec
+§8.1: |FOH-interpolated uniform noise|, V-shaped kinks at sign changes). A
+constant input is a single knot.
+
+Models: a polynomial over the five simulator quantities (d_min, τ, κ, ρ, v)
+given by an exponent matrix (terms × 5) and actual-unit coefficients, each
+input first multiplied by its SI → model-unit scale factor, the result
+back-transformed with the model's response transform (codes in
+:data:`drillstring.kernel.layout.TRANSFORM_CODES`).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from drillstring.kernel.layout import M_K, M_LAM, M_SCALE, M_TRANSFORM
+
+
+@njit(cache=True)
+def fluid_input(t: float, times, values, count, take_abs, k: int) -> float:
+    """Input ``k`` (0 τ, 1 κ, 2 ρ, 3 v) at time ``t``, held constant outside its knots."""
+    n = count[k]
+    if n == 1 or t <= times[k, 0]:
+        x = values[k, 0]
+    elif t >= times[k, n - 1]:
+        x = values[k, n - 1]
+    else:
+        lo, hi = 0, n - 1
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if times[k, mid] <= t:
+                lo = mid
+            else:
+                hi = mid
+        w = (t - times[k, lo]) / (times[k, hi] - times[k, lo])
+        x = values[k, lo] + w * (values[k, hi] - values[k, lo])
+    if take_abs[k] != 0:
+        return abs(x)
+    return x
+
+
+@njit(cache=True)
+def linear_predictor(exps, coefs, mpar, d: float, tau: float, kappa: float, rho: float,
+                     v: float) -> float:
+    """The polynomial at the SI inputs converted to the model's units."""
+    x0 = d * mpar[M_SCALE]
+    x1 = tau * mpar[M_SCALE + 1]
+    x2 = kappa * mpar[M_SCALE + 2]
+    x3 = rho * mpar[M_SCALE + 3]
+    x4 = v * mpar[M_SCALE + 4]
+    total = 0.0
+    for r in range(coefs.shape[0]):
+        term = coefs[r]
+        for _ in range(exps[r, 0]):
+            term *= x0
+        for _ in range(exps[r, 1]):
+            term *= x1
+        for _ in range(exps[r, 2]):
+            term *= x2
+        for _ in range(exps[r, 3]):
+            term *= x3
+        for _ in range(exps[r, 4]):
+            term *= x4
+        total += term
+    return total
+
+
+@njit(cache=True)
+def back_transform(w: float, mpar) -> float:
+    """Response from the transformed scale (``1/w² − k`` for the inverse square root)."""
+    code = int(mpar[M_TRANSFORM])
+    k = mpar[M_K]
+    if code == 0:
+        z = w
+    elif code == 1:
+        z = w * w
+    elif code == 2:
+        z = math.exp(w)
+    elif code == 3:
+        z = 10.0 ** w
+    elif code == 4:
+        z = 1.0 / (w * w)
+    elif code == 5:
+        z = 1.0 / w
+    else:
+        lam = mpar[M_LAM]
+        z = math.exp(w) if lam == 0.0 else w ** (1.0 / lam)
+    return z - k
+
+
+@njit(cache=True)
+def beyond_pole(w: float, mpar) -> bool:
+    """True when an inverse-type transform's polynomial is at or past its pole (w ≤ 0)."""
+    code = int(mpar[M_TRANSFORM])
+    return (code == 4 or code == 5) and w <= 0.0

@@ -1,0 +1,83 @@
+"""Element-to-element joints (spec §4): body-frame translational and rotational springs.
+
+Joint j links element j (upper, u) to element j+1 (lower, l). With
+R = A_lᵀ·A_u: q̇ = R·v_B,u − v_A,l and β̇ = R·ω_u − ω_l, both in the lower
+element's body frame and integrated without the −ω × δ transport term (the
+file's shortcut). F = diag(k_s, k_s, k_a)·q (no translational damping),
+M = diag(k_b, k_b, k_t)·β + R_CON·β̇. The lower element gets +F at A and
++M; the upper gets −Rᵀ·F at B and −Rᵀ·M.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from drillstring.kernel.kinematics import cross_add, mat_vec
+from drillstring.kernel.layout import (
+    P_KA,
+    P_KB,
+    P_KS,
+    P_KT,
+    P_L,
+    P_RB,
+    P_RT,
+    W_A,
+    W_F,
+    W_JR,
+    W_M,
+    W_OM,
+    W_VAB,
+    W_VBB,
+)
+
+
+@njit(cache=True)
+def joint(j: int, y, dy, jo: int, par, wk, sig, so: int) -> None:
+    """Rates of joint ``j``'s states and its loads on both elements (``so`` < 0: no signals)."""
+    u, lo = j, j + 1
+    au, al = wk[u, W_A:W_A + 3], wk[lo, W_A:W_A + 3]
+    r = wk[u, W_JR:W_JR + 3]
+    for a in range(3):
+        for b in range(3):
+            r[a, b] = al[0, a] * au[0, b] + al[1, a] * au[1, b] + al[2, a] * au[2, b]
+    vb, va = wk[u, W_VBB], wk[lo, W_VAB]
+    wu, wl = wk[u, W_OM], wk[lo, W_OM]
+    mat_vec(r, vb[0], vb[1], vb[2], dy, jo)
+    mat_vec(r, wu[0], wu[1], wu[2], dy, jo + 3)
+    for c in range(3):
+        dy[jo + c] -= va[c]
+        dy[jo + 3 + c] -= wl[c]
+    ks, ka, kb, kt = par[P_KS], par[P_KA], par[P_KB], par[P_KT]
+    rb, rt = par[P_RB], par[P_RT]
+    f0, f1, f2 = ks * y[jo], ks * y[jo + 1], ka * y[jo + 2]
+    m0 = kb * y[jo + 3] + rb * dy[jo + 3]
+    m1 = kb * y[jo + 4] + rb * dy[jo + 4]
+    m2 = kt * y[jo + 5] + rt * dy[jo + 5]
+    half = 0.5 * par[P_L]
+    fl, ml = wk[lo, W_F], wk[lo, W_M]
+    fu, mu = wk[u, W_F], wk[u, W_M]
+    # lower element: +F at A (body l) and +M
+    fl[0] += al[0, 0] * f0 + al[0, 1] * f1 + al[0, 2] * f2
+    fl[1] += al[1, 0] * f0 + al[1, 1] * f1 + al[1, 2] * f2
+    fl[2] += al[2, 0] * f0 + al[2, 1] * f1 + al[2, 2] * f2
+    cross_add(0.0, 0.0, -half, f0, f1, f2, 1.0, ml, 0)
+    ml[0] += m0
+    ml[1] += m1
+    ml[2] += m2
+    # upper element: −Rᵀ·F at B and −Rᵀ·M (A_u·Rᵀ·F = A_l·F in the inertial frame)
+    fu[0] -= al[0, 0] * f0 + al[0, 1] * f1 + al[0, 2] * f2
+    fu[1] -= al[1, 0] * f0 + al[1, 1] * f1 + al[1, 2] * f2
+    fu[2] -= al[2, 0] * f0 + al[2, 1] * f1 + al[2, 2] * f2
+    g0 = r[0, 0] * f0 + r[1, 0] * f1 + r[2, 0] * f2
+    g1 = r[0, 1] * f0 + r[1, 1] * f1 + r[2, 1] * f2
+    g2 = r[0, 2] * f0 + r[1, 2] * f1 + r[2, 2] * f2
+    cross_add(0.0, 0.0, half, g0, g1, g2, -1.0, mu, 0)
+    mu[0] -= r[0, 0] * m0 + r[1, 0] * m1 + r[2, 0] * m2
+    mu[1] -= r[0, 1] * m0 + r[1, 1] * m1 + r[2, 1] * m2
+    mu[2] -= r[0, 2] * m0 + r[1, 2] * m1 + r[2, 2] * m2
+    if so >= 0:
+        sig[so] = kb * y[jo + 3]
+        sig[so + 1] = kb * y[jo + 4]
+        sig[so + 2] = math.hypot(sig[so], sig[so + 1])

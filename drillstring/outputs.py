@@ -1,0 +1,223 @@
+"""Simulation results: named signals, metrics, Parquet/CSV files and plots.
+
+Signals (column names of :meth:`SimulationResult.frame` and of saved files;
+``{j}`` a joint 1…n−1 between elements j and j+1, ``{e}`` an element 1…n,
+``{a|b}`` its top/bottom end point), all SI:
+
+=============================== ======= =============================================
+column                          unit    meaning (spec section)
+=============================== ======= =============================================
+t                               s       time
+hook_load                       N       top spring z force k_top·s_top,z (the file's plot, §10.3)
+support_force_z                 N       total top support z force incl. the damper R1
+wob                             N       bottom spring z force (weight on bit), body frame (§6.2)
+top_speed                       rad/s   element 1 spin ω₁,z (imposed by the top drive)
+top_angle                       rad     element 1 angle ψ₁
+top_torque, top_torque_x/_y     N·m     torque the ideal speed source supplies (MSe1 flow)
+tau, kappa, rho, v              SI      fluid inputs (Pa, Pa·s^n, kg/m³, m/s)
+pulse_x, pulse_y                N       force pulse
+bending_moment_j{j}_x/_y        N·m     elastic bending moment k_b·β (lower element axes)
+bending_moment_j{j}             N·m     its magnitude √(x² + y²)
+contact_force_e{e}_{a|b}        N       magnitude of the wall contact effort at the point
+contact_force_e{e}_{a|b}_x/y/z  N       its components (the file plots ``_x`` of e11 a)
+dmin_e{e}, dmin_e{e}_y          m       fluid-model gap d_min,x and d_min,y (§8.2)
+damping_e{e}, damping_e{e}_y    N·s/m   lateral fluid damper R_x, R_y (§8.3)
+drag_e{e}                       N       axial drag F_a per element (§8.4)
+position_e{e}_x/y/z             m       centre of mass (z = depth below the top)
+angle_e{e}_x/y/z                rad     Cardan angles φ, θ, ψ (§2)
+=============================== ======= =============================================
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from drillstring.errors import SimulationError
+
+#: Signals :meth:`SimulationResult.plot` draws by default (the file's plots, spec §10.3).
+DEFAULT_PLOTS = ("bending_moment_j13_x", "hook_load", "contact_force_e11_a_x", "dmin_e13",
+                 "damping_e13", "top_speed")
+_JOINT = re.compile(r"^bending_moment_j(\d+)$")
+_CONTACT = re.compile(r"^contact_force_e\d+_[ab]$")
+
+
+@dataclass
+class SimulationResult:
+    """Signals on the output grid ``t`` (s) plus the raw states and run statistics.
+
+    ``signals`` is a DataFrame indexed like ``t``; ``states`` (rows = samples)
+    and ``state_names`` are kept in memory but not saved.
+    """
+
+    t: np.ndarray
+    signals: pd.DataFrame
+    states: np.ndarray | None = None
+    state_names: tuple[str, ...] = ()
+    stats: dict = field(default_factory=dict)
+    config: dict | None = None
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name == "t":
+            return self.t
+        if name not in self.signals:
+            raise SimulationError(f"no signal {name!r}; see SimulationResult.signals.columns")
+        return self.signals[name].to_numpy()
+
+    def __repr__(self) -> str:
+        span = f"{self.t[0]:g}–{self.t[-1]:g} s" if self.t.size else "empty"
+        return (f"SimulationResult({span}, {self.t.size} samples, "
+                f"{self.signals.shape[1]} signals)")
+
+    def frame(self, signals=None) -> pd.DataFrame:
+        """DataFrame with a ``t`` column (s) and the chosen (default: all) signal columns."""
+        cols = list(self.signals.columns) if signals is None else list(signals)
+        missing = [c for c in cols if c not in self.signals]
+        if missing:
+            raise SimulationError(f"unknown signal(s) {missing}")
+        out = self.signals[cols].copy()
+        out.insert(0, "t", self.t)
+        return out.reset_index(drop=True)
+
+    def state(self, name: str) -> np.ndarray:
+        """One raw state over time (names from :func:`drillstring.kernel.layout.build_layout`)."""
+        if self.states is None or name not in self.state_names:
+            raise SimulationError(f"no state {name!r} in this result")
+        return self.states[:, self.state_names.index(name)]
+
+    def metrics(self, after: float | None = None) -> dict[str, float]:
+        """Case-study metrics over samples with t ≥ ``after`` (s; default: all).
+
+        Bending moment (N·m, magnitude) per joint: ``bending_moment_j{j}_std``,
+        ``_p2p``; contact over all end points: ``contact_count`` (onsets),
+        ``contact_duration`` (s, summed over points), ``contact_impulse``
+        (N·s, ∫|F| dt summed), ``contact_peak`` (N); ``hook_load_mean``/``_std``,
+        ``wob_mean``/``_std`` (N).
+        """
+        mask = np.ones(self.t.size, bool) if after is None else self.t >= after
+        if mask.sum() < 2:
+            raise SimulationError(
+                f"metrics(after={after}): fewer than 2 samples after that time "
+                f"(result ends at {self.t[-1] if self.t.size else 0:g} s)")
+        t = self.t[mask]
+        dt = np.gradient(t)
+        sig = self.signals.loc[mask]
+        out: dict[str, float] = {}
+        for col in sig.columns:
+            if _JOINT.match(col):
+                x = sig[col].to_numpy()
+                out[f"{col}_std"] = float(np.std(x))
+                out[f"{col}_p2p"] = float(np.ptp(x))
+        count = duration = impulse = peak = 0.0
+        for col in sig.columns:
+            if _CONTACT.match(col):
+                f = sig[col].to_numpy()
+                on = f > 0.0
+                count += float(np.count_nonzero(on[1:] & ~on[:-1]) + int(on[0]))
+                duration += float(np.sum(dt[on]))
+                impulse += float(np.sum(f * dt))
+                peak = max(peak, float(f.max()))
+        out.update(contact_count=count, contact_duration=duration, contact_impulse=impulse,
+                   contact_peak=peak)
+        for name in ("hook_load", "wob"):
+            x = sig[name].to_numpy()
+            out[f"{name}_mean"] = float(np.mean(x))
+            out[f"{name}_std"] = float(np.std(x))
+        return out
+
+    def save(self, path: str | os.PathLike, force: bool = False) -> Path:
+        """Write ``.parquet`` or ``.csv`` (by extension) atomically; refuses to overwrite.
+
+        Parquet files carry the run statistics and config as JSON metadata.
+        """
+        from rsm.fileio import write_bytes_atomic, write_text_atomic
+
+        p = Path(path)
+        frame = self.frame()
+        suffix = p.suffix.lower()
+        if suffix == ".csv":
+            return _wrap(lambda: write_text_atomic(p, frame.to_csv(index=False), force=force))
+        if suffix in (".parquet", ".pq"):
+            import io
+
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+
+            table = pa.Table.from_pandas(frame, preserve_index=False)
+            meta = {b"drillstring": json.dumps(
+                {"stats": _jsonable(self.stats), "config": self.config}).encode()}
+            table = table.replace_schema_metadata({**(table.schema.metadata or {}), **meta})
+            buf = io.BytesIO()
+            pq.write_table(table, buf)
+            return _wrap(lambda: write_bytes_atomic(p, buf.getvalue(), force=force))
+        raise SimulationError(f"{p}: unknown result format {p.suffix!r}; use .parquet or .csv")
+
+    def plot(self, signals=None, path: str | os.PathLike | None = None, after: float = 0.0):
+        """One panel per signal against time (default: the file's plots); PNG if ``path``."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        names = [s for s in (signals or DEFAULT_PLOTS) if s in self.signals]
+        if not names:
+            raise SimulationError(f"none of the signals {signals} are in this result")
+        fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.2 * len(names)), sharex=True,
+                                 squeeze=False)
+        mask = self.t >= after
+        for ax, name in zip(axes[:, 0], names):
+            ax.plot(self.t[mask], self.signals[name].to_numpy()[mask], lw=0.8)
+            ax.set_ylabel(name, fontsize=8)
+            ax.grid(alpha=0.3)
+        axes[-1, 0].set_xlabel("t [s]")
+        fig.tight_layout()
+        if path is not None:
+            Path(path).parent.mkdir(parents=True, exist_ok=True)
+            fig.savefig(path, dpi=110)
+            plt.close(fig)
+        return fig
+
+
+def _wrap(write):
+    from rsm.errors import RsmError
+
+    try:
+        return write()
+    except RsmError as exc:
+        raise SimulationError(str(exc)) from exc
+
+
+def _jsonable(d):
+    return json.loads(json.dumps(d, default=lambda o: o.tolist() if hasattr(o, "tolist")
+                                 else str(o)))
+
+
+def load_result(path: str | os.PathLike) -> SimulationResult:
+    """Read a result written by :meth:`SimulationResult.save` (states are not stored)."""
+    p = Path(path)
+    if not p.exists():
+        raise SimulationError(f"{p}: result file not found")
+    stats, config = {}, None
+    if p.suffix.lower() == ".csv":
+        frame = pd.read_csv(p)
+    elif p.suffix.lower() in (".parquet", ".pq"):
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(p)
+        meta = (table.schema.metadata or {}).get(b"drillstring")
+        if meta:
+            info = json.loads(meta)
+            stats, config = info.get("stats", {}), info.get("config")
+        frame = table.to_pandas()
+    else:
+        raise SimulationError(f"{p}: unknown result format {p.suffix!r}; use .parquet or .csv")
+    if "t" not in frame:
+        raise SimulationError(f"{p}: no 't' column; not a drillstring result")
+    t = frame.pop("t").to_numpy()
+    return SimulationResult(t, frame, stats=stats, config=config)

@@ -1,0 +1,52 @@
+"""The Python entry point: ``simulate(config)`` → :class:`~drillstring.SimulationResult`.
+
+Examples
+--------
+>>> from drillstring import presets
+>>> cfg = presets.reference_2022(damping=10000.0, drag=None, buoyancy=False)
+>>> res = simulate(cfg, t_end=0.05, output_rate=200)
+>>> round(float(res["top_speed"][1]), 3)   # spec §13.2-2: ω₁ starts at 10.02 rad/s
+10.019
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from drillstring.errors import SimulationError
+from drillstring.integrate import integrate, signals_at
+from drillstring.kernel.build import build_model
+from drillstring.outputs import SimulationResult
+
+
+def simulate(config, t_end: float | None = None, method: str = "auto", rtol: float = 1e-5,
+             progress: bool = False, atol: float | None = None,
+             output_rate: float | None = None, h: float | None = None,
+             y0: np.ndarray | None = None) -> SimulationResult:
+    """Run ``config`` (a :class:`~drillstring.StringConfig`) from rest to ``t_end`` s.
+
+    ``t_end``/``output_rate`` default to the config's; ``method`` is one of
+    :data:`drillstring.integrate.METHODS` (``"auto"`` = the error-controlled
+    Rosenbrock-W reference); ``h`` is the fixed step (s) of ``"rosw-fixed"``;
+    ``y0`` an initial state (default: the file's all-zero state). A blow-up
+    raises :class:`SimulationError` naming time, element and quantity, with
+    the result up to that point in ``exc.partial``.
+    """
+    t_end = float(config.t_end if t_end is None else t_end)
+    rate = float(config.output_rate if output_rate is None else output_rate)
+    km = build_model(config, t_end)
+    sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
+                    progress=progress, y0=y0, h=h)
+    sig = np.zeros((sol.t.size, len(km.signal_names)))
+    signals_at(sol.t, np.ascontiguousarray(sol.y), km.arrays, sig)
+    result = SimulationResult(
+        t=sol.t, signals=pd.DataFrame(sig, columns=list(km.signal_names)), states=sol.y,
+        state_names=km.state_names, stats={**sol.stats, "t_end": t_end, "rtol": rtol},
+        config=config.to_dict())
+    if sol.message is not None:
+        raise SimulationError(f"simulation stopped: {sol.message}; the result up to "
+                              f"t = {sol.t[-1] if sol.t.size else 0:.6g} s is in exc.partial. "
+                              "Try a smaller rtol, a drag guard or other inputs.",
+                              partial=result)
+    return result
