@@ -253,11 +253,17 @@ def _refine(m: ResponseModel, x: np.ndarray, sign: float, lo, hi, free, rng, sta
             return math.inf
         return float(sign * m.transform.inverse(eta)[0])
 
+    bounds = list(zip(lo[free], hi[free], strict=True))
     for i in order:
+        # Powell copes with the infinite penalty beyond a pole; L-BFGS-B then
+        # lands exactly on active bounds (extremes of polynomials sit on faces).
+        z, fz = x[i, free], float(f[i])
         with np.errstate(all="ignore"):
-            res = optimize.minimize(objective, x[i, free], method="Powell",
-                                    bounds=list(zip(lo[free], hi[free], strict=True)))
-        if np.isfinite(res.fun) and res.fun < best_f:
-            best_f = float(res.fun)
-            best_x[free] = res.x
+            for method in ("Powell", "L-BFGS-B"):
+                res = optimize.minimize(objective, z, method=method, bounds=bounds)
+                if np.isfinite(res.fun) and res.fun < fz:
+                    z, fz = res.x, float(res.fun)
+        if fz < best_f:
+            best_f = fz
+            best_x[free] = z
     return best_x, best_f

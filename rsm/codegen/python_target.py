@@ -86,7 +86,7 @@ def _predict_loop({args}, out):
 
 def _columns(values):
     cols = np.broadcast_arrays(*[np.asarray(a, dtype=np.float64) for a in values])
-    return [np.ascontiguousarray(c) for c in cols]
+    return [np.array(c) for c in cols]
 
 
 def linear_predictor({args}):
