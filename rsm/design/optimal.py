@@ -204,11 +204,17 @@ class _Exchange:
             W = box_moments(terms, np.ones(self.k))
         self.W = pad_blocks(W, n_block_cols)
         self.p = self.W.shape[0]
+        # Coordinate exchange changes one factor at a time: a trial row is the product of
+        # the other factors' powers (fixed) and the grid levels' powers of this factor.
+        self.exponents = np.array(terms, dtype=float)
+        self.level_powers = self.levels[None, :, None] ** self.exponents.T[:, None, :]
 
     def rows(self, points: np.ndarray) -> np.ndarray:
         """Model rows of new-block points: intercept, the new block's codes, terms."""
-        T = model_matrix(points, self.terms)
-        codes = np.broadcast_to(self.block_code, (len(points), self.block_code.size))
+        return self._with_block_codes(model_matrix(points, self.terms))
+
+    def _with_block_codes(self, T: np.ndarray) -> np.ndarray:
+        codes = np.broadcast_to(self.block_code, (len(T), self.block_code.size))
         return np.column_stack([T[:, :1], codes, T[:, 1:]])
 
     def start(self, n_new: int, rng: np.random.Generator) -> np.ndarray:
@@ -217,10 +223,10 @@ class _Exchange:
         return rng.choice(self.levels, size=(n_new, self.k))
 
     def score(self, G: np.ndarray, A: np.ndarray, B: np.ndarray | None) -> np.ndarray:
-        gag = np.einsum("ij,jk,ik->i", G, A, G)
+        gag = ((G @ A) * G).sum(axis=1)
         if B is None:
             return gag
-        return np.einsum("ij,jk,ik->i", G, B, G) / (1.0 + gag)
+        return ((G @ B) * G).sum(axis=1) / (1.0 + gag)
 
     def value(self, M: np.ndarray) -> float:
         """Criterion to maximise: log det M, or minus the average variance (ridged)."""
@@ -261,9 +267,11 @@ class _Exchange:
                 best_x, best_g = self.candidates[j].copy(), self.candidate_rows[j]
             return best_x, best_g
         for col in range(self.k):
+            powers = best_x[None, :] ** self.exponents
+            others = np.prod(np.delete(powers, col, axis=1), axis=1)
+            G = self._with_block_codes(others[None, :] * self.level_powers[col])
             trial = np.repeat(best_x[None, :], self.levels.size, axis=0)
             trial[:, col] = self.levels
-            G = self.rows(trial)
             s = self.score(G, A, B)
             j = int(np.argmax(s))
             if s[j] > current * (1 + 1e-9) + 1e-12:
