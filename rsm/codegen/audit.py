@@ -263,7 +263,17 @@ def _refine(m: ResponseModel, x: np.ndarray, sign: float, lo, hi, free, rng, sta
                 res = optimize.minimize(objective, z, method=method, bounds=bounds)
                 if np.isfinite(res.fun) and res.fun < fz:
                     z, fz = res.x, float(res.fun)
+            # Optimisers stop a tolerance short of a bound; snap onto the face.
+            snapped = _snap(z, lo[free], hi[free])
+            f_snapped = objective(snapped)
+            if f_snapped <= fz:
+                z, fz = snapped, f_snapped
         if fz < best_f:
             best_f = fz
             best_x[free] = z
     return best_x, best_f
+
+
+def _snap(z: np.ndarray, lo: np.ndarray, hi: np.ndarray, rel: float = 1e-6) -> np.ndarray:
+    tol = rel * (hi - lo)
+    return np.where(z - lo < tol, lo, np.where(hi - z < tol, hi, z))

@@ -53,6 +53,7 @@ def symbol(name: str) -> str:
 
 def _number(value: float) -> str:
     mantissa, _, exp = number(value).partition("e")
+    mantissa = mantissa.removesuffix(".0")
     return f"{mantissa} \\times 10^{{{int(exp)}}}" if exp else mantissa
 
 

@@ -24,7 +24,7 @@ Examples
 >>> m = ResponseModel(factors=(Factor("x", 0, 1),), response="y",
 ...     terms=("Intercept", "x"), coefficients_actual={"Intercept": 1.0, "x": 2.0})
 >>> src = python_module(m, "demo")
->>> "def predict_scalar(x):" in src and "return 1.0 + 2.0*x" in src
+>>> "def predict_scalar(x):" in src and "eta = 1.0 + 2.0*x" in src
 True
 """
 

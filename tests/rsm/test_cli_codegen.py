@@ -1,0 +1,55 @@
+"""``drillrsm codegen``: every target from a model file, atomic writes, --force, --audit."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import rsm
+from rsm.cli.main import main
+from rsm.codegen.compile import load_module
+
+DRAG = str(rsm.datasets.path("models/drag_eq7"))
+
+
+@pytest.mark.parametrize("target", ["python", "c", "modelica", "sidops", "latex"])
+def test_every_target_writes_a_file(tmp_path, target, capsys):
+    out = tmp_path / f"drag_model.{target}"
+    assert main(["codegen", DRAG, "--target", target, "-o", str(out)]) == 0
+    text = out.read_text()
+    assert "0.458515" in text  # the intercept of Eq. 7 (published-models.md)
+    assert f"wrote {out}" in capsys.readouterr().err
+
+
+def test_refuses_to_overwrite_without_force(tmp_path, capsys):
+    out = tmp_path / "model.h"
+    out.write_text("mine")
+    assert main(["codegen", DRAG, "--target", "c", "-o", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err and out.read_text() == "mine"
+    assert main(["codegen", DRAG, "--target", "c", "-o", str(out), "--force"]) == 0
+    assert "double F_axial(" in out.read_text()
+
+
+def test_audit_report_and_domain_in_the_module(tmp_path, capsys):
+    out = tmp_path / "drag_sim.py"
+    argv = ["codegen", DRAG, "-o", str(out), "--audit", "--box", "dmin=0.03646",
+            "--bound", "1930", "--samples", "4096", "--json"]
+    assert main(argv) == 0
+    err = capsys.readouterr().err
+    report = json.loads(err[: err.rindex("}") + 1])
+    # Reference notes (published-models.md): P <= 0 on about 0.9 % of this box.
+    assert 0.006 < report["fraction_outside_transform"] < 0.012 and report["maximum"] == "inf"
+    module = load_module(out)
+    assert module.DOMAIN["box"]["dmin"] == (0.03646, 0.03646) and module.DOMAIN["bound"] == 1930
+
+
+def test_stdout_and_bad_input(tmp_path, capsys):
+    assert main(["codegen", DRAG, "--target", "sidops"]) == 0
+    assert "F_axial = 1.0/(eta*eta) - 6.0;" in capsys.readouterr().out
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    assert main(["codegen", str(bad), "--target", "c"]) == 2
+    assert "not valid JSON" in capsys.readouterr().err
+    assert main(["codegen", DRAG, "--audit", "--box", "rho=lots"]) == 2
+    assert "NAME=LOW:HIGH" in capsys.readouterr().err
