@@ -1,0 +1,111 @@
+"""``drillrsm design``: the README's main command, every kind, --help, errors, no overwrite."""
+
+import re
+import shlex
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+import rsm
+from rsm.cli.main import build_parser, main
+
+ROOT = Path(__file__).resolve().parents[2]
+FACTORS = ["--factor", "dmin:0:36.5:mm", "--factor", "tau:0:10:Pa", "--factor",
+           "kappa:0:2:Pa.s^n", "--factor", "rho:800:1500:kg/m^3", "--factor", "v:0:1.5:m/s"]
+
+
+def readme_main_command() -> list[str]:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    line = re.search(r"\.venv/bin/drillrsm (design .*)", text).group(1)
+    return shlex.split(line)
+
+
+def test_readme_command_writes_the_48_run_face_centred_ccd(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    argv = readme_main_command()
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "kind: central-composite" in out and "runs: 48" in out and "alpha: 1" in out
+    assert "run sheet: design-output/runs.csv" in out
+    sheet = pd.read_csv(tmp_path / "design-output" / "runs.csv")
+    assert len(sheet) == 48 and list(sheet.columns[3:]) == ["dmin", "tau", "kappa", "rho", "v"]
+    d = rsm.Design.load(tmp_path / "design-output" / "runs.csv")
+    assert d.seed == 2022 and d.factors[3].unit == "kg/m^3"
+    # --force is in the README command, so running it again succeeds.
+    assert main(argv) == 0
+
+
+def test_refuses_to_overwrite_without_force(tmp_path, capsys):
+    out = str(tmp_path / "runs.csv")
+    assert main(["design", "bbd", *FACTORS[:6], "--seed", "1", "-o", out]) == 0
+    assert main(["design", "bbd", *FACTORS[:6], "--seed", "2", "-o", out]) == 2
+    assert "exists" in capsys.readouterr().err
+    assert rsm.Design.load(out).seed == 1
+
+
+def test_each_kind(tmp_path, capsys):
+    o = str(tmp_path / "a.csv")
+    assert main(["design", "ccd", *FACTORS, "--fraction", "V", "--center", "4", "-o", o]) == 0
+    assert "alpha: 2 (rotatable)" in capsys.readouterr().out
+    assert len(pd.read_csv(o)) == 16 + 10 + 4
+    f = str(tmp_path / "f.csv")
+    assert main(["design", "factorial", *FACTORS, "--fraction", "V", "--no-randomize",
+                 "-o", f]) == 0
+    assert "resolution 5" in capsys.readouterr().out
+    assert pd.read_csv(f)["run_order"].tolist() == list(range(1, 17))
+    b = str(tmp_path / "b.csv")
+    assert main(["design", "bbd", *FACTORS[:8], "--blocks", "-o", b]) == 0
+    assert rsm.Design.load(b).n_blocks == 3
+
+
+def test_optimal_augments_a_saved_design_and_evaluates(tmp_path, capsys):
+    base = str(tmp_path / "fcd.csv")
+    assert main(["design", "ccd", *FACTORS[:6], "--face", "faced", "--seed", "1", "-o",
+                 base]) == 0
+    aug = str(tmp_path / "aug.csv")
+    assert main(["design", "optimal", "--augment", base, "--model", "cubic", "--runs", "30",
+                 "--seed", "2", "--evaluate", "cubic", "-o", aug]) == 0
+    out = capsys.readouterr().out
+    assert "Aliased terms: none" in out and "runs: 30 in 2 block(s)" in out
+    terms = str(tmp_path / "t.csv")
+    assert main(["design", "optimal", *FACTORS[:4], "--model", "dmin,tau,dmin*tau,tau^2",
+                 "--runs", "6", "--criterion", "I", "-o", terms]) == 0
+    assert rsm.Design.load(terms).info["criterion"] == "I"
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["bbd", "--factor", "a:0:1", "--factor", "b:0:1"], "3 to 7 factors"),
+        (["ccd", "--factor", "a:1:0", "--factor", "b:0:1"], "must be below high"),
+        (["ccd", "--factor", "a:0:1", "--factor", "a:0:1"], "duplicate factor names"),
+        (["ccd", "--factor", "a:0:1", "--factor", "b:0:1", "--alpha", "big"], "unknown alpha"),
+        (["optimal", "--factor", "a:0:1", "--model", "cubic", "--runs", "3"], "at least 4"),
+        (["optimal", "--model", "linear", "--runs", "3"], "give the factors"),
+    ],
+)
+def test_bad_input_is_a_one_line_error(tmp_path, capsys, args, message):
+    assert main(["design", *args, "-o", str(tmp_path / "x.csv")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.startswith("drillrsm design: error:")
+    assert not (tmp_path / "x.csv").exists()
+
+
+def _subparser(parser, name):
+    (choices,) = [a.choices for a in parser._actions if getattr(a, "choices", None)
+                  and isinstance(a.choices, dict)]
+    return choices[name]
+
+
+@pytest.mark.parametrize("kind", ["bbd", "ccd", "factorial", "optimal"])
+def test_help_documents_every_option(kind, capsys):
+    parser = _subparser(_subparser(build_parser(), "design"), kind)
+    undocumented = [a.option_strings for a in parser._actions if not a.help]
+    assert undocumented == []
+    with pytest.raises(SystemExit) as exc:
+        main(["design", kind, "--help"])
+    assert exc.value.code == 0
+    text = capsys.readouterr().out
+    for option in ("--factor", "--output", "--force", "--seed", "--no-randomize"):
+        assert option in text
