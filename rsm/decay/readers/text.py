@@ -1,0 +1,182 @@
+"""Shared reading machinery: decoding, located errors, numeric tables, column choice."""
+
+from __future__ import annotations
+
+import os
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from rsm.decay.trace import Trace
+from rsm.decay.units import time_factor, to_si
+from rsm.errors import RsmError
+
+#: largest file a reader accepts (a decay trace is far smaller)
+MAX_BYTES = 512 * 1024 * 1024
+
+
+class DecayReadWarning(UserWarning):
+    """A reader repaired something (e.g. dropped a truncated last row) and said so."""
+
+
+def located(path: str, line: int, column: int | None, message: str) -> RsmError:
+    """``RsmError("file, line L, column C: message")``.
+
+    Examples
+    --------
+    >>> str(located("a.out", 7, 2, "not a number: 'x'"))
+    "a.out, line 7, column 2: not a number: 'x'"
+    """
+    col = f", column {column}" if column is not None else ""
+    return RsmError(f"{path}, line {line}{col}: {message}")
+
+
+def read_lines(path: str | os.PathLike) -> list[str]:
+    """Text lines of ``path`` (UTF-8, falling back to Latin-1); binary files refused."""
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+        if size > MAX_BYTES:
+            raise RsmError(f"{p}: {size} bytes is too large for a decay trace")
+        data = p.read_bytes()
+    except OSError as exc:
+        raise RsmError(f"{p}: cannot read: {exc.strerror or exc}") from exc
+    if b"\x00" in data:
+        line = data[: data.index(b"\x00")].count(b"\n") + 1
+        raise located(str(p), line, None, "NUL byte: this is a binary file, not a text export")
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        text = data.decode("latin-1")
+    return text.splitlines()
+
+
+def to_float(token: str, decimal: str = ".") -> float:
+    """One numeric field; ``ValueError`` if it is not a finite number."""
+    if decimal == ",":
+        token = token.replace(",", ".")
+    value = float(token)
+    if not np.isfinite(value):
+        raise ValueError(token)
+    return value
+
+
+def numeric_rows(
+    path: str,
+    rows: Sequence[list[str]],
+    first_line: int,
+    names: Sequence[str],
+    decimal: str = ".",
+    lines: Sequence[int] | None = None,
+) -> np.ndarray:
+    """Rows of tokens → float array (n_rows × len(names)).
+
+    A last row with the wrong field count or an unreadable number is a run cut
+    short: dropped with a :class:`DecayReadWarning`. Anywhere else the error
+    names the file, line and column. ``lines`` gives each row's line number
+    (default consecutive from ``first_line``).
+    """
+    ncol = len(names)
+    lineno = list(lines) if lines is not None else list(range(first_line, first_line + len(rows)))
+    out = np.empty((len(rows), ncol))
+    for i, toks in enumerate(rows):
+        try:
+            if len(toks) != ncol:
+                raise ValueError(f"{len(toks)} fields, the header has {ncol}")
+            out[i] = [to_float(tok, decimal) for tok in toks]
+        except ValueError as exc:
+            if i == len(rows) - 1 and i > 0:
+                warnings.warn(
+                    f"{path}, line {lineno[i]}: truncated last row dropped (run cut short?)",
+                    DecayReadWarning,
+                    stacklevel=3,
+                )
+                return out[:i]
+            raise _bad_field(path, lineno[i], toks, names, decimal, exc) from None
+    return out
+
+
+def _bad_field(path, line, toks, names, decimal, exc) -> RsmError:
+    if len(toks) != len(names):
+        return located(path, line, None, f"{exc} ({', '.join(names)})")
+    for j, tok in enumerate(toks):
+        try:
+            to_float(tok, decimal)
+        except ValueError:
+            return located(path, line, j + 1, f"{tok!r} in column {names[j]!r} is not a finite "
+                           "number")
+    return located(path, line, None, str(exc))
+
+
+def pick_column(path: str, names: Sequence[str], want: str | int | None, role: str,
+                default: int | None) -> int:
+    """Index of a column chosen by exact name, unique substring, or 0-based index."""
+    if want is None:
+        if default is None:
+            raise RsmError(f"{path}: cannot tell which column is the {role}; columns are "
+                           f"{list(names)} — pass {role}=NAME or index")
+        return default
+    if isinstance(want, int) or (isinstance(want, str) and want.lstrip("-").isdigit()):
+        k = int(want)
+        if not -len(names) <= k < len(names):
+            raise RsmError(f"{path}: {role} column index {k} out of range 0..{len(names) - 1}")
+        return k % len(names)
+    if want in names:
+        return list(names).index(want)
+    hits = [i for i, n in enumerate(names) if want.lower() in n.lower()]
+    if len(hits) == 1:
+        return hits[0]
+    raise RsmError(
+        f"{path}: {role} column {want!r} {'is ambiguous' if hits else 'not found'}; "
+        f"columns are {list(names)}"
+    )
+
+
+def keep_last_per_key(key: np.ndarray) -> tuple[np.ndarray, int]:
+    """Indices keeping the last row of each key value, sorted by key → (idx, n_dropped).
+
+    Examples
+    --------
+    >>> keep_last_per_key(np.array([1, 2, 3, 2, 3, 4.0]))
+    (array([0, 3, 4, 5]), 2)
+    """
+    rev = key[::-1]
+    _, first_in_rev = np.unique(rev, return_index=True)
+    idx = np.sort(key.size - 1 - first_in_rev)
+    idx = idx[np.argsort(key[idx], kind="stable")]
+    return idx, int(key.size - idx.size)
+
+
+def build_trace(
+    path: str,
+    t: np.ndarray,
+    x: np.ndarray,
+    time_unit: str,
+    signal_unit: str,
+    unit: str | None,
+    fmt: str,
+    meta: dict,
+) -> Trace:
+    """Scale to SI (``unit`` overrides the file's signal unit) and validate."""
+    src_unit = unit if unit is not None else signal_unit
+    si_unit, factor = to_si(src_unit) if src_unit else ("", 1.0)
+    t_factor = time_factor(time_unit, path)
+    meta = {**meta, "original_unit": src_unit, "scale": factor, "original_time_unit":
+            time_unit or "s"}
+    if not src_unit:
+        meta["unit_note"] = "the file carries no unit; pass unit=... to convert to SI"
+    elif si_unit == src_unit and factor == 1.0 and si_unit not in ("m", "N", "Pa", "rad"):
+        meta["unit_note"] = f"unit {src_unit!r} not recognised; values kept as they are"
+    t = t * t_factor
+    if t.size >= 2:
+        steps = np.diff(t)
+        if np.any(steps <= 0):
+            k = int(np.argmax(steps <= 0))
+            raise RsmError(f"{path}: time does not increase after t={t[k]:.9g} s (data row "
+                           f"{k + 2}); sort the file or remove the repeated block")
+        meta.setdefault("solver_step", float(np.median(steps)))
+    if t.size < 3:
+        raise RsmError(f"{path}: only {t.size} data rows; a decay trace needs many cycles")
+    return Trace(t, x * factor, unit=si_unit, source_format=fmt, meta=meta, path=path)

@@ -1,0 +1,74 @@
+"""Sampling helpers shared by the estimators: uniform grid, dominant frequency, decimation."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.signal import butter, sosfiltfilt
+
+
+def uniform(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(t, x)`` on a uniform grid of the median step (interpolated only if jittered).
+
+    Adaptive time stepping (Fluent) or logger jitter makes the step uneven;
+    spectral and pencil methods need it even.
+
+    Examples
+    --------
+    >>> tu, xu = uniform(np.array([0.0, 0.1, 0.25, 0.3]), np.arange(4.0))
+    >>> np.round(tu, 3).tolist()
+    [0.0, 0.1, 0.2, 0.3]
+    """
+    steps = np.diff(t)
+    dt = float(np.median(steps))
+    if np.max(np.abs(steps - dt)) <= 1e-6 * dt:
+        return t, x
+    grid = t[0] + dt * np.arange(int(np.floor((t[-1] - t[0]) / dt + 1e-9)) + 1)
+    return grid, np.interp(grid, t, x)
+
+
+def dominant_frequency(t: np.ndarray, x: np.ndarray) -> float:
+    """Frequency (Hz) of the largest spectral peak of the linearly detrended signal.
+
+    No taper (a Hann window would erase the start of a decay, where its energy
+    is), zero padding and a parabolic fit on the log magnitude give a start
+    value good to a fraction of a bin; below two cycles per record is ignored.
+
+    Examples
+    --------
+    >>> t = np.arange(0, 4, 0.01)
+    >>> round(dominant_frequency(t, np.exp(-t) * np.cos(2 * np.pi * 4.2 * t)), 2)
+    4.2
+    """
+    tu, xu = uniform(t, x)
+    dt = float(tu[1] - tu[0])
+    y = xu - np.polyval(np.polyfit(tu - tu[0], xu, 1), tu - tu[0])
+    n = max(1 << int(np.ceil(np.log2(2 * y.size))), 4096)
+    spec = np.abs(np.fft.rfft(y, n))
+    spec[: int(np.ceil(2.0 * n / y.size)) + 1] = 0.0
+    k = int(np.argmax(spec))
+    if 0 < k < spec.size - 1:
+        a, b, c = np.log(spec[k - 1 : k + 2] + 1e-300)
+        k = k + 0.5 * (a - c) / (a - 2 * b + c)
+    return float(k / (n * dt))
+
+
+def decimated(
+    t: np.ndarray, x: np.ndarray, f0: float, per_cycle: float = 16.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Zero-phase low-pass at 4·f0 and keep every q-th sample (≥ ``per_cycle`` per cycle).
+
+    Only used for start values (pencil poles); final fits use the raw samples.
+
+    Examples
+    --------
+    >>> t = np.arange(0, 2, 0.001)
+    >>> len(decimated(t, np.cos(2 * np.pi * 5 * t), 5.0)[0])
+    167
+    """
+    tu, xu = uniform(t, x)
+    fs = 1.0 / float(tu[1] - tu[0])
+    q = int(fs // (per_cycle * f0))
+    if q < 2:
+        return tu, xu
+    sos = butter(4, 4 * f0 / (0.5 * fs), output="sos")
+    return tu[::q], sosfiltfilt(sos, xu)[::q]
