@@ -17,22 +17,18 @@ True
 
 from __future__ import annotations
 
-from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines
+from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines, target_names
 from rsm.codegen.expression import as_model, back_transform, horner, render
 from rsm.codegen.names import (
     ascii_lines,
     block_comment_text,
-    distinct,
-    identifier,
-    unique_identifiers,
 )
 
 
 def c_source(model, name: str | None = None) -> str:
     """C99 header text for ``model``; the function is named ``name`` (default: the response)."""
     m = as_model(model)
-    args = unique_identifiers(m.factor_names)
-    func = distinct(identifier(name or m.response, "function name"), args)
+    args, func = target_names(m, name, "function name")
     params = ", ".join(f"double {a}" for a in args)
     guard = f"{func.upper()}_H"
     impl = f"{func.upper()}_IMPLEMENTATION"

@@ -18,7 +18,14 @@ import datetime
 import textwrap
 
 from rsm.codegen.expression import number
+from rsm.codegen.names import distinct, identifier, unique_identifiers
 from rsm.model import ResponseModel
+
+
+def target_names(model: ResponseModel, name: str | None, what: str) -> tuple[tuple[str, ...], str]:
+    """Safe argument identifiers (factor order) and a distinct function/output name."""
+    args = unique_identifiers(model.factor_names)
+    return args, distinct(identifier(name or model.response, what), args)
 
 
 def equation(model: ResponseModel) -> str:

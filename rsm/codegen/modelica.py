@@ -16,23 +16,20 @@ end y;
 
 from __future__ import annotations
 
-from rsm.codegen.describe import equation_lines, provenance_lines
+from rsm.codegen.describe import equation_lines, provenance_lines, target_names
 from rsm.codegen.expression import as_model, back_transform, horner, number, render
 from rsm.codegen.names import (
     ascii_lines,
     block_comment_text,
     distinct,
-    identifier,
     quoted_string,
-    unique_identifiers,
 )
 
 
 def modelica(model, name: str | None = None) -> str:
     """Modelica ``function`` text; named ``name`` (default: the response)."""
     m = as_model(model)
-    args = unique_identifiers(m.factor_names)
-    func = distinct(identifier(name or m.response, "function name"), args)
+    args, func = target_names(m, name, "function name")
     out_name = distinct("y", (*args, func))
     unit = m.response_unit or "no unit given"
     doc = [*equation_lines(m, indent=""), *provenance_lines(m)]

@@ -16,16 +16,15 @@ True
 
 from __future__ import annotations
 
-from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines
+from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines, target_names
 from rsm.codegen.expression import as_model, back_transform, horner, render
-from rsm.codegen.names import ascii_lines, distinct, identifier, line_comments, unique_identifiers
+from rsm.codegen.names import ascii_lines, line_comments
 
 
 def sidops(model, name: str | None = None) -> str:
     """20-sim equation text; the output signal is named ``name`` (default: the response)."""
     m = as_model(model)
-    args = unique_identifiers(m.factor_names)
-    out = distinct(identifier(name or m.response, "output name"), args)
+    args, out = target_names(m, name, "output name")
     header = [
         f"Response-surface model of {m.response} [{m.response_unit or 'no unit given'}]",
         f"input signals: {', '.join(args)}; output signal: {out}",
