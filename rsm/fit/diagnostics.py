@@ -21,6 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 import scipy.linalg
+import scipy.linalg.lapack
 
 
 def run_diagnostics(X: np.ndarray, z: np.ndarray, labels: Sequence[str]) -> pd.DataFrame:
@@ -33,7 +34,7 @@ def run_diagnostics(X: np.ndarray, z: np.ndarray, labels: Sequence[str]) -> pd.D
     h = np.einsum("ij,ij->i", q, q)
     df = n - p
     s2 = float(e @ e) / df if df > 0 else np.nan
-    r_inv = scipy.linalg.solve_triangular(r, np.eye(p))
+    r_inv = scipy.linalg.lapack.dtrtri(r, lower=0)[0]
     v = r_inv @ r_inv.T
     with np.errstate(divide="ignore", invalid="ignore"):
         one_minus_h = np.where(h < 1 - 1e-10, 1 - h, np.nan)
@@ -43,11 +44,10 @@ def run_diagnostics(X: np.ndarray, z: np.ndarray, labels: Sequence[str]) -> pd.D
         cooks = internal**2 * h / (p * one_minus_h)
         dffits = external * np.sqrt(h / one_minus_h)
         dfbetas = (X @ v) * (e / one_minus_h)[:, None] / np.sqrt(np.outer(s2_i, np.diag(v)))
-    out = pd.DataFrame({
+    columns = {
         "actual": z, "predicted": fitted, "residual": e, "leverage": h,
         "int_studentized": internal, "ext_studentized": external, "cooks_d": cooks,
         "dffits": dffits,
-    }, index=pd.RangeIndex(1, n + 1, name="run"))
-    for j, label in enumerate(labels):
-        out[f"dfbetas[{label}]"] = dfbetas[:, j]
-    return out
+    }
+    columns.update({f"dfbetas[{label}]": dfbetas[:, j] for j, label in enumerate(labels)})
+    return pd.DataFrame(columns, index=pd.RangeIndex(1, n + 1, name="run"))

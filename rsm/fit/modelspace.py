@@ -22,6 +22,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -47,11 +48,11 @@ class ModelSpace:
     n_block: int
     aliased: dict[str, list[tuple[str, float]]] = field(default_factory=dict)
 
-    @property
+    @cached_property
     def term_labels(self) -> list[str]:
         return [term_label(t, self.names) for t in self.terms]
 
-    @property
+    @cached_property
     def labels(self) -> list[str]:
         labels = self.term_labels
         return labels[:1] + [f"Block[{j + 1}]" for j in range(self.n_block)] + labels[1:]

@@ -5,7 +5,7 @@ quantity the ANOVA needs (coefficients, residual SS, the unscaled covariance
 ``(XᵀX)⁻¹ = R⁻¹R⁻ᵀ`` and therefore every single-term partial SS) follows from
 these p×p pieces. Removing a column re-triangularises ``R`` without the
 column (a p×(p−1) problem) instead of refitting the n×p matrix, which is what
-makes elimination over a cubic in five factors fast.
+makes elimination over a cubic in five factors fast (:class:`Elimination`).
 
 Examples
 --------
@@ -15,17 +15,21 @@ Examples
 >>> ls = LeastSquares.fit(X, 1.0 + 2.0 * x)
 >>> np.round(ls.beta, 12).tolist(), round(ls.sse, 12)
 ([1.0, 2.0], 0.0)
->>> ls.drop(1).beta.round(12).tolist()
-[2.0]
+>>> el = Elimination(ls)
+>>> el.drop(1)
+>>> el.beta.round(12).tolist(), float(round(el.sse, 12))
+([2.0], 20.0)
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg
+import scipy.linalg.lapack
 
 from rsm.errors import RsmError
 
@@ -67,13 +71,16 @@ class LeastSquares:
     def df_resid(self) -> int:
         return self.n - self.p
 
-    @property
-    def beta(self) -> np.ndarray:
-        return scipy.linalg.solve_triangular(self.r, self.qty)
-
-    @property
+    @cached_property
     def r_inverse(self) -> np.ndarray:
-        return scipy.linalg.solve_triangular(self.r, np.eye(self.p))
+        inv, info = scipy.linalg.lapack.dtrtri(self.r, lower=0)
+        if info != 0:
+            raise RsmError("the model matrix is singular; remove aliased terms (rsm.estimability)")
+        return inv
+
+    @cached_property
+    def beta(self) -> np.ndarray:
+        return self.r_inverse @ self.qty
 
     def cov_unscaled(self) -> np.ndarray:
         """``(XᵀX)⁻¹``."""
@@ -94,13 +101,42 @@ class LeastSquares:
         b = self.beta[idx]
         return float(b @ np.linalg.solve(v, b))
 
-    def drop(self, position: int) -> LeastSquares:
-        """The fit without the column at ``position`` (an index into ``columns``)."""
-        r_del = np.delete(self.r, position, axis=1)
-        q2, r2 = np.linalg.qr(r_del, mode="complete")
-        qty2 = q2.T @ self.qty
-        p1 = self.p - 1
-        cols = self.columns[:position] + self.columns[position + 1:]
-        return LeastSquares(
-            r=r2[:p1], qty=qty2[:p1], sse=self.sse + float(qty2[p1] ** 2), n=self.n, columns=cols
-        )
+
+
+class Elimination:
+    """β, ``(XᵀX)⁻¹`` and the residual SS of a fit, downdated in O(p²) as columns leave.
+
+    Removing column ``k`` is a Schur-complement step on the QR-derived inverse:
+    ``SSE += β_k²/V_kk``, ``β -= V[:, k] β_k/V_kk``, ``V -= V[:, k] V[k, :]/V_kk`` — so a
+    backward elimination costs one QR plus O(p²) per step. Removing columns only
+    improves the conditioning; the final model is refitted from scratch by QR.
+    """
+
+    def __init__(self, ls: LeastSquares):
+        self.v = ls.cov_unscaled()
+        self.beta = ls.beta.copy()
+        self.sse = ls.sse
+        self.n = ls.n
+        self.columns = list(ls.columns)
+
+    @property
+    def p(self) -> int:
+        return len(self.columns)
+
+    @property
+    def df_resid(self) -> int:
+        return self.n - self.p
+
+    def partial_ss(self) -> np.ndarray:
+        """Type III SS of every column (the SSE increase if it were removed)."""
+        return self.beta**2 / np.diag(self.v)
+
+    def drop(self, k: int) -> None:
+        """Remove the column at position ``k``."""
+        vk = self.v[:, k].copy()
+        bk, d = self.beta[k], vk[k]
+        self.sse += bk * bk / d
+        self.beta = np.delete(self.beta - vk * (bk / d), k)
+        v = self.v - np.outer(vk, vk / d)
+        self.v = np.delete(np.delete(v, k, axis=0), k, axis=1)
+        del self.columns[k]

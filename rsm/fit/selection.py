@@ -9,8 +9,8 @@ Hierarchy modes (Design-Expert's dialog):
   (those terms are marked "hierarchy");
 * ``"none"`` — no hierarchy at all.
 
-Blocks and the intercept are never candidates. Backward steps reuse one QR
-factorisation (:meth:`LeastSquares.drop`) instead of refitting.
+Blocks and the intercept are never candidates. Backward steps downdate one QR fit
+(:class:`rsm.fit.ols.Elimination`) instead of refitting.
 
 Examples
 --------
@@ -35,8 +35,8 @@ import scipy.special
 
 from rsm.errors import RsmError
 from rsm.fit.modelspace import ModelSpace
-from rsm.fit.ols import LeastSquares
-from rsm.terms import divides, parents
+from rsm.fit.ols import Elimination, LeastSquares
+from rsm.terms import parents
 
 METHODS = (None, "backward", "forward", "stepwise", "aicc", "bic")
 HIERARCHY = ("enforce", "restore", "none")
@@ -68,12 +68,10 @@ def information_criterion(sse: float, n: int, p: int, kind: str) -> float:
 class _Selector:
     def __init__(self, space: ModelSpace, z: np.ndarray, hierarchy: str):
         self.space, self.z, self.hierarchy = space, z, hierarchy
-        terms = space.terms
-        t = len(terms)
-        # contains[i, j]: term j contains term i (i is a parent of j).
-        self.contains = np.array(
-            [[i != j and divides(terms[i], terms[j]) for j in range(t)] for i in range(t)], bool
-        )
+        exps = np.array(space.terms, dtype=int)
+        # contains[i, j]: term j contains term i (i divides j: a parent of j).
+        self.contains = (exps[:, None, :] <= exps[None, :, :]).all(axis=2)
+        np.fill_diagonal(self.contains, False)
         self.steps: list[dict] = []
 
     def record(self, action: str, i: int, p: float | None, criterion: float | None = None) -> None:
@@ -116,42 +114,50 @@ class _Selector:
                 if c in col_to_term and c != 0}
 
     def backward_p(self, active: np.ndarray, alpha_out: float) -> np.ndarray:
-        ls = self.fit(active)
-        pos = {c: k for k, c in enumerate(ls.columns)}
-        while ls.df_resid > 0:
+        el, pos = self.elimination(active)
+        while el.df_resid > 0:
             ok = np.flatnonzero(self.eligible_for_removal(active))
             if not ok.size:
                 break
-            partial = ls.partial_ss()
-            positions = [pos[self.space.term_column(i)] for i in ok]
-            f = partial[positions] / (ls.sse / ls.df_resid)
+            f = el.partial_ss()[pos[ok]] / (el.sse / el.df_resid)
             worst = int(np.argmin(f))
-            p = float(scipy.special.fdtrc(1, ls.df_resid, f[worst]))
+            p = float(scipy.special.fdtrc(1, el.df_resid, f[worst]))
             if p <= alpha_out:
                 break
-            i = int(ok[worst])
-            ls = ls.drop(positions[worst])
-            pos = {c: k for k, c in enumerate(ls.columns)}
-            active[i] = False
-            self.record("remove", i, p)
+            self.remove(el, pos, active, int(ok[worst]))
+            self.record("remove", int(ok[worst]), p)
         return active
 
     def backward_ic(self, active: np.ndarray, kind: str) -> np.ndarray:
-        ls = self.fit(active)
-        current = information_criterion(ls.sse, ls.n, ls.p, kind)
+        el, pos = self.elimination(active)
+        current = information_criterion(el.sse, el.n, el.p, kind)
         while True:
             ok = np.flatnonzero(self.eligible_for_removal(active))
-            best = None
-            for i in ok:
-                trial = ls.drop(ls.columns.index(self.space.term_column(int(i))))
-                value = information_criterion(trial.sse, trial.n, trial.p, kind)
-                if best is None or value < best[0]:
-                    best = (value, int(i), trial)
-            if best is None or best[0] >= current:
+            if not ok.size:
                 return active
-            current, i, ls = best
-            active[i] = False
-            self.record("remove", i, None, current)
+            sse_after = el.sse + el.partial_ss()[pos[ok]]
+            values = [information_criterion(s, el.n, el.p - 1, kind) for s in sse_after]
+            best = int(np.argmin(values))
+            if values[best] >= current:
+                return active
+            current = values[best]
+            self.remove(el, pos, active, int(ok[best]))
+            self.record("remove", int(ok[best]), None, current)
+
+    def elimination(self, active: np.ndarray) -> tuple[Elimination, np.ndarray]:
+        """A downdatable fit of the active terms and each term's position in it (−1: out)."""
+        el = Elimination(self.fit(active))
+        where = {c: k for k, c in enumerate(el.columns)}
+        cols = [self.space.term_column(i) for i in range(len(self.space.terms))]
+        return el, np.array([where.get(c, -1) for c in cols])
+
+    @staticmethod
+    def remove(el: Elimination, pos: np.ndarray, active: np.ndarray, i: int) -> None:
+        k = int(pos[i])
+        el.drop(k)
+        pos[pos > k] -= 1
+        pos[i] = -1
+        active[i] = False
 
     def forward_step(self, active: np.ndarray, alpha_in: float) -> bool:
         best = None
