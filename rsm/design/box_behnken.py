@@ -67,6 +67,13 @@ def box_behnken(
         Use the orthogonally blocked arrangement (4 factors: 3 blocks; 5 factors: 2 blocks).
     randomize, seed:
         Randomise the run order within blocks, reproducibly from ``seed``.
+
+    Examples
+    --------
+    >>> from rsm import Factor
+    >>> d = box_behnken([Factor(n, -1, 1) for n in "ABCDE"], blocks=True, seed=1)
+    >>> d.n_runs, d.n_blocks, d.center_points
+    (46, 2, (3, 3))
     """
     factors = check_factors(factors)
     k = len(factors)

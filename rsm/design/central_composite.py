@@ -78,6 +78,14 @@ def central_composite(
         Copies of the whole design (each copy its own pair of blocks when blocked).
     randomize, seed:
         Randomise the run order within blocks, reproducibly from ``seed``.
+
+    Examples
+    --------
+    >>> from rsm import Factor
+    >>> fs = [Factor(n, -1, 1) for n in ("dmin", "tau", "kappa", "rho", "v")]
+    >>> d = central_composite(fs, fraction="V", center=6, seed=1)
+    >>> d.n_runs, d.alpha, d.generators
+    (32, 2.0, 'v=dmin*tau*kappa*rho')
     """
     factors = check_factors(factors)
     names = tuple(f.name for f in factors)

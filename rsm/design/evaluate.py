@@ -106,6 +106,16 @@ def evaluate(
     """Evaluate ``design`` for ``model`` (a model space name or term labels).
 
     ``points`` uniform sample points (from ``seed``) estimate the FDS summary.
+
+    Examples
+    --------
+    >>> import rsm
+    >>> fs = [rsm.Factor(n, -1, 1) for n in "AB"]
+    >>> ev = evaluate(rsm.factorial(fs, center=1, seed=0), "quadratic")
+    >>> list(ev.aliased)            # A^2 and B^2 share one column on a 2-level cube
+    ['B^2']
+    >>> float(round(ev.leverage[-1], 6))   # the lone centre point carries the curvature
+    1.0
     """
     if not isinstance(design, Design):
         raise RsmError(f"evaluate needs an rsm.Design, got {type(design).__name__}")

@@ -92,6 +92,17 @@ def optimal_design(
         Random starts; the best design found is returned.
     randomize, seed:
         ``seed`` drives the random starts and the run order of the new runs.
+
+    Examples
+    --------
+    >>> from rsm import Factor, box_behnken, evaluate
+    >>> fs = [Factor(n, -1, 1) for n in "ABC"]
+    >>> bbd = box_behnken(fs, seed=1)
+    >>> sorted(evaluate(bbd, "cubic").aliased)[:2]
+    ['A*B*C', 'A*C^2']
+    >>> aug = optimal_design(fs, "cubic", 25, augment=bbd, seed=1)
+    >>> aug.n_runs, aug.n_blocks, evaluate(aug, "cubic").aliased
+    (25, 2, {})
     """
     factors = check_factors(factors)
     names = tuple(f.name for f in factors)

@@ -164,3 +164,10 @@ def test_bad_input(kwargs, message):
 def test_one_factor_is_rejected():
     with pytest.raises(rsm.RsmError, match="at least 2 factors"):
         rsm.central_composite(factors(1))
+
+
+@pytest.mark.parametrize("k, cube", [(2, 4), (3, 8), (4, 16)])
+def test_resolution_v_for_four_or_fewer_factors_is_the_full_cube(k, cube):
+    # No 2^(k-p) fraction of resolution V exists for k <= 4 (NIST 5.3.3.4.7 table).
+    d = rsm.central_composite(factors(k), fraction="V", randomize=False)
+    assert d.generators is None and d.info["cube_points"] == cube
