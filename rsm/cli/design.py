@@ -10,6 +10,10 @@ without ``--force``, and prints a summary (kind, runs, alpha, the paths).
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import rsm
 
 KINDS = {
     "bbd": "Box–Behnken design (3–7 factors)",
@@ -147,7 +151,7 @@ def _alpha_arg(text: str | None):
         return text
 
 
-def build_design(args):
+def build_design(args: argparse.Namespace) -> rsm.Design:
     """The :class:`rsm.Design` the parsed arguments ask for."""
     import pandas as pd
 
@@ -183,7 +187,7 @@ def build_design(args):
     )
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     import rsm
 
     design = build_design(args)

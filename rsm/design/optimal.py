@@ -106,6 +106,7 @@ def optimal_design(
     """
     factors = check_factors(factors)
     names = tuple(f.name for f in factors)
+    criterion = str(criterion).upper()
     if criterion not in CRITERIA:
         raise RsmError(f"criterion must be one of {list(CRITERIA)}, got {criterion!r}")
     n_runs = check_count(n_runs, "n_runs", minimum=1)

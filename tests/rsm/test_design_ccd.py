@@ -171,3 +171,29 @@ def test_resolution_v_for_four_or_fewer_factors_is_the_full_cube(k, cube):
     # No 2^(k-p) fraction of resolution V exists for k <= 4 (NIST 5.3.3.4.7 table).
     d = rsm.central_composite(factors(k), fraction="V", randomize=False)
     assert d.generators is None and d.info["cube_points"] == cube
+
+
+@pytest.mark.parametrize("k, fraction", [(2, None), (3, None), (4, None), (5, "V"), (6, "V")])
+def test_rotatable_ccd_has_constant_prediction_variance_on_spheres(k, fraction):
+    # Box & Hunter (1957): rotatable means Var(y_hat(x)) depends only on |x|.
+    from rsm.design.criteria import full_matrix
+    from rsm.terms import model_terms
+
+    d = rsm.central_composite(factors(k), fraction=fraction, randomize=False)
+    terms = model_terms("quadratic", d.names)
+    X = full_matrix(d.coded, terms, d.block)
+    inv = np.linalg.inv(X.T @ X)
+    rng = np.random.default_rng(0)
+    for radius in (0.5, 1.0, 1.7):
+        u = rng.normal(size=(20, k))
+        x = radius * u / np.linalg.norm(u, axis=1, keepdims=True)
+        F = full_matrix(x, terms, np.ones(20, dtype=int))
+        v = np.einsum("ij,jk,ik->i", F, inv, F)
+        assert np.ptp(v) < 1e-10 * v.mean()
+    # A face-centred design is not rotatable (NIST 5.3.3.6.1: "CCF ... not rotatable").
+    f = rsm.central_composite(factors(k), face="faced", fraction=fraction, randomize=False)
+    Xf = full_matrix(f.coded, terms, f.block)
+    Ff = full_matrix(np.vstack([np.eye(k)[0], np.ones(k) / np.sqrt(k)]), terms,
+                     np.ones(2, dtype=int))
+    vf = np.einsum("ij,jk,ik->i", Ff, np.linalg.inv(Xf.T @ Xf), Ff)
+    assert abs(vf[0] - vf[1]) > 1e-6

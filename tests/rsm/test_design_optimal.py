@@ -100,7 +100,7 @@ def test_augmenting_the_48_run_face_centred_ccd_makes_the_cubic_estimable():
     "kwargs, message",
     [
         ({"model": "cubic", "n_runs": 10}, "needs 20 parameters"),
-        ({"model": "quadratic", "n_runs": 10, "criterion": "A"}, "criterion"),
+        ({"model": "quadratic", "n_runs": 10, "criterion": "A"}, "criterion must be one of"),
         ({"model": "quartic", "n_runs": 30}, "unknown model"),
         ({"model": "cubic", "n_runs": 20, "grid": 3}, "cannot estimate"),
     ],
