@@ -162,3 +162,18 @@ def test_bad_names_and_inputs_raise_rsm_errors():
         cg.python_module(m, name="$$$")
     with pytest.raises(RsmError, match="expected an rsm.ResponseModel"):
         cg.python_module(42, name="x")
+
+
+def test_compiled_published_models_give_the_reference_values(tmp_path, monkeypatch):
+    # drillstring-reference-model.md §8.5 (d in mm, τ = 5, K = 1, ρ = 750, v = 0.75):
+    # "ζ 14.17 → 11.23 %" and "F_a 37.1 → 20.4 N" from d = 0 to 36.46;
+    # §8.4 (d in metres as the file feeds it): "F_a ≈ −1.24 N at τ = K = ρ = v = 0",
+    # "≈ 12 N at (2, 0.5, 1200, 1.0)".
+    monkeypatch.setenv("DRILLRSM_CACHE_DIR", str(tmp_path))
+    zeta, drag = cg.compile(published("zeta_eq6")), cg.compile(published("drag_eq7"))
+    assert zeta(0.0, 5.0, 1.0, 750.0, 0.75) == pytest.approx(14.17, abs=0.005)
+    assert zeta(36.46, 5.0, 1.0, 750.0, 0.75) == pytest.approx(11.23, abs=0.005)
+    assert drag(0.0, 5.0, 1.0, 750.0, 0.75) == pytest.approx(37.1, abs=0.05)
+    assert drag(36.46, 5.0, 1.0, 750.0, 0.75) == pytest.approx(20.4, abs=0.05)
+    assert drag(0.03646, 0.0, 0.0, 0.0, 0.0) == pytest.approx(-1.24, abs=0.005)
+    assert drag(0.03646, 2.0, 0.5, 1200.0, 1.0) == pytest.approx(12, abs=0.5)
