@@ -79,6 +79,9 @@ def numeric_rows(
     (default consecutive from ``first_line``).
     """
     ncol = len(names)
+    fast = _fast_rows(rows, ncol, decimal)
+    if fast is not None:
+        return fast
     lineno = list(lines) if lines is not None else list(range(first_line, first_line + len(rows)))
     out = np.empty((len(rows), ncol))
     for i, toks in enumerate(rows):
@@ -96,6 +99,19 @@ def numeric_rows(
                 return out[:i]
             raise _bad_field(path, lineno[i], toks, names, decimal, exc) from None
     return out
+
+
+def _fast_rows(rows: Sequence[list[str]], ncol: int, decimal: str) -> np.ndarray | None:
+    """Whole-table conversion in C; None when anything is off (then rows are checked one by one)."""
+    if not rows or any(len(r) != ncol for r in rows):
+        return None
+    if decimal == ",":
+        rows = [[tok.replace(",", ".") for tok in r] for r in rows]
+    try:
+        out = np.array(rows, dtype=float)
+    except ValueError:
+        return None
+    return out if np.all(np.isfinite(out)) else None
 
 
 def _bad_field(path, line, toks, names, decimal, exc) -> RsmError:

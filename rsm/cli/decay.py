@@ -1,0 +1,89 @@
+"""``drillrsm decay``: decay traces → responses table (ζ, f_n, flags) ready for ``drillrsm fit``."""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import sys
+
+EPILOG = """\
+zeta is a FRACTION (0.02 = 2 % of critical damping); f_n in Hz.
+
+examples:
+  drillrsm decay runs/*.out -o responses.csv
+  drillrsm decay 'fsi/run_*-rfile.out' --runs design.csv --match 'run_(\\d+)' -o responses.csv
+  drillrsm decay probe.txt --signal "Y Axis" --method logdec --json
+"""
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "decay",
+        help="decay traces → damping ratio and natural frequency",
+        description="Read free-decay traces (Fluent report files, System Coupling chart CSV, "
+        "Mechanical exports, laser logs, generic CSV), estimate the damping ratio and natural "
+        "frequency with flags, and write one table joined to the run sheet by run id.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("traces", nargs="+", metavar="FILES_OR_GLOBS",
+                   help="trace files or glob patterns (quoted globs are expanded here)")
+    p.add_argument("-o", "--output", help="responses CSV to write (a .jsonl journal is kept "
+                   "beside it for --resume); without it the table is printed")
+    p.add_argument("--runs", help="run sheet CSV (e.g. from `drillrsm design`) to join on "
+                   "run id; its factor columns come first in the output")
+    p.add_argument("--match", metavar="REGEX", help="regex finding the run id in each path "
+                   "(group 'run' or group 1); default: the file stem")
+    p.add_argument("--run-column", help="run-sheet column holding the run id (default: the "
+                   "first of run, run_id, id, run_order, std_order)")
+    p.add_argument("--method", default="auto",
+                   choices=("auto", "logdec", "regression", "nls", "pencil", "hilbert"),
+                   help="estimator (default auto: model fit, log decrement beside it)")
+    p.add_argument("--format", default="auto",
+                   choices=("auto", "fluent", "syscoupling", "mechanical", "laser", "delimited"),
+                   help="file format (default: detected from the first lines)")
+    p.add_argument("--time", help="time column (name or 0-based index)")
+    p.add_argument("--signal", help="signal column (name, unique part of a name, or index)")
+    p.add_argument("--unit", help="unit of the signal when the file has none (e.g. mm → m)")
+    p.add_argument("--plots", metavar="DIR", help="write one diagnostic PNG per trace here")
+    p.add_argument("--json", action="store_true", help="print the table as JSON records")
+    p.add_argument("--resume", action="store_true",
+                   help="continue an interrupted batch: skip traces already in the journal")
+    p.add_argument("--force", action="store_true", help="replace an existing output file")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def expand(patterns: list[str]) -> list[str]:
+    """Globs expanded (sorted); a pattern matching nothing is kept so it fails as a row."""
+    out = []
+    for pat in patterns:
+        hits = sorted(glob.glob(pat)) if glob.has_magic(pat) else [pat]
+        out.extend(hits or [pat])
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from rsm.decay.batch import batch
+
+    read_options = {k: getattr(args, k) for k in ("time", "signal", "unit")
+                    if getattr(args, k) is not None}
+    if args.format != "auto":
+        read_options["format"] = args.format
+    table = batch(
+        expand(args.traces), method=args.method, output=args.output, runs=args.runs,
+        match=args.match, run_column=args.run_column, resume=args.resume, force=args.force,
+        plots=args.plots, progress=not args.no_progress and sys.stderr.isatty(),
+        read_options=read_options,
+    )
+    if args.json:
+        print(json.dumps(json.loads(table.to_json(orient="records")), indent=1))
+    elif args.output is None:
+        print(table.to_string(index=False))
+    failed = table[table["error"].fillna("") != ""]
+    for _, row in failed.iterrows():
+        print(f"drillrsm decay: run {row.iloc[0]}: {row['error']}", file=sys.stderr)
+    if args.output:
+        print(f"wrote {args.output}: {len(table)} rows, {len(failed)} failed", file=sys.stderr)
+    return 1 if len(failed) else 0

@@ -1,0 +1,256 @@
+"""Many decay traces → one responses table, joined to the run sheet by run id.
+
+Each finished trace is appended to a journal (``<output>.jsonl``, flushed and
+synced) before the next starts, so an interrupted batch loses nothing; with
+``resume=True`` the traces already in the journal are not analysed again. The
+final table is written atomically. A file that cannot be read or analysed
+becomes a row with its ``error`` and the batch goes on.
+
+Run ids. With a mapping ``{run_id: path}`` the keys are the ids. With paths,
+the id is taken from the path by ``match`` (a regex; its group ``run`` or its
+first group, else the whole match), or is the file stem. Ids are compared as
+text after stripping leading zeros from all-digit ids, so ``run_007.out``
+matches run ``7`` of the run sheet. The run-sheet column holding the id is
+``run_column``, by default the first of ``run``, ``run_id``, ``id``,
+``run_order``, ``std_order`` that exists.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import warnings
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+import pandas as pd
+
+from rsm.decay.analyze import analyze
+from rsm.decay.readers import read
+from rsm.decay.result import COLUMNS
+from rsm.errors import RsmError
+from rsm.fileio import write_text_atomic
+
+RUN_COLUMNS = ("run", "run_id", "id", "run_order", "std_order")
+#: result columns placed right after the run-sheet columns
+FIRST = ("zeta", "f_n")
+
+
+def normalise_id(value) -> str:
+    """Run id as comparable text.
+
+    Examples
+    --------
+    >>> normalise_id("007"), normalise_id(7), normalise_id(7.0), normalise_id("A3")
+    ('7', '7', '7', 'A3')
+    """
+    if isinstance(value, float) and value.is_integer():
+        value = int(value)
+    text = str(value).strip()
+    return str(int(text)) if text.isdigit() else text
+
+
+def run_id(path: str, match: str | None) -> str:
+    """Run id of ``path`` (see the module docstring).
+
+    Examples
+    --------
+    >>> run_id("/x/run_012-rfile.out", r"run_(\\d+)"), run_id("/x/case4.csv", None)
+    ('12', 'case4')
+    """
+    if match is None:
+        return normalise_id(Path(path).stem)
+    m = re.search(match, str(path))
+    if not m:
+        raise RsmError(f"{path}: --match {match!r} does not match this path")
+    if "run" in m.re.groupindex:
+        return normalise_id(m.group("run"))
+    return normalise_id(m.group(1) if m.re.groups else m.group(0))
+
+
+def batch(
+    traces: Iterable[str | os.PathLike] | Mapping[str, str | os.PathLike],
+    method: str = "auto",
+    output: str | os.PathLike | None = None,
+    runs: pd.DataFrame | str | os.PathLike | None = None,
+    match: str | None = None,
+    run_column: str | None = None,
+    resume: bool = False,
+    force: bool = False,
+    plots: str | os.PathLike | None = None,
+    progress: bool = False,
+    read_options: Mapping | None = None,
+) -> pd.DataFrame:
+    """Analyse every trace; one row per trace (and per run-sheet run without a trace).
+
+    Parameters
+    ----------
+    traces : paths, or a mapping run id → path.
+    method : estimator for :func:`rsm.decay.analyze`.
+    output : CSV to write (with its ``.jsonl`` journal beside it).
+    runs : run sheet (DataFrame or CSV path) to join on run id; its columns
+        (factors, run order, ...) come first in the output.
+    match, run_column : how run ids are found (module docstring).
+    resume : skip traces already in the journal; allows replacing ``output``.
+    force : replace an existing ``output``.
+    plots : folder for one diagnostic PNG per trace.
+    read_options : ``format``, ``time``, ``signal``, ``unit`` for :func:`rsm.decay.read`.
+
+    Returns
+    -------
+    DataFrame: run id, run-sheet columns, ``zeta`` (fraction), ``f_n`` (Hz), the
+    other :class:`DecayResult` columns, ``flags``, ``warnings``, ``error``, ``path``.
+    Rows with a non-empty ``error`` failed.
+    """
+    items = _items(traces, match)
+    sheet, id_col = _run_sheet(runs, run_column)
+    ids = [rid for rid, _ in items]
+    if sheet is not None and len(set(ids)) < len(ids):
+        dup = sorted({r for r in ids if ids.count(r) > 1})
+        raise RsmError(f"several traces map to run ids {dup}; tighten --match")
+    out = Path(output) if output is not None else None
+    journal = out.with_suffix(out.suffix + ".jsonl") if out is not None else None
+    if out is not None and out.exists() and not (force or resume):
+        raise RsmError(f"{out} exists; pass force=True (CLI: --force) to replace it or "
+                       "resume=True (--resume) to continue the batch that wrote it")
+    done = _load_journal(journal) if (resume and journal is not None) else {}
+    if journal is not None and not resume:
+        journal.unlink(missing_ok=True)
+    rows = []
+    bar = _progress(len(items), progress)
+    for rid, path in items:
+        key = f"{rid}\t{path}"
+        row = done.get(key)
+        if row is None:
+            row = _one(rid, path, method, read_options or {}, plots, force or resume)
+            if journal is not None:
+                _append(journal, key, row)
+        rows.append(row)
+        bar.update(1)
+    bar.close()
+    table = _join(pd.DataFrame(rows), sheet, id_col)
+    if out is not None:
+        write_text_atomic(out, table.to_csv(index=False), force=True)
+    return table
+
+
+def _items(traces, match) -> list[tuple[str, str]]:
+    if isinstance(traces, Mapping):
+        items = [(normalise_id(k), os.fspath(v)) for k, v in traces.items()]
+    else:
+        items = []
+        for p in traces:
+            path = os.fspath(p)
+            try:
+                items.append((run_id(path, match), path))
+            except RsmError as exc:
+                items.append((f"?{Path(path).name}", f"{path}\0{exc}"))
+    return items
+
+
+def _run_sheet(runs, run_column):
+    if runs is None:
+        return None, run_column or "run"
+    sheet = runs if isinstance(runs, pd.DataFrame) else _read_sheet(runs)
+    if run_column is None:
+        run_column = next((c for c in RUN_COLUMNS if c in sheet.columns), None)
+        if run_column is None:
+            raise RsmError(f"run sheet has none of the id columns {RUN_COLUMNS}; "
+                           f"columns are {list(sheet.columns)} — pass run_column=NAME")
+    elif run_column not in sheet.columns:
+        raise RsmError(f"run sheet has no column {run_column!r}; columns are "
+                       f"{list(sheet.columns)}")
+    ids = sheet[run_column].map(normalise_id)
+    if ids.duplicated().any():
+        raise RsmError(f"run sheet column {run_column!r} repeats ids "
+                       f"{sorted(set(ids[ids.duplicated()]))}; choose a unique id column")
+    return sheet.assign(**{run_column: ids}), run_column
+
+
+def _read_sheet(path) -> pd.DataFrame:
+    try:
+        return pd.read_csv(path, comment="#")
+    except (OSError, ValueError) as exc:
+        raise RsmError(f"{path}: cannot read the run sheet: {exc}") from exc
+
+
+def _one(rid: str, path: str, method: str, read_options: Mapping, plots, force: bool) -> dict:
+    row = {"run": rid, "path": path.split("\0")[0], "error": "", "warnings": ""}
+    if "\0" in path:
+        row["error"] = path.split("\0", 1)[1]
+        return row
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            res = analyze(read(path, **read_options), method=method)
+            row.update(res.to_dict())
+            if plots is not None:
+                from rsm.decay.plot import plot
+
+                plot(res, save=Path(plots) / f"{rid}.png", force=force)
+        except Exception as exc:  # a bad file must not stop the batch
+            kind = "" if isinstance(exc, RsmError) else f"{type(exc).__name__}: "
+            row["error"] = f"{kind}{exc}"
+    row["warnings"] = " | ".join(str(w.message) for w in caught)
+    return row
+
+
+def _append(journal: Path, key: str, row: dict) -> None:
+    clean = {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in row.items()}
+    journal.parent.mkdir(parents=True, exist_ok=True)
+    with open(journal, "a", encoding="utf-8") as fh:
+        fh.write(json.dumps({"key": key, "row": clean}) + "\n")
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def _load_journal(journal: Path) -> dict:
+    done = {}
+    if not journal.exists():
+        return done
+    for line in journal.read_text(encoding="utf-8").splitlines():
+        try:
+            entry = json.loads(line)
+        except json.JSONDecodeError:
+            continue  # a line cut by the interruption: that trace is analysed again
+        row = {k: (math.nan if v is None else v) for k, v in entry["row"].items()}
+        done[entry["key"]] = row
+    return done
+
+
+def _join(results: pd.DataFrame, sheet: pd.DataFrame | None, id_col: str) -> pd.DataFrame:
+    for col in (*COLUMNS, "warnings", "error", "path"):
+        if col not in results.columns:
+            results[col] = math.nan if col not in ("flags", "warnings", "error") else ""
+    results = results.rename(columns={"run": id_col})
+    order = [*FIRST, *[c for c in COLUMNS if c not in FIRST], "warnings", "error", "path"]
+    if sheet is None:
+        return results[[id_col, *order]]
+    known = set(sheet[id_col])
+    orphan = ~results[id_col].isin(known) & (results["error"] == "")
+    results.loc[orphan, "error"] = [f"run id {r!r} is not in the run sheet column {id_col!r}"
+                                    for r in results.loc[orphan, id_col]]
+    merged = sheet.merge(results, on=id_col, how="outer", sort=False)
+    missing = merged["path"].isna()
+    merged.loc[missing, "error"] = "no trace file for this run"
+    merged[["flags", "warnings"]] = merged[["flags", "warnings"]].fillna("")
+    lead = [id_col, *[c for c in sheet.columns if c != id_col]]
+    return merged[[*lead, *[c for c in order if c not in lead]]]
+
+
+class _NoBar:
+    def update(self, _n: int) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def _progress(total: int, on: bool):
+    if not on:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="trace", desc="decay")
