@@ -194,11 +194,14 @@ class Design:
             lines.append(f"generators: {self.generators} (resolution {self.resolution})")
         if self.center_points:
             lines.append("centre points per block: " + ", ".join(map(str, self.center_points)))
-        for key in ("criterion", "model_size", "d_efficiency", "i_efficiency"):
+        labels = {"criterion": "criterion", "model_size": "model parameters",
+                  "d_efficiency": "D-efficiency %", "i_efficiency": "I-efficiency %",
+                  "augmented_runs": "augmented runs"}
+        for key, label in labels.items():
             if key in self.info:
                 value = self.info[key]
-                text = f"{value:.4g}" if isinstance(value, float) else str(value)
-                lines.append(f"{key.replace('_', ' ')}: {text}")
+                lines.append(f"{label}: {value:.4g}" if isinstance(value, float)
+                             else f"{label}: {value}")
         lines.append(
             f"run order: randomised within blocks, seed {self.seed}"
             if self.seed is not None else "run order: standard order"

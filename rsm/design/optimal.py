@@ -87,7 +87,10 @@ def optimal_design(
         Optional candidate points (DataFrame with a column per factor, actual units):
         runs are chosen among them instead of by coordinate exchange over the box.
     grid:
-        Levels per factor tried by coordinate exchange (equally spaced in coded [-1, 1]).
+        Levels per factor tried by coordinate exchange, equally spaced over the factor
+        box (coded [-1, 1], i.e. low..high; also when augmenting a design whose axial
+        points lie outside it). The I criterion averages over the same region (or over
+        the candidates).
     starts:
         Random starts; the best design found is returned.
     randomize, seed:
@@ -146,7 +149,6 @@ def optimal_design(
             f"{sorted(report.aliased)} stay aliased; ask for more runs, a finer grid or "
             "a smaller model"
         )
-    W = pad_blocks(box_moments(terms, np.ones(len(names))), np.unique(block).size - 1)
     run_order = np.concatenate([
         augment.run_order if augment is not None else np.array([], dtype=int),
         len(fixed) + randomized_run_order(np.ones(n_new, dtype=int), seed if randomize else None),
@@ -156,7 +158,7 @@ def optimal_design(
         "model": [term_label(t, names) for t in terms],
         "model_size": n_params,
         "d_efficiency": d_efficiency(X),
-        "i_efficiency": i_efficiency(X, W),
+        "i_efficiency": i_efficiency(X, exchange.W),
         "search": f"{len(candidates)} candidates" if candidates is not None else f"grid {grid}",
     }
     if augment is not None:
