@@ -302,14 +302,20 @@ def _check_sheet(design: Design, csv_path: Path) -> None:
             f"{csv_path}: {len(sheet)} rows but the design has {len(expected)}; "
             "regenerate the run sheet with Design.save(..., force=True)"
         )
-    for col in expected.columns:
-        a, b = sheet[col].to_numpy(dtype=float), expected[col].to_numpy(dtype=float)
+    # Rows are matched by std_order, so a sheet re-sorted in a spreadsheet still loads.
+    if sorted(sheet["std_order"].tolist()) != list(range(1, len(expected) + 1)):
+        raise RsmError(f"{csv_path}: std_order must hold 1..{len(expected)} once each")
+    by_std = expected.set_index("std_order")
+    for col in expected.columns[1:]:
+        a = sheet[col].to_numpy(dtype=float)
+        b = by_std.loc[sheet["std_order"], col].to_numpy(dtype=float)
         bad = np.flatnonzero(~np.isclose(a, b, rtol=1e-9, atol=1e-12))
         if bad.size:
             row = int(bad[0])
             raise RsmError(
-                f"{csv_path}: row {row + 2}, column {col!r} is {a[row]!r} but the design "
-                f"says {b[row]!r}; the run sheet was edited — save the design again"
+                f"{csv_path}: line {row + 2} (std_order {sheet['std_order'].iloc[row]}), "
+                f"column {col!r} is {a[row]!r} but the design says {b[row]!r}; the run sheet "
+                "was edited — save the design again"
             )
 
 

@@ -80,10 +80,12 @@ def test_save_refuses_to_overwrite_without_force(tmp_path):
 def test_edited_sheet_and_missing_json_are_caught(tmp_path):
     d = rsm.box_behnken(FIVE[:3], seed=1)
     csv, meta = d.save(tmp_path / "runs.csv")
-    sheet = pd.read_csv(csv)
-    sheet.loc[2, "tau"] = 99.0
+    sheet = pd.read_csv(csv).sort_values("std_order")
     sheet.to_csv(csv, index=False)
-    with pytest.raises(rsm.RsmError, match="row 4, column 'tau'"):
+    assert rsm.Design.load(csv) == d  # re-sorted rows still match by std_order
+    sheet.loc[sheet.index[2], "tau"] = 99.0
+    sheet.to_csv(csv, index=False)
+    with pytest.raises(rsm.RsmError, match=r"line 4 \(std_order 3\), column 'tau'"):
         rsm.Design.load(csv)
     meta.unlink()
     with pytest.raises(rsm.RsmError, match="not found"):
