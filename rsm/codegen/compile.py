@@ -76,7 +76,10 @@ def compiled_module(model) -> types.ModuleType:
     # Same hash, same equations: an existing file is reused so that numba's
     # on-disk cache (keyed by the file's timestamp) stays valid.
     if not path.exists():
-        write_text_atomic(path, python_module(m, name))
+        try:
+            write_text_atomic(path, python_module(m, name))
+        except RsmError:
+            pass  # another process (a sweep worker) wrote the same model first
     module = load_module(path, name)
     _LOADED[key] = module
     return module

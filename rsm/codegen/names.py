@@ -41,6 +41,13 @@ RESERVED = frozenset(
         "register", "restrict", "return", "short", "signed", "sizeof", "static", "struct",
         "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "_Bool",
         "_Complex", "_Imaginary", "NAN", "INFINITY",
+        # <math.h> functions (a C function named y0 would clash with the Bessel function)
+        "acos", "acosh", "asin", "asinh", "atan", "atan2", "atanh", "cbrt", "ceil", "copysign",
+        "cosh", "erf", "erfc", "exp2", "expm1", "fabs", "fdim", "floor", "fma", "fmax", "fmin",
+        "fmod", "frexp", "gamma", "hypot", "ilogb", "isfinite", "isinf", "isnan", "j0", "j1",
+        "jn", "ldexp", "lgamma", "llrint", "llround", "log1p", "log2", "logb", "lrint", "lround",
+        "modf", "nan", "nearbyint", "nextafter", "remainder", "rint", "round", "scalbn",
+        "signbit", "sinh", "tanh", "tgamma", "trunc", "y0", "y1", "yn",
         # Modelica
         "algorithm", "and", "annotation", "block", "connect", "connector", "constant",
         "constrainedby", "der", "discrete", "each", "elseif", "elsewhen",

@@ -44,8 +44,7 @@ from rsm.model import ResponseModel
 _TEMPLATE = '''\
 """{docstring}"""
 
-import math
-import warnings
+{math_import}import warnings
 
 import numpy as np
 from numba import njit
@@ -172,6 +171,7 @@ def python_module(model, name: str = "model", audit: AuditReport | None = None) 
     args = unique_identifiers(m.factor_names)
     module = identifier(name, "module name")
     eta = render(horner(m), args)
+    back = back_transform(m.transform, "eta", "python")
     box = audit.box if audit is not None else resolve_box(m, None)
     domain = {
         "box": {k: (float(lo), float(hi)) for k, (lo, hi) in box.items()},
@@ -195,7 +195,8 @@ def python_module(model, name: str = "model", audit: AuditReport | None = None) 
         first=args[0],
         indexed=", ".join(f"{a}[i]" for a in args),
         eta=eta,
-        back=back_transform(m.transform, "eta", "python"),
+        back=back,
+        math_import="import math\n" if "math." in back else "",
         response_name=identifier(m.response, "response name"),
     )
 

@@ -62,7 +62,9 @@ def cases(tmp_path_factory):
         x = box_points(model, N_POINTS, seed=i)
         frame = pd.DataFrame(x, columns=list(model.factor_names))
         ref = fit.predict(frame) if fit is not None else model.predict(frame)
-        module = load_module(cg.write_module(model, folder / f"gen_{i}.py"))
+        # A FitResult is accepted wherever a model is (its .model is used).
+        source = fit if fit is not None else model
+        module = load_module(cg.write_module(source, folder / f"gen_{i}.py"))
         out.append((label, model, x, np.asarray(ref), module))
     return out
 
