@@ -1,0 +1,203 @@
+"""The case study end to end: design → traces → ζ → refit → code → simulations → report.
+
+Every stage reads the previous stage's files in the output folder and writes
+its own, so a run can be resumed or redone from any stage:
+
+============  ==========================================  ===========================
+stage         reads                                       writes
+============  ==========================================  ===========================
+design        —                                           design.csv, design.design.json
+traces        design.csv (or the user's runs + traces)    traces/ (runs.csv, *.out, …)
+responses     traces/runs.csv + trace files               responses.csv
+fit           responses.csv                               zeta_model.json, anova.csv,
+                                                          refit_vs_published.csv, fit.json
+codegen       zeta_model.json                             zeta_model.py/.h/.mo/.txt/.tex
+simulate      zeta_model.json                             simulations/*.parquet, metrics.csv
+report        everything above                            report.md, report.html, figures/
+============  ==========================================  ===========================
+
+Examples
+--------
+>>> STAGES[0], STAGES[-1]
+('design', 'report')
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from drillstring.casestudy import STAGES
+from drillstring.casestudy.design import CASE_FACTORS, DEFAULT_SEED
+from rsm.errors import RsmError
+from rsm.fileio import write_text_atomic
+
+#: Paper §3 / Fig. 19–20 compare speeds; 95.5 rpm is the reference model's 10 rad/s set-point.
+DEFAULT_RPM = (30.0, 50.0, 70.0, 95.5)
+QUICK_RPM = (30.0, 50.0)
+DEFAULT_T_END = 10.0
+QUICK_T_END = 3.0
+FACTOR_NAMES = tuple(f.name for f in CASE_FACTORS)
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What a case-study run does (the CLI's options)."""
+
+    out: Path
+    rpm: tuple[float, ...] = DEFAULT_RPM
+    t_end: float = DEFAULT_T_END
+    seed: int = DEFAULT_SEED
+    traces: Path | None = None
+    runs: Path | None = None
+    force: bool = False
+    progress: bool = False
+
+    @classmethod
+    def make(cls, out, quick: bool = False, rpm: Sequence[float] | None = None,
+             t_end: float | None = None, **kw) -> Settings:
+        """Settings with the default or ``quick`` speeds and simulated time filled in."""
+        return cls(out=Path(out), rpm=tuple(rpm or (QUICK_RPM if quick else DEFAULT_RPM)),
+                   t_end=float(t_end or (QUICK_T_END if quick else DEFAULT_T_END)), **kw)
+
+
+def _need(path: Path, stage: str) -> Path:
+    if not path.exists():
+        raise RsmError(f"{path} is missing; run the {stage!r} stage first")
+    return path
+
+
+def stage_design(s: Settings) -> Path:
+    """Face-centred CCD + D-optimal augmentation → design.csv (+ design.design.json)."""
+    from drillstring.casestudy.design import case_study_design
+
+    design = case_study_design(s.seed)
+    return design.save(s.out / "design.csv", force=s.force)[0]
+
+
+def stage_traces(s: Settings) -> Path:
+    """Virtual FSI lab traces for design.csv, or the user's own (``--traces`` + ``--runs``)."""
+    from drillstring.casestudy import virtual_lab
+
+    folder = s.out / "traces"
+    if s.traces is None:
+        sheet = pd.read_csv(_need(s.out / "design.csv", "design"))
+        virtual_lab.write_trace_set(sheet, folder, seed=s.seed, force=s.force,
+                                    progress=s.progress)
+        return folder / "runs.csv"
+    runs = pd.read_csv(s.runs)
+    missing = [c for c in ("run", "trace", *FACTOR_NAMES) if c not in runs.columns]
+    if missing:
+        raise RsmError(f"{s.runs}: missing column(s) {missing}; the run table needs run, trace "
+                       f"(file name inside {s.traces}) and {list(FACTOR_NAMES)}")
+    for name in runs["trace"]:
+        src = Path(s.traces) / name
+        if not src.is_file():
+            raise RsmError(f"{s.runs}: trace {name!r} not found in {s.traces}")
+        target = folder / name
+        if target.exists() and not s.force:
+            raise RsmError(f"{target} exists; pass --force to overwrite it")
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(src, target)
+    write_text_atomic(folder / "runs.csv", runs.to_csv(index=False), force=s.force)
+    return folder / "runs.csv"
+
+
+def stage_responses(s: Settings) -> Path:
+    """Decay analysis of every trace → responses.csv (ζ as a fraction and in percent, f_n)."""
+    from drillstring.casestudy.responses import responses_table
+
+    runs_csv = _need(s.out / "traces" / "runs.csv", "traces")
+    table = responses_table(runs_csv, progress=s.progress)
+    return write_text_atomic(s.out / "responses.csv", table.to_csv(index=False), force=s.force)
+
+
+def stage_fit(s: Settings) -> Path:
+    """Reduced-cubic backward-elimination refit → zeta_model.json, ANOVA, comparison tables."""
+    from drillstring.casestudy import refit
+
+    responses = pd.read_csv(_need(s.out / "responses.csv", "responses"))
+    result = refit.fit_zeta(responses)
+    published_fit = refit.fit_published_terms(responses)
+    comparison = refit.compare_with_published(result, published_fit)
+    path = result.save(s.out / "zeta_model.json", force=s.force)
+    write_text_atomic(s.out / "anova.csv", result.anova.to_csv(index_label="source"),
+                      force=s.force)
+    write_text_atomic(s.out / "refit_vs_published.csv", comparison.to_csv(index=False),
+                      force=s.force)
+    summary = {
+        "fit_statistics": {k: v for k, v in result.stats.items()},
+        "n_runs_used": int(result.model.provenance.get("n_runs", len(responses))),
+        "n_runs_total": len(responses),
+        "terms": result.terms,
+        "max_prediction_gap_pp": refit.prediction_gap(result),
+        "prediction_tolerance_pp": refit.PREDICTION_TOLERANCE_PP,
+        "coefficient_tolerance": refit.COEFFICIENT_TOLERANCE,
+        "large_t": refit.LARGE_T,
+    }
+    write_text_atomic(s.out / "fit.json", json.dumps(summary, indent=2, default=float) + "\n",
+                      force=s.force)
+    return path
+
+
+def stage_codegen(s: Settings) -> list[Path]:
+    """Generated code for the refitted model: Python/numba, C header, Modelica, 20-sim, LaTeX."""
+    from rsm import codegen
+    from rsm.cli.codegen import SUFFIX
+
+    model_path = _need(s.out / "zeta_model.json", "fit")
+    written = [codegen.write_module(model_path, s.out / "zeta_model.py", force=s.force)]
+    for target, suffix in SUFFIX.items():
+        if target == "python":
+            continue
+        text = codegen.TARGETS[target](model_path)
+        written.append(write_text_atomic(s.out / f"zeta_model{suffix}", text, force=s.force))
+    return written
+
+
+def stage_simulate(s: Settings) -> Path:
+    """Reference string with fixed damping vs the refitted model at each speed → metrics.csv."""
+    from drillstring.casestudy.simulations import run_simulations
+
+    model_path = _need(s.out / "zeta_model.json", "fit")
+    metrics = run_simulations(model_path, s.out / "simulations", rpm=s.rpm, t_end=s.t_end,
+                              force=s.force, progress=s.progress)
+    return write_text_atomic(s.out / "metrics.csv", metrics.to_csv(index=False), force=s.force)
+
+
+def stage_report(s: Settings) -> Path:
+    """report.md, report.html and figures/*.png from the files of the other stages."""
+    from drillstring.casestudy.report import write_report
+
+    return write_report(s.out, force=s.force)
+
+
+RUNNERS = {
+    "design": stage_design, "traces": stage_traces, "responses": stage_responses,
+    "fit": stage_fit, "codegen": stage_codegen, "simulate": stage_simulate,
+    "report": stage_report,
+}
+
+
+def run_casestudy(settings: Settings, stages: Sequence[str] = STAGES) -> Path:
+    """Run ``stages`` in order (default: all) into ``settings.out``; returns report.html's path.
+
+    With user traces (``settings.traces``) the design stage is skipped: the
+    run table already says where each run sits in the box.
+    """
+    unknown = [st for st in stages if st not in RUNNERS]
+    if unknown:
+        raise RsmError(f"unknown case-study stage(s) {unknown}; choose from {list(STAGES)}")
+    if settings.traces is not None and settings.runs is None:
+        raise RsmError("--traces needs --runs (a CSV with run, trace and the five factors)")
+    settings.out.mkdir(parents=True, exist_ok=True)
+    for stage in stages:
+        if stage == "design" and settings.traces is not None:
+            continue
+        RUNNERS[stage](settings)
+    return settings.out / "report.html"

@@ -1,0 +1,284 @@
+"""Stage 7 of the case study: report.md, report.html and figures/*.png from the stage files.
+
+The report is built as a list of blocks (headings, paragraphs, tables,
+figures) rendered twice, as Markdown and as a self-contained HTML page whose
+images are the PNG files in ``figures/``. Every number in it is read from the
+files of this run.
+
+Examples
+--------
+>>> blocks = [("h2", "Fit"), ("p", "R² = 0.99"), ("table", pd.DataFrame({"a": [1.5]}))]
+>>> print(to_markdown(blocks).splitlines()[0])
+## Fit
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from drillstring.casestudy import figures
+from drillstring.casestudy.findings import FLUCTUATION, INTERACTION, check_findings
+from drillstring.casestudy.simulations import FIXED_DAMPING_NS_M, FLUID, TRANSIENT_S, result_path
+from rsm.errors import RsmError
+from rsm.fileio import write_text_atomic
+
+Block = tuple
+
+
+def _fmt(v) -> str:
+    if isinstance(v, bool | np.bool_):
+        return "yes" if v else "no"
+    if isinstance(v, int | np.integer):
+        return str(int(v))
+    if isinstance(v, float | np.floating):
+        if math.isnan(v):
+            return ""
+        return f"{v:.4g}"
+    return str(v)
+
+
+def to_markdown(blocks: list[Block]) -> str:
+    """Markdown of the blocks (pipe tables, images by relative path)."""
+    out = []
+    for kind, *rest in blocks:
+        if kind in ("h1", "h2", "h3"):
+            out.append("#" * int(kind[1]) + " " + rest[0])
+        elif kind == "p":
+            out.append(rest[0])
+        elif kind == "table":
+            frame = rest[0]
+            cols = [str(c) for c in frame.columns]
+            lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+            lines += ["| " + " | ".join(_fmt(v).replace("|", "\\|") for v in row) + " |"
+                      for row in frame.itertuples(index=False)]
+            out.append("\n".join(lines))
+        elif kind == "figure":
+            out.append(f"![{rest[1]}]({rest[0]})\n\n*{rest[1]}*")
+    return "\n\n".join(out) + "\n"
+
+
+def to_html(blocks: list[Block], title: str) -> str:
+    """A standalone HTML page of the blocks."""
+    body = []
+    for kind, *rest in blocks:
+        if kind in ("h1", "h2", "h3"):
+            body.append(f"<{kind}>{html.escape(rest[0])}</{kind}>")
+        elif kind == "p":
+            body.append(f"<p>{html.escape(rest[0])}</p>")
+        elif kind == "table":
+            frame = rest[0]
+            head = "".join(f"<th>{html.escape(str(c))}</th>" for c in frame.columns)
+            rows = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in row)
+                           + "</tr>" for row in frame.itertuples(index=False))
+            body.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
+        elif kind == "figure":
+            body.append(f'<figure><img src="{html.escape(rest[0])}" alt="{html.escape(rest[1])}">'
+                        f"<figcaption>{html.escape(rest[1])}</figcaption></figure>")
+    style = ("body{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.4}"
+             "table{border-collapse:collapse;font-size:0.85em;margin:1em 0}"
+             "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
+             "img{max-width:100%}figcaption{font-style:italic;font-size:0.9em}")
+    return (f"<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>{html.escape(title)}"
+            f"</title><style>{style}</style></head><body>\n" + "\n".join(body)
+            + "\n</body></html>\n")
+
+
+def _read_optional(path: Path) -> pd.DataFrame | None:
+    return pd.read_csv(path) if path.is_file() else None
+
+
+def _decay_examples(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block]:
+    """Decay plots (trace + fitted envelope) of the runs with the lowest, median and highest ζ."""
+    import rsm.decay
+
+    # The function, not the package attribute: once rsm.decay.plot (the module) has been
+    # imported, the package attribute names the module.
+    from rsm.decay.plot import plot
+
+    good = responses[np.isfinite(responses["zeta_percent"])].sort_values("zeta_percent")
+    if good.empty:
+        return [("p", "No trace gave a damping ratio; see the flags in responses.csv.")]
+    picks = good.iloc[[0, len(good) // 2, len(good) - 1]].drop_duplicates("run")
+    blocks: list[Block] = []
+    for _, row in picks.iterrows():
+        result = rsm.decay.analyze(rsm.decay.read(out / "traces" / row["trace"]))
+        fig = plot(result)
+        path = figures._save(fig, fig_dir / f"decay_run{int(row['run']):03d}.png")
+        blocks.append(("figure", f"figures/{path.name}",
+                       f"Run {int(row['run'])}: ζ = {row['zeta_percent']:.3g} %, "
+                       f"f_n = {row['f_n']:.3g} Hz ({result.method})"))
+    return blocks
+
+
+def _design_blocks(out: Path, fig_dir: Path) -> list[Block]:
+    design_csv = out / "design.csv"
+    if not design_csv.is_file():
+        return [("h2", "1. Design"), ("p", "The runs came with the user's traces (--runs); no "
+                                           "design stage was run.")]
+    design = pd.read_csv(design_csv)
+    meta = json.loads((out / "design.design.json").read_text(encoding="utf-8"))
+    factors = pd.DataFrame(meta["factors"])
+    blocks = [("h2", "1. Design"),
+              ("p", f"{len(design)} runs: a face-centred central composite design (full 2⁵ "
+                    f"cube, 10 axial points, centre points) in block 1"
+                    + (f", augmented by {int((design['block'] > 1).sum())} D-optimal runs "
+                       "for the reduced cubic in block 2" if design["block"].max() > 1 else "")
+                    + f". Design kind: {meta.get('kind')}."),
+              ("table", factors)]
+    path = figures.design_figure(design, fig_dir / "design.png")
+    blocks.append(("figure", f"figures/{path.name}", "Design points"))
+    return blocks
+
+
+def _fit_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block]:
+    import rsm
+
+    result = rsm.load_model(out / "zeta_model.json")
+    summary = json.loads((out / "fit.json").read_text(encoding="utf-8"))
+    anova = pd.read_csv(out / "anova.csv")
+    stats = pd.DataFrame([summary["fit_statistics"]]).drop(columns=["note", "pred_r2_base"],
+                                                             errors="ignore")
+    truth = _read_optional(out / "traces" / "truth.csv")
+    good = responses[np.isfinite(responses["zeta_percent"])]
+    path = figures.zeta_fit_figure(good, result.predict(good), truth, fig_dir / "zeta_fit.png")
+    blocks: list[Block] = [
+        ("h2", "4. Refit of ζ: reduced cubic, backward elimination"),
+        ("p", f"rsm.fit(model='reduced-cubic', select='backward', alpha_out=0.1, "
+              f"hierarchy='enforce') on {summary['n_runs_used']} of {summary['n_runs_total']} "
+              f"runs; {len(summary['terms'])} terms kept (intercept included)."),
+        ("h3", "ANOVA (Type III)"), ("table", anova),
+        ("h3", "Fit statistics"), ("table", stats),
+        ("figure", f"figures/{path.name}", "Refitted ζ against the decay estimates"),
+    ]
+    if truth is not None:
+        merged = responses.merge(truth, on="run", suffixes=("", "_truth"))
+        err = (merged["zeta_percent"] - merged["zeta_percent_truth"]).dropna()
+        blocks.insert(1, ("p", f"Decay-analysis error against the virtual lab's truth: mean "
+                               f"{err.mean():+.3f} pp, standard deviation {err.std():.3f} pp, "
+                               f"largest {err.abs().max():.3f} pp over {len(err)} runs."))
+    return blocks
+
+
+def _comparison_blocks(out: Path) -> list[Block]:
+    summary = json.loads((out / "fit.json").read_text(encoding="utf-8"))
+    table = pd.read_csv(out / "refit_vs_published.csv", keep_default_na=False,
+                        na_values=[""])
+    pub = table[table["in_published"]]
+    large = pub[pub["large_t"]]
+    dropped_large = large[~large["kept"]]["term"].tolist()
+    outside = pub[~pub["within_tolerance"]]
+    unexplained = outside[outside["reason"].fillna("") == "UNEXPLAINED"]["term"].tolist()
+    extra = table[~table["in_published"]]["term"].tolist()
+    gap, tol = summary["max_prediction_gap_pp"], summary["prediction_tolerance_pp"]
+    verdicts = [
+        f"Kept terms: {len(large)} of the {len(pub) - 1} published terms have |t| ≥ "
+        f"{summary['large_t']:g} (Eq. 6 terms fitted to these data as is); "
+        + ("all of them are kept." if not dropped_large else
+           f"NOT kept: {', '.join(dropped_large)}.")
+        + (f" Terms kept that Eq. 6 does not have: {', '.join(extra)}." if extra else ""),
+        f"Coefficients: {len(pub) - len(outside)} of {len(pub)} within "
+        f"{100 * summary['coefficient_tolerance']:g} % of the published value; "
+        + ("every other one has a reason in the table." if not unexplained else
+           f"without an explanation: {', '.join(unexplained)}."),
+        f"Predictions: the refit differs from Eq. 6 by at most {gap:.3f} percentage points "
+        f"over the box (20,000 random points and the 32 corners; tolerance {tol:g} pp): "
+        + ("PASS." if gap <= tol else "FAIL."),
+    ]
+    shown = table[["term", "published", "refit", "rel_diff", "ci_low", "ci_high", "t", "kept",
+                   "within_tolerance", "reason"]]
+    return ([("h2", "5. Refit vs published Eq. 6 (d_min in mm)")]
+            + [("p", v) for v in verdicts] + [("table", shown)])
+
+
+def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[Block]:
+    runs = {}
+    for row in metrics.itertuples(index=False):
+        frame = pd.read_parquet(result_path(out / "simulations", row.case, row.rpm),
+                                columns=["t", "bending_moment_j10", "hook_load"])
+        runs[(row.case, row.rpm)] = frame
+    fig19 = figures.comparison_figure(runs, "bending_moment_j10", "M_b joint 10 [N·m]",
+                                      "Bending moment at joint 10 (cf. paper Fig. 19)",
+                                      fig_dir / "fig19_bending_moment.png")
+    fig20 = figures.comparison_figure(runs, "hook_load", "hook load [N]",
+                                      "Apparent weight of the string (cf. paper Fig. 20)",
+                                      fig_dir / "fig20_apparent_weight.png")
+    vs_rpm = figures.metrics_figure(metrics, FLUCTUATION, INTERACTION,
+                                    fig_dir / "metrics_vs_rpm.png")
+    shown = metrics[["case", "rpm", FLUCTUATION, "bending_moment_j10_p2p", INTERACTION,
+                     "contact_duration", "hook_load_mean", "hook_load_std", "wob_mean",
+                     "wob_std"]]
+    fluid = ", ".join(f"{k} = {v:g}" for k, v in FLUID.items())
+    return [
+        ("h2", "7. Simulations of the reference string"),
+        ("p", f"22-element reference model (presets.reference_2022) at "
+              f"{', '.join(f'{r:g}' for r in sorted(metrics['rpm'].unique()))} rpm for "
+              f"{metrics['t_end_s'].iloc[0]:g} s each. 'fixed': lateral R = "
+              f"{FIXED_DAMPING_NS_M:,.0f} N·s/m, no drag, no buoyancy. 'model': the refitted "
+              f"ζ model (zeta_model.json), published drag Eq. 7 and buoyancy, inputs converted "
+              f"to the units the models declare (d_min in mm). Fluid held constant at the box "
+              f"centre ({fluid}; SI units). Metrics use t ≥ {TRANSIENT_S:g} s."),
+        ("figure", f"figures/{fig19.name}", "Joint bending moment, fixed vs model"),
+        ("figure", f"figures/{fig20.name}", "Apparent weight (hook load), fixed vs model"),
+        ("figure", f"figures/{vs_rpm.name}", "Metrics against rotary speed"),
+        ("h3", "Bending moment, wellbore contact and WOB statistics"), ("table", shown),
+    ]
+
+
+def build_blocks(out: Path) -> list[Block]:
+    """All report blocks from the files in ``out`` (figures are written on the way)."""
+    fig_dir = out / "figures"
+    responses = pd.read_csv(out / "responses.csv")
+    metrics = _read_optional(out / "metrics.csv")
+    truth = _read_optional(out / "traces" / "truth.csv")
+    source = ("SYNTHETIC traces from the virtual FSI lab (drillstring.casestudy.virtual_lab: "
+              "Eq. 6 with d_min in mm, clamped–clamped beam with fluid added mass, 0.03 s step, "
+              "measurement noise; assumptions in traces/README.md)" if truth is not None
+              else "the user's own traces (--traces/--runs)")
+    n_failed = int((~np.isfinite(responses["zeta_percent"])).sum())
+    blocks: list[Block] = [
+        ("h1", "drillrsm case study: fluid damping and drag in a drill-string model"),
+        ("p", "The workflow of Galagedarage Don & Rideout (2022), MCMDS 28(1):197–228, "
+              "doi:10.1080/13873954.2022.2143531, end to end: design → decay traces → damping "
+              "ratio → reduced-cubic refit → generated code → simulations, fixed damping vs the "
+              "fitted model."),
+    ]
+    if metrics is not None:
+        blocks.append(("h2", "Findings"))
+        blocks += [("p", f"{f.claim} Here: {f.evidence} → {f.verdict}.")
+                   for f in check_findings(metrics)]
+    blocks += _design_blocks(out, fig_dir)
+    blocks += [("h2", "2. Traces"), ("p", f"{len(responses)} runs, {source}.")]
+    blocks += [("h2", "3. Decay analysis"),
+               ("p", f"ζ (percent of critical) and f_n from rsm.decay for every trace; "
+                     f"{n_failed} trace(s) gave no damping ratio. ζ ranges "
+                     f"{responses['zeta_percent'].min():.3g}–"
+                     f"{responses['zeta_percent'].max():.3g} %, f_n "
+                     f"{responses['f_n'].min():.3g}–{responses['f_n'].max():.3g} Hz.")]
+    blocks += _decay_examples(out, responses, fig_dir)
+    blocks += _fit_blocks(out, responses, fig_dir)
+    blocks += _comparison_blocks(out)
+    generated = sorted(p.name for p in out.glob("zeta_model.*") if p.suffix != ".json")
+    blocks += [("h2", "6. Generated code"),
+               ("p", "From zeta_model.json by rsm.codegen: " + ", ".join(generated) + ".")]
+    if metrics is not None:
+        blocks += _simulation_blocks(out, metrics, fig_dir)
+    return blocks
+
+
+def write_report(out: str | Path, force: bool = False) -> Path:
+    """Write ``report.md`` and ``report.html`` (+ figures) into ``out``; returns the HTML path."""
+    out = Path(out)
+    existing = [p for p in (out / "report.md", out / "report.html", out / "figures")
+                if p.exists()]
+    if existing and not force:
+        raise RsmError(f"{existing[0]} exists; pass --force to overwrite the report")
+    blocks = build_blocks(out)
+    title = "drillrsm case study"
+    write_text_atomic(out / "report.md", to_markdown(blocks), force=force)
+    return write_text_atomic(out / "report.html", to_html(blocks, title), force=force)

@@ -1,0 +1,36 @@
+"""Stage 3 of the case study: decay analysis of every trace → the responses table.
+
+:func:`rsm.decay.batch` analyses the traces named in the trace set's
+``runs.csv`` and joins the results to it; this stage adds ``zeta_percent``
+(ζ in percent of critical, the unit of the paper's Eq. 6 that the next stage
+fits). A trace that cannot be read or analysed keeps its row with NaN ζ and
+the reason in ``error``; the fit leaves such rows out.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from drillstring.casestudy.design import CASE_FACTORS
+from rsm.errors import RsmError
+
+
+def responses_table(runs_csv: str | Path, progress: bool = False) -> pd.DataFrame:
+    """The run table joined with ζ (fraction and percent), f_n (Hz), flags and errors."""
+    import rsm.decay
+
+    runs_csv = Path(runs_csv)
+    runs = pd.read_csv(runs_csv)
+    names = [f.name for f in CASE_FACTORS]
+    missing = [c for c in ("run", "trace", *names) if c not in runs.columns]
+    if missing:
+        raise RsmError(f"{runs_csv}: missing column(s) {missing}; a trace set's runs.csv needs "
+                       f"run, trace and {names}")
+    traces = {run: runs_csv.parent / name for run, name in zip(runs["run"], runs["trace"])}
+    table = rsm.decay.batch(traces, runs=runs, run_column="run", progress=progress)
+    table["run"] = pd.to_numeric(table["run"])
+    table = table.sort_values("run", kind="stable").reset_index(drop=True)
+    table.insert(table.columns.get_loc("zeta") + 1, "zeta_percent", 100.0 * table["zeta"])
+    return table

@@ -1,0 +1,118 @@
+"""Stage 6 of the case study: the reference string with fixed vs model damping, per speed.
+
+Two cases per rotary speed, everything else as in the reference 20-sim model
+(22 elements, the 10 kN·0.1 s pulse on element 10, the 100 kg unbalance on
+element 11; spec drillstring-reference-model.md §7):
+
+* ``fixed`` — the paper's "FixedDamping" file: lateral R = 10,000 N·s/m, no
+  buoyancy, no drag;
+* ``model`` — the paper's "DampingModel" file with OUR refitted ζ model
+  (zeta_model.json, d_min in mm), the published drag model Eq. 7 (d_min in mm)
+  and buoyancy U = V·ρ·g. Every model input is converted to the unit the model
+  declares (``models.model_units = "declared"``), unlike the 20-sim file, which
+  feeds d_min in metres.
+
+The drilling fluid is held at the centre of the case-study box (τ 5 Pa,
+κ 1 Pa·s^n, ρ 1150 kg/m³, v 0.75 m/s) instead of the file's random inputs: the
+file's ρ wanders down to 0 kg/m³, outside the box the model was fitted on, and
+constant inputs make the two cases differ by the damping/drag model alone.
+Eq. 7 has a pole (spec §8.4); its force is capped at one element's weight.
+Metrics (per run, after the start-up :data:`TRANSIENT_S`) are those of
+:meth:`drillstring.SimulationResult.metrics`: bending-moment std and
+peak-to-peak per joint, wellbore contact onsets/duration/impulse, hook load
+(apparent weight, Fig. 20) and WOB mean and std.
+
+Examples
+--------
+>>> case_overrides(50.0, 3.0)["rpm"]
+50.0
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import pandas as pd
+
+from drillstring.errors import SimulationError
+from rsm.errors import RsmError
+
+#: Fixed lateral damping of the paper's FixedDamping file, N·s/m (spec §9).
+FIXED_DAMPING_NS_M = 1.0e4
+#: Fluid held at the centre of the case-study box (actual units: Pa, Pa·s^n, kg/m³, m/s).
+FLUID = {"tau": 5.0, "kappa": 1.0, "rho": 1150.0, "v": 0.75}
+#: Cap on |F_a| per element (N): the element weight 196.8 kg · 9.8066 m/s².
+DRAG_GUARD_N = 196.8 * 9.8066
+#: Start-up (release under gravity, speed step, pulse at 0.1–0.2 s) left out of the metrics, s.
+TRANSIENT_S = 0.5
+CASES = ("fixed", "model")
+#: Relative tolerances tried in turn. The simulator's default 1e-5 can collapse its step at
+#: the pulse edge for some smooth damping models; a tighter tolerance gets past it.
+RTOLS = (1e-5, 1e-6)
+
+
+def case_overrides(rpm: float, t_end: float) -> dict:
+    """Overrides shared by both cases: speed, simulated time, constant fluid, unit handling."""
+    return {"rpm": float(rpm), "t_end": float(t_end), "fluid.kind": "constant", **FLUID,
+            "models.model_units": "declared", "models.drag_guard": DRAG_GUARD_N}
+
+
+def case_config(case: str, model_path: str | Path, rpm: float, t_end: float):
+    """The :class:`drillstring.StringConfig` of one case at one speed."""
+    from drillstring import presets
+    from drillstring.config import apply_overrides
+    from rsm.datasets import path as dataset_path
+
+    if case == "fixed":
+        base = presets.reference_2022(damping=FIXED_DAMPING_NS_M, drag=None, buoyancy=False)
+    else:
+        base = presets.reference_2022(damping=str(model_path),
+                                      drag=str(dataset_path("models/drag_eq7")), buoyancy=True)
+    return apply_overrides(base, case_overrides(rpm, t_end))
+
+
+def result_path(folder: str | Path, case: str, rpm: float) -> Path:
+    """``simulations/<case>_rpm<rpm>.parquet``."""
+    return Path(folder) / f"{case}_rpm{rpm:g}.parquet"
+
+
+def _simulate_with_fallback(config):
+    """Simulate at :data:`RTOLS` in turn: a step-size collapse is retried at a tighter rtol."""
+    from drillstring import simulate
+
+    for rtol in RTOLS[:-1]:
+        try:
+            return simulate(config, rtol=rtol), rtol
+        except SimulationError:
+            continue
+    return simulate(config, rtol=RTOLS[-1]), RTOLS[-1]
+
+
+def run_simulations(
+    model_path: str | Path,
+    folder: str | Path,
+    rpm: Sequence[float],
+    t_end: float,
+    force: bool = False,
+    progress: bool = False,
+) -> pd.DataFrame:
+    """Simulate both cases at every speed; save each result; return one metrics row per run."""
+    from tqdm import tqdm
+
+    rows = []
+    jobs = [(case, r) for r in rpm for case in CASES]
+    for case, r in tqdm(jobs, desc="simulations", unit="run", disable=not progress):
+        out = result_path(folder, case, r)
+        if out.exists() and not force:
+            raise RsmError(f"{out} exists; pass --force to overwrite it")
+        row = {"case": case, "rpm": float(r), "t_end_s": float(t_end), "file": out.name}
+        try:
+            result, row["rtol"] = _simulate_with_fallback(case_config(case, model_path, r, t_end))
+        except SimulationError as exc:
+            # A batch keeps going past a bad run: the row records why it has no metrics.
+            rows.append({**row, "error": str(exc)})
+            continue
+        result.save(out, force=force)
+        rows.append({**row, "error": "", **result.metrics(after=TRANSIENT_S)})
+    return pd.DataFrame(rows)

@@ -1,0 +1,91 @@
+"""``drillrsm casestudy``: the paper's whole pipeline on bundled data, ending in a report.
+
+Examples
+--------
+>>> import argparse
+>>> sub = argparse.ArgumentParser(prog="drillrsm").add_subparsers()
+>>> register(sub).prog
+'drillrsm casestudy'
+>>> parse_rpm("30, 50,95.5")
+(30.0, 50.0, 95.5)
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from drillstring.casestudy import STAGES
+
+DEFAULT_OUTPUT = "casestudy-output"
+
+
+def parse_rpm(text: str) -> tuple[float, ...]:
+    """Comma-separated rotary speeds in rpm, each positive."""
+    try:
+        values = tuple(float(v) for v in text.split(",") if v.strip())
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"--rpm {text!r}: give numbers like 30,50,95.5") from exc
+    if not values or any(v <= 0 for v in values):
+        raise argparse.ArgumentTypeError(f"--rpm {text!r}: give one or more positive speeds")
+    return values
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the ``casestudy`` parser to the ``drillrsm`` subcommands."""
+    p = subparsers.add_parser(
+        "casestudy",
+        help="run the whole case study (design → traces → ζ → refit → code → simulate → report)",
+        description="Reproduce the 2022 paper's workflow end to end: a face-centred CCD "
+        "(+ D-optimal runs) over d_min (mm), τ (Pa), κ (Pa·s^n), ρ (kg/m³), v (m/s); "
+        "SYNTHETIC virtual-FSI decay traces (or your own); decay analysis; the reduced-cubic "
+        "refit of ζ; generated code; simulations of the reference string with fixed damping "
+        "and with the refitted model; and report.html/report.md with figures.",
+    )
+    p.add_argument("-o", "--output", default=DEFAULT_OUTPUT, metavar="DIR",
+                   help=f"output folder (default: {DEFAULT_OUTPUT}/); existing files are not "
+                   "overwritten without --force")
+    p.add_argument("--quick", action="store_true",
+                   help="fewer speeds (30, 50 rpm) and 3 s of simulated time instead of "
+                   "30, 50, 70, 95.5 rpm and 10 s (a couple of minutes in all)")
+    p.add_argument("--traces", type=Path, metavar="DIR",
+                   help="use your own decay traces from DIR instead of the virtual FSI lab "
+                   "(needs --runs)")
+    p.add_argument("--runs", type=Path, metavar="CSV",
+                   help="run table for --traces: columns run, trace (file name in DIR), dmin "
+                   "(mm), tau (Pa), kappa (Pa*s^n), rho (kg/m^3), v (m/s)")
+    p.add_argument("--rpm", type=parse_rpm, metavar="LIST",
+                   help="comma-separated rotary speeds in rpm (default 30,50,70,95.5; "
+                   "--quick: 30,50)")
+    p.add_argument("--t-end", type=float, metavar="S",
+                   help="simulated time per run in seconds (default 10; --quick: 3)")
+    p.add_argument("--seed", type=int, default=None,
+                   help="seed of the design's run order and the virtual lab's noise "
+                   "(default: the bundled data set's seed)")
+    p.add_argument("--stages", default=",".join(STAGES), metavar="LIST",
+                   help="comma-separated stages to run, each reading the previous stages' "
+                   f"files in DIR (default: all: {','.join(STAGES)})")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    from drillstring.casestudy.design import DEFAULT_SEED
+    from drillstring.casestudy.pipeline import Settings, run_casestudy
+    from rsm.errors import RsmError
+
+    out = Path(args.output)
+    stages = [s.strip() for s in args.stages.split(",") if s.strip()]
+    if out.exists() and any(out.iterdir()) and not args.force and stages == list(STAGES):
+        raise RsmError(f"{out} is not empty; pass --force to overwrite it or -o another folder")
+    if args.t_end is not None and args.t_end <= 0:
+        raise RsmError(f"--t-end {args.t_end}: give a positive simulated time in seconds")
+    settings = Settings.make(
+        out, quick=args.quick, rpm=args.rpm, t_end=args.t_end,
+        seed=DEFAULT_SEED if args.seed is None else args.seed,
+        traces=args.traces, runs=args.runs, force=args.force, progress=True,
+    )
+    report = run_casestudy(settings, stages)
+    print(f"case study written to {out}/ (report: {report})")
+    return 0
