@@ -208,6 +208,11 @@ class FitResult:
         return self._diagnostics
 
     @property
+    def has_data(self) -> bool:
+        """True for a fresh fit; False for a result loaded from a model file."""
+        return self._data is not None
+
+    @property
     def data(self) -> FitData:
         """The validated runs the model was fitted on."""
         return self._require_data("data")

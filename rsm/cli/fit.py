@@ -1,0 +1,162 @@
+"""``drillrsm fit``: fit a response surface to a responses table and write the model JSON.
+
+    drillrsm fit data.csv --response NAME
+        (--design runs.design.json | --factor NAME:LOW:HIGH[:UNIT] ...) [--model quadratic]
+        [--select backward --alpha-out 0.1] [--hierarchy enforce]
+        [--block COL] [--transform inverse-sqrt --k 6] -o model.json
+        [--report report.html] [--json]
+
+prints the ANOVA and fit statistics in Design-Expert's layout (or, with ``--json``,
+the ANOVA, statistics and coefficients as JSON on stdout) and writes the model file
+(``drillrsm.model/1``), refusing to overwrite files without ``--force``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+MODELS = ("mean", "linear", "2fi", "quadratic", "cubic", "reduced-cubic")
+SELECT = ("backward", "forward", "stepwise", "aicc", "bic")
+TRANSFORMS = ("none", "sqrt", "ln", "log10", "inverse-sqrt", "inverse", "power")
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "fit",
+        help="fit a response surface (ANOVA, backward elimination) and write the model JSON",
+        description=__doc__.split("\n\n", 1)[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="example: drillrsm fit runs.csv --response zeta --design runs.design.json "
+        "--model reduced-cubic --select backward -o zeta.json --report zeta.html",
+    )
+    parser.add_argument("data", metavar="data.csv",
+                        help="responses table: one row per run, factor columns in actual units")
+    parser.add_argument("--response", required=True, metavar="NAME",
+                        help="response column to model")
+    parser.add_argument("--response-unit", default="", metavar="UNIT",
+                        help="unit of the response, stored in the model file (e.g. N, %%)")
+    src = parser.add_mutually_exclusive_group(required=True)
+    src.add_argument("--design", metavar="runs.design.json",
+                     help="design file (or its run sheet CSV): its factors, units and ranges "
+                     "define the coding, its axial distance the range check")
+    src.add_argument("--factor", action="append", metavar="NAME:LOW:HIGH[:UNIT]",
+                     help="a factor with its coded -1/+1 levels and unit, e.g. tau:0:10:Pa; "
+                     "repeat once per factor")
+    parser.add_argument("--model", default="quadratic", metavar="MODEL",
+                        help=f"model space: one of {', '.join(MODELS)}, or comma-separated term "
+                        "labels such as 'tau,dmin*tau,tau^2' (default: quadratic)")
+    parser.add_argument("--select", choices=SELECT, default=None,
+                        help="term selection: backward/forward/stepwise by p-value, or backward "
+                        "by AICc/BIC (default: none, fit the whole model)")
+    parser.add_argument("--alpha-out", type=float, default=0.1, metavar="P",
+                        help="p-value above which a term leaves (default 0.1, Design-Expert's)")
+    parser.add_argument("--alpha-in", type=float, default=0.1, metavar="P",
+                        help="p-value below which a term enters (forward/stepwise; default 0.1)")
+    parser.add_argument("--hierarchy", choices=("enforce", "restore", "none"), default="enforce",
+                        help="enforce: a term leaves only when no remaining term contains it; "
+                        "restore: eliminate freely, then add back what hierarchy needs; "
+                        "none: no hierarchy (default: enforce)")
+    parser.add_argument("--block", metavar="COL", default=None,
+                        help="block column: block SS removed first, pure error within blocks")
+    parser.add_argument("--transform", choices=TRANSFORMS, default="none",
+                        help="response transform fitted on y + k (default: none)")
+    parser.add_argument("--k", type=float, default=0.0,
+                        help="constant added to the response before transforming (default 0)")
+    parser.add_argument("--lam", type=float, default=None,
+                        help="Box-Cox exponent for --transform power")
+    parser.add_argument("-o", "--output", required=True, metavar="model.json",
+                        help="model JSON to write (drillrsm.model/1)")
+    parser.add_argument("--report", metavar="report.html", default=None,
+                        help="also write a standalone HTML report with the tables and plots")
+    parser.add_argument("--json", action="store_true",
+                        help="print the ANOVA, fit statistics and coefficients as JSON on stdout "
+                        "instead of the text tables")
+    parser.add_argument("--force", action="store_true",
+                        help="overwrite existing model and report files")
+    parser.set_defaults(func=run)
+
+
+def _read_table(path: str):
+    import pandas as pd
+
+    from rsm.errors import RsmError
+
+    try:
+        return pd.read_csv(path)
+    except FileNotFoundError as exc:
+        raise RsmError(f"{path}: data file not found") from exc
+    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise RsmError(f"{path}: not a readable CSV table ({exc})") from exc
+
+
+def _clean(obj):
+    if isinstance(obj, dict):
+        return {str(k): _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean(v) for v in obj]
+    if hasattr(obj, "item"):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def as_json(result) -> dict:
+    """The ``--json`` document: ANOVA, fit statistics, coefficients (coded and actual)."""
+    from rsm.fit.result import records
+
+    return _clean({
+        "response": result.response,
+        "transform": result.model.transform.to_dict(),
+        "terms": result.terms,
+        "anova": records(result.anova, "source"),
+        "fit_statistics": result.stats,
+        "coefficients": {
+            "coded": records(result.coefficient_table(), "term"),
+            "actual": dict(result.coefficients(coded=False)),
+        },
+        "aliased": result.aliased,
+        "hierarchy_terms": result.hierarchy_terms,
+        "steps": records(result.steps, "step") if len(result.steps) else [],
+    })
+
+
+def run(args) -> int:
+    import sys
+    import warnings
+    from pathlib import Path
+
+    import rsm
+    from rsm.errors import RsmError
+
+    data = _read_table(args.data)
+    if args.design:
+        factors = rsm.Design.load(args.design)
+    else:
+        factors = [rsm.Factor.parse(spec) for spec in args.factor]
+    model = args.model if args.model in MODELS else [t.strip() for t in args.model.split(",")
+                                                      if t.strip()]
+    transform = rsm.Transform(args.transform, k=args.k,
+                              lam=args.lam if args.transform == "power" else None)
+    for path in filter(None, (args.output, args.report)):
+        if Path(path).exists() and not args.force:
+            raise RsmError(f"{path} exists; pass --force to overwrite it")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = rsm.fit(data, args.response, factors, model=model, select=args.select,
+                         alpha_out=args.alpha_out, alpha_in=args.alpha_in,
+                         hierarchy=args.hierarchy, block=args.block, transform=transform,
+                         response_unit=args.response_unit)
+    for w in caught:
+        print(f"drillrsm fit: warning: {w.message}", file=sys.stderr)
+    out = result.save(args.output, force=args.force)
+    if args.report:
+        rsm.report.html(result, args.report, force=args.force)
+    if args.json:
+        print(json.dumps(as_json(result), indent=2, allow_nan=False))
+    else:
+        print(result)
+        print(f"\nmodel written to {out}" + (f"; report {args.report}" if args.report else ""))
+    return 0

@@ -1,0 +1,88 @@
+"""``drillrsm fit`` end to end: text and --json output, model file, report, design input,
+and one-line errors (exit 2) for bad input."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import rsm
+from rsm.cli.main import main
+
+CHEM = str(rsm.datasets.path("chemreact"))
+FACTORS = ["--factor", "Time:80:90:min", "--factor", "Temp:170:180:degF"]
+
+
+def test_text_output_model_file_and_report(tmp_path, capsys):
+    out, rep = tmp_path / "m.json", tmp_path / "r.html"
+    code = main(["fit", CHEM, "--response", "Yield", *FACTORS, "--block", "Block",
+                 "-o", str(out), "--report", str(rep)])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "Lack of Fit" in text and "Fit Statistics" in text
+    loaded = rsm.load_model(out)
+    # MMA-C Table 7.6 / R rsm: residual SS of the blocked quadratic
+    assert loaded.anova.loc["Residual", "SS"] == pytest.approx(0.18640455, abs=5e-9)
+    assert rep.read_text().startswith("<!DOCTYPE html>")
+    assert main(["fit", CHEM, "--response", "Yield", *FACTORS, "-o", str(out)]) == 2
+    assert "exists; pass --force" in capsys.readouterr().err
+
+
+def test_json_output(tmp_path, capsys):
+    code = main(["fit", CHEM, "--response", "Yield", *FACTORS, "--block", "Block",
+                 "--select", "backward", "--alpha-out", "0.1", "-o", str(tmp_path / "m.json"),
+                 "--json"])
+    assert code == 0
+    doc = json.loads(capsys.readouterr().out)
+    anova = {row["source"]: row for row in doc["anova"]}
+    assert "Time*Temp" not in anova  # p 0.1694 > 0.1 (R rsm), removed by backward elimination
+    assert doc["steps"][0]["term"] == "Time*Temp"
+    assert set(doc["fit_statistics"]) >= {"std_dev", "mean", "cv_percent", "r2", "adj_r2",
+                                          "pred_r2", "press", "adeq_precision"}
+    coded = {row["term"]: row["coef"] for row in doc["coefficients"]["coded"]}
+    assert coded["Time"] == pytest.approx(0.932541, abs=5e-7)  # orthogonal to Time*Temp
+    assert doc["coefficients"]["actual"]["Intercept"]
+
+
+def test_design_file_and_transform(tmp_path, capsys):
+    f = [rsm.Factor("A", 0, 10, "Pa"), rsm.Factor("B", 1, 3, "m/s")]
+    design = rsm.central_composite(f, seed=1)
+    runs = design.to_frame(coded=False)
+    x = rsm.factors.to_coded(f, runs[["A", "B"]].to_numpy())
+    p = 0.4 - 0.05 * x[:, 0] + 0.03 * x[:, 1] + 0.01 * x[:, 0] ** 2
+    runs["F"] = 1 / (p + np.random.default_rng(0).normal(0, 1e-3, len(p))) ** 2 - 6
+    design.save(tmp_path / "runs.csv")
+    runs.to_csv(tmp_path / "data.csv", index=False)
+    code = main(["fit", str(tmp_path / "data.csv"), "--response", "F", "--design",
+                 str(tmp_path / "runs.design.json"), "--transform", "inverse-sqrt", "--k", "6",
+                 "-o", str(tmp_path / "m.json")])
+    assert code == 0
+    assert "1/sqrt(F + 6) =" in capsys.readouterr().out
+    model = rsm.ResponseModel.load(tmp_path / "m.json")
+    assert model.transform == rsm.Transform("inverse-sqrt", k=6.0)
+    assert [fa.unit for fa in model.factors] == ["Pa", "m/s"]
+
+
+@pytest.mark.parametrize("extra,message", [
+    (["--response", "Yeld"], "response column 'Yeld' is not in the data"),
+    (["--response", "Yield", "--model", "Time,Tmp"], "'Tmp' is not a factor"),
+    (["--response", "Yield", "--transform", "ln", "--k", "-100"], "choose a constant k"),
+])
+def test_bad_input_is_a_one_line_error(tmp_path, capsys, extra, message):
+    code = main(["fit", CHEM, *FACTORS, *extra, "-o", str(tmp_path / "m.json")])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_non_numeric_cell_names_row(tmp_path, capsys):
+    data = pd.read_csv(CHEM)
+    data["Temp"] = data["Temp"].astype(object)
+    data.loc[4, "Temp"] = "hot"
+    data.to_csv(tmp_path / "bad.csv", index=False)
+    code = main(["fit", str(tmp_path / "bad.csv"), "--response", "Yield", *FACTORS,
+                 "-o", str(tmp_path / "m.json")])
+    assert code == 2
+    assert "factor column 'Temp': data row 5 is not a finite number ('hot')" in \
+        capsys.readouterr().err
