@@ -66,6 +66,7 @@ RESERVED = frozenset(
         # names the generated Python/C code itself uses
         "np", "numpy", "numba", "njit", "math", "warnings", "eta", "out", "args", "kwargs",
         "policy", "predict", "predict_scalar", "check_domain", "linear_predictor",
+        "linear_predictor_scalar",
         "FACTORS", "RESPONSE", "TRANSFORM", "TERMS", "COEFFICIENTS", "DOMAIN", "AUDIT",
         "DomainError", "DomainWarning", "POLICIES", "i", "cols", "shape", "problems", "factor",
         "len", "range", "dict", "tuple",

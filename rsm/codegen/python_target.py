@@ -7,6 +7,8 @@ The module carries the model as data (``FACTORS``, ``RESPONSE``,
 * ``predict_scalar(x1, …, xk)`` — ``@njit(cache=True)``, positional float64
   arguments in factor order, actual units, back-transformed; callable from
   other numba code (a simulator kernel);
+* ``linear_predictor_scalar(x1, …, xk)`` — the same for the polynomial on
+  the transformed scale (a simulator guards a pole with it);
 * ``predict(x1, …, xk)`` — vectorised over broadcastable arrays (positional or
   by factor name), an njit loop over ``predict_scalar``;
 * ``check_domain(x1, …, xk, policy="raise")`` — the validity box, the
@@ -75,6 +77,12 @@ def predict_scalar({args}):
     """{response_name} at one point (float64 arguments in factor order, actual units)."""
     eta = {eta}
     return {back}
+
+
+@njit(cache=True)
+def linear_predictor_scalar({args}):
+    """The polynomial on the transformed scale at one point (to guard a pole: eta -> 0)."""
+    return {eta}
 
 
 @njit(cache=True)

@@ -87,6 +87,19 @@ def test_module_predict_scalar(cases):
         _check(label, got, ref)
 
 
+def test_linear_predictor_scalar_and_c_eta(cases, c_library):
+    # The transformed-scale polynomial, exported for pole guards, is the model's.
+    for i, (label, model, x, _, module) in enumerate(cases):
+        ref = model.linear_predictor(x[:2000])
+        got = np.array([module.linear_predictor_scalar(*row) for row in x[:2000].tolist()])
+        func = getattr(c_library, f"m{i}_eta")
+        func.restype = ctypes.c_double
+        func.argtypes = [ctypes.c_double] * len(model.factors)
+        got_c = np.array([func(*row) for row in x[:2000].tolist()])
+        _check(label + " (eta)", got, ref)
+        _check(label + " (C eta)", got_c, ref)
+
+
 def test_compile_dispatcher(cases, tmp_path, monkeypatch):
     monkeypatch.setenv("DRILLRSM_CACHE_DIR", str(tmp_path))
     for label, model, x, ref, _ in cases:
