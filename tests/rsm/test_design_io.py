@@ -1,10 +1,14 @@
 """Design object: run sheet frame, reproducible randomisation, save/load round trip."""
 
 import json
+import tempfile
+from pathlib import Path
 
+import hypothesis.strategies as st
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import given, settings
 
 import rsm
 
@@ -99,3 +103,19 @@ def test_design_rejects_inconsistent_parts():
     with pytest.raises(rsm.RsmError, match="shape"):
         rsm.Design(factors=tuple(FIVE[:2]), coded=[[0.0], [1.0]], block=[1, 1],
                    run_order=[1, 2], kind="factorial")
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    lows=st.lists(st.floats(-1e4, 1e4, allow_nan=False), min_size=3, max_size=3),
+    spans=st.lists(st.floats(1e-3, 1e4), min_size=3, max_size=3),
+    seed=st.integers(0, 2**32 - 1),
+    kind=st.sampled_from(["bbd", "ccd", "factorial"]),
+)
+def test_any_design_round_trips_through_its_files(lows, spans, seed, kind):
+    fs = [rsm.Factor(f"x{i}", lo, lo + s, "u") for i, (lo, s) in enumerate(zip(lows, spans))]
+    make = {"bbd": rsm.box_behnken, "ccd": rsm.central_composite, "factorial": rsm.factorial}
+    d = make[kind](fs, seed=seed)
+    with tempfile.TemporaryDirectory() as tmp:
+        d.save(Path(tmp) / "runs.csv")
+        assert rsm.Design.load(Path(tmp) / "runs.csv") == d
