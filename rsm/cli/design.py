@@ -27,7 +27,8 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "design",
         help="design an experiment (BBD, CCD, factorial, optimal) and write its run sheet",
-        description=__doc__.split("\n\n", 1)[0],
+        description="Build an experimental design in real units and write its run sheet "
+        "(CSV) plus <stem>.design.json beside it. Choose the KIND, then see KIND --help.",
     )
     kinds = parser.add_subparsers(dest="kind", metavar="KIND", required=True)
     common = _common_options()
@@ -50,7 +51,8 @@ def _common_options() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true",
                    help="overwrite an existing run sheet and design file")
     p.add_argument("--seed", type=int, default=None,
-                   help="seed of the randomised run order (default: a fresh seed, recorded)")
+                   help="seed of the randomised run order and of the optimal-design search "
+                   "(default: a fresh seed, recorded in the design file)")
     p.add_argument("--no-randomize", dest="randomize", action="store_false",
                    help="keep the standard order as run order")
     p.add_argument("--evaluate", metavar="MODEL", default=None,
