@@ -4,8 +4,8 @@ Published reference: ChemReact (Myers, Montgomery & Anderson-Cook, RSM 3e,
 Table 7.6; R rsm), quadratic model with blocks: leverage 0.696483 (runs 1–4),
 0.238124 (5–7), 0.238066 (8–10), 0.696375 (11–14) — rsm-definitions.md.
 VIF is cross-checked against statsmodels' variance_inflation_factor; for an
-orthogonal two-level design every VIF is 1 and every leverage p/n
-(Montgomery DAE §6.; hat matrix of an orthogonal X).
+orthogonal two-level design X'X = nI, so every VIF is 1 and every leverage
+h_ii = x_i'x_i / n = p/n.
 """
 
 import numpy as np
