@@ -6,7 +6,9 @@ The module carries the model as data (``FACTORS``, ``RESPONSE``,
 
 * ``predict_scalar(x1, …, xk)`` — ``@njit(cache=True)``, positional float64
   arguments in factor order, actual units, back-transformed; callable from
-  other numba code (a simulator kernel);
+  other numba code (a simulator kernel). Compiled with numba's ``numpy``
+  error model: at a pole (``eta = 0``) it returns ``inf`` like C, instead of
+  raising ZeroDivisionError inside the caller's kernel;
 * ``linear_predictor_scalar(x1, …, xk)`` — the same for the polynomial on
   the transformed scale (a simulator guards a pole with it);
 * ``predict(x1, …, xk)`` — vectorised over broadcastable arrays (positional or
@@ -72,20 +74,20 @@ class DomainWarning(UserWarning):
     """Inputs outside the model's validity domain (policy "warn" or "clip")."""
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def predict_scalar({args}):
     """{response_name} at one point (float64 arguments in factor order, actual units)."""
     eta = {eta}
     return {back}
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def linear_predictor_scalar({args}):
     """The polynomial on the transformed scale at one point (to guard a pole: eta -> 0)."""
     return {eta}
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _predict_loop({args}, out):
     for i in range(out.size):
         out[i] = predict_scalar({indexed})
@@ -211,7 +213,7 @@ def python_module(model, name: str = "model", audit: AuditReport | None = None) 
 
 def _literal(value) -> str:
     # pprint writes str/float/dict/tuple/None as Python literals (strings via repr).
-    return pprint.pformat(value, width=96, sort_dicts=False)
+    return pprint.pformat(value, width=96, sort_dicts=False, compact=True)
 
 
 def _docstring(m: ResponseModel, module: str, args: tuple[str, ...], audit) -> str:

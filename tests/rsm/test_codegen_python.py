@@ -177,3 +177,15 @@ def test_compiled_published_models_give_the_reference_values(tmp_path, monkeypat
     assert drag(36.46, 5.0, 1.0, 750.0, 0.75) == pytest.approx(20.4, abs=0.05)
     assert drag(0.03646, 0.0, 0.0, 0.0, 0.0) == pytest.approx(-1.24, abs=0.005)
     assert drag(0.03646, 2.0, 0.5, 1200.0, 1.0) == pytest.approx(12, abs=0.5)
+
+
+def test_pole_gives_inf_not_an_exception(tmp_path):
+    # y = 1/eta² with eta = x: IEEE division gives +inf at x = 0, as the C code
+    # does; a ZeroDivisionError inside a simulator's njit kernel would abort it.
+    m = ResponseModel(factors=(Factor("x", -1, 3),), response="y", terms=("Intercept", "x"),
+                      coefficients_actual={"Intercept": 0.0, "x": 1.0},
+                      transform=Transform("inverse-sqrt"))
+    module = load_module(cg.write_module(m, tmp_path / "pole.py"))
+    assert module.predict_scalar(0.0) == np.inf
+    assert module.predict(np.array([0.0, 0.5]))[0] == np.inf
+    assert module.linear_predictor_scalar(0.5) == 0.5
