@@ -128,6 +128,15 @@ def box_cox_plot(bc) -> Figure:
     return fig
 
 
+def _span(result, factor, points: int) -> np.ndarray:
+    """The factor's range, widened to the runs (axial points) when they are known."""
+    lo, hi = factor.low, factor.high
+    if result.has_data:
+        col = result.data.actual[:, [f.name for f in result.model.factors].index(factor.name)]
+        lo, hi = min(lo, float(col.min())), max(hi, float(col.max()))
+    return np.linspace(lo, hi, points)
+
+
 def _grid(result, x: str, y: str, hold: Mapping[str, float] | None, points: int):
     factors = {f.name: f for f in result.model.factors}
     for name in (x, y):
@@ -140,7 +149,7 @@ def _grid(result, x: str, y: str, hold: Mapping[str, float] | None, points: int)
     if unknown:
         raise RsmError(f"hold= names unknown factors {unknown}; factors: {list(factors)}")
     fx, fy = factors[x], factors[y]
-    gx, gy = np.meshgrid(np.linspace(fx.low, fx.high, points), np.linspace(fy.low, fy.high, points))
+    gx, gy = np.meshgrid(_span(result, fx, points), _span(result, fy, points))
     frame = pd.DataFrame({n: np.full(gx.size, hold.get(n, f.center)) for n, f in factors.items()})
     frame[x], frame[y] = gx.ravel(), gy.ravel()
     z = np.asarray(result.predict(frame)).reshape(gx.shape)
@@ -154,7 +163,8 @@ def contour(result, x: str, y: str, hold: Mapping[str, float] | None = None,
     """Contour plot of the back-transformed prediction over two factors (actual units).
 
     Factors not plotted are held at ``hold`` values (default: their centres); the
-    design points are shown when the runs are available.
+    design points are shown, and the plotted region covers them, when the runs are
+    available (a fresh fit); otherwise the region is the factors' low..high box.
     """
     fx, fy, gx, gy, z, held = _grid(result, x, y, hold, points)
     fig, ax = _figure((5.5, 4.5))
