@@ -95,7 +95,8 @@ def _predict_loop({args}, out):
 
 def _columns(values):
     cols = np.broadcast_arrays(*[np.asarray(a, dtype=np.float64) for a in values])
-    return [np.array(c) for c in cols]
+    # Contiguous without copying what already is (0-d inputs keep their shape).
+    return [np.ascontiguousarray(c).reshape(c.shape) for c in cols]
 
 
 def linear_predictor({args}):
