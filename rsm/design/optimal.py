@@ -131,6 +131,18 @@ def optimal_design(
             f"({len(terms)} terms{' + block effects' if n_params > len(terms) else ''}) but "
             f"n_runs is {n_runs}; ask for at least {n_params} runs or a smaller model"
         )
+    labels = full_labels(terms, names, block)
+    if len(fixed):
+        # Each new run raises the rank by at most one: the existing runs' rank sets a floor.
+        padded = np.vstack([fixed, np.zeros((n_new, len(names)))])
+        rank = len(alias_check(full_matrix(padded, terms, block)[: len(fixed)], labels).kept)
+        if n_new < n_params - rank:
+            raise RsmError(
+                f"the {len(fixed)} existing runs estimate {rank} of the {n_params} parameters "
+                f"of the {_model_name(model)} model (with the new block), so at least "
+                f"{n_params - rank} new runs are needed; ask for n_runs >= "
+                f"{len(fixed) + n_params - rank}"
+            )
     if seed is None:
         seed = int(np.random.SeedSequence().entropy % (2**32))
     rng = np.random.default_rng(seed)
@@ -141,7 +153,6 @@ def optimal_design(
     )
     coded = np.vstack([fixed, best[1]])
     X = full_matrix(coded, terms, block)
-    labels = full_labels(terms, names, block)
     report = alias_check(X, labels)
     if report.aliased:
         raise RsmError(

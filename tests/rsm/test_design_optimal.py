@@ -94,6 +94,10 @@ def test_augmenting_the_48_run_face_centred_ccd_makes_the_cubic_estimable():
     assert sorted(aug.run_order[48:].tolist()) == list(range(49, 71))
     assert np.abs(aug.coded).max() <= 1.0
     assert aug.info["augmented_from"] == "central-composite"
+    # 36 estimable columns on the FCD, 57 needed: at least 21 new runs, 69 in all.
+    floor = "estimate 36 of the 57 .* at least 21 new runs .* n_runs >= 69"
+    with pytest.raises(rsm.RsmError, match=floor):
+        rsm.optimal_design(FIVE, "cubic", 60, augment=fcd, seed=1)
 
 
 @pytest.mark.parametrize(
