@@ -14,7 +14,8 @@ Examples
 >>> from rsm.model import ResponseModel
 >>> m = ResponseModel(factors=(Factor("x", 0, 1),), response="y",
 ...     terms=("Intercept", "x"), coefficients_actual={"Intercept": 1.0, "x": 2.0})
->>> f = compile(m)
+>>> import tempfile
+>>> f = compile(m, folder=tempfile.mkdtemp())
 >>> f(0.25)
 1.5
 """
@@ -58,12 +59,15 @@ def load_module(path: str | os.PathLike, name: str | None = None) -> types.Modul
     return module
 
 
-def compiled_module(model) -> types.ModuleType:
-    """The generated module of ``model``, written to and imported from :func:`cache_dir`."""
+def compiled_module(model, folder: str | os.PathLike | None = None) -> types.ModuleType:
+    """The generated module of ``model``, written to and imported from ``folder``.
+
+    ``folder`` defaults to :func:`cache_dir`.
+    """
     m = as_model(model)
     digest = m.data_hash()[:20]
     name = f"drillrsm_model_{digest}"
-    folder = cache_dir()
+    folder = Path(folder) if folder is not None else cache_dir()
     key = (str(folder), name)
     if key in _LOADED:
         return _LOADED[key]
@@ -85,11 +89,11 @@ def compiled_module(model) -> types.ModuleType:
     return module
 
 
-def compile(model):  # noqa: A001 - the public name asked for by the API contract
+def compile(model, folder: str | os.PathLike | None = None):
     """An in-memory numba dispatcher ``f(x1, …, xk) -> float`` for ``model``.
 
     Positional float64 arguments in factor order, actual units, back-transformed
     response; the same function as the generated module's ``predict_scalar``,
-    callable from other ``@njit`` code.
+    callable from other ``@njit`` code. ``folder`` overrides :func:`cache_dir`.
     """
-    return compiled_module(model).predict_scalar
+    return compiled_module(model, folder).predict_scalar
