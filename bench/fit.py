@@ -6,8 +6,8 @@ downdating per step) and, for information, the complete ``rsm.fit(..., select="b
 that refits statsmodels OLS after every removal and applies the same rule (least
 significant eligible term with p > alpha_out, hierarchy enforced). All must end with the
 same terms; the ratios of the median wall times, measured in this run, are printed.
-BLAS threads are best pinned (OMP_NUM_THREADS=1) on a shared machine: with tiny matrices
-thread hand-offs dominate both sides.
+BLAS threads are pinned to one (unless OMP_NUM_THREADS is set): with tiny matrices thread
+hand-offs dominate both sides.
 
 Run: ``.venv/bin/python bench/fit.py [--repeat 5]``
 """
@@ -15,10 +15,15 @@ Run: ``.venv/bin/python bench/fit.py [--repeat 5]``
 from __future__ import annotations
 
 import argparse
+import os
 import time
 import warnings
 
-import numpy as np
+# Tiny matrices: BLAS thread hand-offs would dominate both sides on a shared machine.
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
 import statsmodels.api as sm
 
 import rsm

@@ -108,13 +108,17 @@ def html(result, path: str | os.PathLike, title: str | None = None, force: bool 
                                     if k not in ("note", "pred_r2_base")}})
     parts = [
         section("Model", text_html(str(result).split("\n\n", 1)[0])),
-        section("ANOVA (Type III partial sum of squares)", table_html(result.anova)),
-        section("Fit statistics", text_html(format_stats(result.stats)) + table_html(stats)),
-        section("Coefficients in terms of coded factors", table_html(result.coefficient_table())),
+        section("ANOVA (Type III partial sum of squares)", table_html(result.anova))
+        if not result.anova.empty else "",
+        section("Fit statistics", text_html(format_stats(result.stats)) + table_html(stats))
+        if result.stats else "",
+        section("Coefficients in terms of coded factors", table_html(result.coefficient_table()))
+        if m.coefficients_coded is not None else "",
         section("Coefficients in terms of actual factors",
                 table_html(result.coefficient_table(coded=False), float_format="{:.10g}")),
-        section("Final equations", text_html(result.equation(coded=True)) +
-                text_html(result.equation(coded=False))),
+        section("Final equations", "".join(
+            text_html(result.equation(coded=c)) for c in (True, False)
+            if not c or m.coefficients_coded is not None)),
     ]
     if len(result.steps):
         parts.append(section("Selection steps", table_html(result.steps)))

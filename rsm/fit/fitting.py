@@ -105,7 +105,7 @@ def fit(
     poly = [0, *range(1 + final.n_block, ls.p)]
     beta = ls.beta
     steps = pd.DataFrame(sel.steps, columns=["step", "action", "term", "p", "criterion"])
-    steps = steps.set_index("step") if len(steps) else steps
+    steps = steps.set_index("step")
     statistics = {
         "residual_df": ls.df_resid,
         "sigma": float(np.sqrt(sigma2)),

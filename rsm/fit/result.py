@@ -28,6 +28,8 @@ from rsm.fit.summary import sequential_summary
 from rsm.model import ResponseModel
 from rsm.terms import model_matrix
 
+#: Columns of :attr:`FitResult.steps` (indexed by ``step``).
+STEP_COLUMNS = ("action", "term", "p", "criterion")
 STAT_LABELS = (
     ("std_dev", "Std. Dev."), ("mean", "Mean"), ("cv_percent", "C.V. %"), ("r2", "R²"),
     ("adj_r2", "Adjusted R²"), ("pred_r2", "Predicted R²"), ("press", "PRESS"),
@@ -46,10 +48,11 @@ def records(frame: pd.DataFrame, index_name: str) -> list[dict]:
     return out
 
 
-def from_records(rows: Sequence[Mapping], index_name: str) -> pd.DataFrame:
+def from_records(rows: Sequence[Mapping], index_name: str,
+                 columns: Sequence[str] = ()) -> pd.DataFrame:
     """Inverse of :func:`records` (JSON nulls back to NaN in numeric columns)."""
     if not rows:
-        return pd.DataFrame()
+        return pd.DataFrame(columns=list(columns)).rename_axis(index_name if columns else None)
     frame = pd.DataFrame(list(rows)).set_index(index_name)
     frame.index.name = None
     for col in frame.columns:
@@ -101,12 +104,21 @@ class FitResult:
 
     @property
     def residual_df(self) -> int:
-        return int(self.model.statistics["residual_df"])
+        return int(self._fit_statistic("residual_df"))
 
     @property
     def sigma(self) -> float:
         """σ̂, the residual standard deviation on the transformed scale."""
-        return float(self.model.statistics["sigma"])
+        return float(self._fit_statistic("sigma"))
+
+    def _fit_statistic(self, key: str):
+        try:
+            return self.model.statistics[key]
+        except KeyError:
+            raise RsmError(
+                f"the model of {self.response!r} does not record {key!r} (not written by "
+                "rsm.fit); intervals and standard errors are not available"
+            ) from None
 
     @property
     def hierarchy_terms(self) -> list[str]:
@@ -117,6 +129,11 @@ class FitResult:
     def coefficients(self, coded: bool = True) -> pd.Series:
         """Coefficients, ``Intercept`` first (coded factors, or actual units exactly converted)."""
         coeffs = self.model.coefficients_coded if coded else self.model.coefficients_actual
+        if coeffs is None:
+            raise RsmError(
+                f"the model of {self.response!r} carries actual-unit coefficients only "
+                "(e.g. a published model); use coded=False"
+            )
         return pd.Series(dict(coeffs), name="coefficient", dtype=float)
 
     def coefficient_table(self, coded: bool = True, level: float = 0.95) -> pd.DataFrame:
@@ -236,7 +253,7 @@ class FitResult:
             anova=from_records(s.get("anova", []), "source"),
             stats=dict(s.get("fit_statistics", {})),
             coef_table=from_records(s.get("coefficient_table", []), "term"),
-            steps=from_records(s.get("steps", []), "step"),
+            steps=from_records(s.get("steps", []), "step", columns=STEP_COLUMNS),
             aliased=s.get("aliased", {}),
         )
 
@@ -310,6 +327,7 @@ def format_result(result: FitResult) -> str:
     if result.hierarchy_terms:
         parts.append(f"Terms kept for hierarchy: {', '.join(result.hierarchy_terms)}")
     parts.append(format_stats(result.stats))
-    parts.append("Final equation in terms of coded factors:\n" + result.equation(coded=True))
+    if m.coefficients_coded is not None:
+        parts.append("Final equation in terms of coded factors:\n" + result.equation(coded=True))
     parts.append("Final equation in terms of actual factors:\n" + result.equation(coded=False))
     return "\n\n".join(p for p in parts if p)

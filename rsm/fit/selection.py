@@ -239,7 +239,7 @@ def select_terms(
     hier: list[int] = []
     if hierarchy == "restore":
         hier = sel.restore(active)
-    elif hierarchy == "enforce" and method in ("backward", "stepwise"):
+    elif hierarchy == "enforce" and method in ("backward", "forward", "stepwise"):
         ls = sel.fit(active)
         f = sel.term_f(ls)
         for i, fi in f.items():

@@ -54,3 +54,14 @@ def test_report_of_a_loaded_model_has_tables_only(chem, tmp_path):
     loaded = rsm.load_model(chem.save(tmp_path / "m.json"))
     text = rsm.report.html(loaded, tmp_path / "r.html").read_text()
     assert "ANOVA" in text and "data:image/png" not in text
+
+
+def test_published_model_loads_prints_and_reports(tmp_path):
+    # Galagedarage Don & Rideout (2022) Eq. 7: actual coefficients only, no statistics
+    res = rsm.load_model(rsm.datasets.path("models/drag_eq7"))
+    assert str(res).count("Final equation in terms of actual factors") == 1
+    assert "coded factors" not in str(res)
+    text = rsm.report.html(res, tmp_path / "eq7.html").read_text()
+    assert "1/sqrt(F_axial + 6) =" in text
+    with pytest.raises(rsm.RsmError, match="actual-unit coefficients only"):
+        res.coefficients(coded=True)

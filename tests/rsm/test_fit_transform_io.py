@@ -8,6 +8,7 @@ import jsonschema
 import numpy as np
 import pandas as pd
 import pytest
+import scipy.stats
 
 import rsm
 
@@ -113,3 +114,12 @@ def test_box_cox_recommends_ln_for_multiplicative_data():
     assert (bc.ln_ss[np.isin(bc.lambdas, outside)] > bc.threshold).all()
     with pytest.raises(rsm.RsmError, match="k >"):
         rsm.box_cox(d.assign(y=d["y"] - 100), "y", f, model="linear")
+
+
+def test_box_cox_optimum_matches_scipy_for_the_mean_model():
+    # With only an intercept the Box-Cox optimum is the profile-likelihood maximum that
+    # scipy.stats.boxcox computes independently.
+    y = np.random.default_rng(8).lognormal(1.0, 0.4, 30)
+    d = pd.DataFrame({"A": np.linspace(-1, 1, 30), "y": y})
+    bc = rsm.box_cox(d, "y", [rsm.Factor("A", -1, 1)], model="mean")
+    assert bc.optimum == pytest.approx(scipy.stats.boxcox(y)[1], abs=1e-5)
