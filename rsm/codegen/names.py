@@ -67,7 +67,7 @@ RESERVED = frozenset(
         "np", "numpy", "numba", "njit", "math", "warnings", "eta", "out", "args", "kwargs",
         "policy", "predict", "predict_scalar", "check_domain", "linear_predictor",
         "linear_predictor_scalar",
-        "FACTORS", "RESPONSE", "TRANSFORM", "TERMS", "COEFFICIENTS", "DOMAIN", "AUDIT",
+        "FACTORS", "RESPONSE", "TRANSFORM", "TERMS", "COEFFICIENTS", "DOMAIN", "AUDIT", "MODEL",
         "DomainError", "DomainWarning", "POLICIES", "i", "cols", "shape", "problems", "factor",
         "len", "range", "dict", "tuple",
     }

@@ -1,8 +1,8 @@
 """Standalone Python module source: numpy + numba only, never ``rsm``.
 
 The module carries the model as data (``FACTORS``, ``RESPONSE``,
-``TRANSFORM``, ``TERMS``, ``COEFFICIENTS`` in actual units, ``DOMAIN``,
-``AUDIT``) and three functions:
+``TRANSFORM``, ``TERMS``, ``COEFFICIENTS`` in actual units, ``MODEL`` — the
+whole model file as a dict, ``DOMAIN``, ``AUDIT``) and these functions:
 
 * ``predict_scalar(x1, …, xk)`` — ``@njit(cache=True)``, positional float64
   arguments in factor order, actual units, back-transformed; callable from
@@ -34,6 +34,7 @@ True
 
 from __future__ import annotations
 
+import json
 import os
 import pprint
 from pathlib import Path
@@ -59,6 +60,8 @@ TRANSFORM = {transform}
 TERMS = {terms}
 #: Coefficients of the polynomial on the transformed scale, actual units, full precision.
 COEFFICIENTS = {coefficients}
+#: The whole model file (drillrsm.model/1) as plain data: rsm.ResponseModel.from_dict(MODEL).
+MODEL = {model_data}
 #: What check_domain enforces: the validity box, the transform's range, an upper bound.
 DOMAIN = {domain}
 #: Summary of rsm.codegen.audit over DOMAIN["box"] (None when no audit was run).
@@ -200,6 +203,7 @@ def python_module(model, name: str = "model", audit: AuditReport | None = None) 
         terms=_literal(tuple(m.coefficients_actual)),
         coefficients=_literal(dict(m.coefficients_actual)),
         domain=_literal(domain),
+        model_data=_literal(json.loads(json.dumps(m.to_dict(), allow_nan=False))),
         audit=_literal(None if audit is None else audit.to_dict()),
         args=", ".join(args),
         args_tuple=", ".join(args) + ("," if len(args) == 1 else ""),

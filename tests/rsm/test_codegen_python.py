@@ -71,6 +71,7 @@ def test_docstring_and_constants(drag_module):
     assert drag_module.COEFFICIENTS == dict(m.coefficients_actual)  # full precision
     assert len(drag_module.TERMS) == 27
     assert drag_module.DOMAIN["transform_range"] == {"limit": 0.0, "strict": True, "pole": True}
+    assert ResponseModel.from_dict(drag_module.MODEL).data_hash() == m.data_hash()
 
 
 def test_predict_shapes_and_names(drag_module):
