@@ -104,3 +104,33 @@ def test_explicit_term_list():
     f = [rsm.Factor("Time", 80, 90), rsm.Factor("Temp", 170, 180)]
     res = rsm.fit(data, "Yield", f, model=["Time", "Temp", "Time^2"])
     assert res.terms == ["Intercept", "Time", "Temp", "Time^2"]
+
+
+@pytest.mark.parametrize("hierarchy", ["enforce", "none"])
+def test_backward_elimination_matches_a_statsmodels_refit_loop(hierarchy):
+    # Independent check of the O(p²) downdating: refit statsmodels OLS after every removal.
+    import statsmodels.api as sm
+
+    from rsm.terms import divides, model_matrix, model_terms, term_label
+
+    names = ("A", "B", "C")
+    rng = np.random.default_rng(21)
+    x = rng.uniform(-1, 1, (45, 3))
+    y = 1 + x[:, 0] - 0.7 * x[:, 1] * x[:, 2] + 0.5 * x[:, 2] ** 3 + rng.normal(0, 0.2, 45)
+    terms = model_terms("cubic", names)
+    X = model_matrix(x, terms)
+    active = list(range(len(terms)))
+    while True:
+        pv = sm.OLS(y, X[:, active]).fit().pvalues
+        cand = [(pv[k], i) for k, i in enumerate(active) if i and not (
+            hierarchy == "enforce" and any(j != i and divides(terms[i], terms[j]) for j in active))]
+        worst = max(cand)
+        if worst[0] <= 0.1:
+            break
+        active.remove(worst[1])
+    expected = [term_label(terms[i], names) for i in active]
+    d = pd.DataFrame(x, columns=list(names)).assign(y=y)
+    f = [rsm.Factor(n, -1, 1) for n in names]
+    res = rsm.fit(d, "y", f, model="cubic", select="backward", hierarchy=hierarchy)
+    assert res.terms == expected
+    assert len(res.steps) == len(terms) - len(expected)
