@@ -35,7 +35,7 @@ RTOL = 1e-12
 
 
 def _fitted_models():
-    """Random fitted models from rsm.fit: a quadratic and an ln-transformed reduced cubic."""
+    """Random fitted models from rsm.fit: quadratic, ln reduced cubic, 1/sqrt(F + 6) 2FI."""
     rng = np.random.default_rng(7)
     factors = (Factor("a", 10, 30, "C"), Factor("b", 0.5, 2.5, "bar"), Factor("c", -1, 1))
     x = np.column_stack([rng.uniform(f.low, f.high, 40) for f in factors])
@@ -46,7 +46,11 @@ def _fitted_models():
     quad = rsm.fit(frame, "y", factors, model="quadratic")
     cubic = rsm.fit(frame, "z", factors, model="cubic", select="backward",
                     transform=Transform("ln"))
-    return [("fitted quadratic", quad), ("fitted ln cubic, backward", cubic)]
+    frame["F"] = 1 / (0.2 + 0.004 * x[:, 0] - 0.02 * x[:, 1] * x[:, 2]
+                      + rng.normal(0, 0.002, 40)) ** 2 - 6
+    drag_like = rsm.fit(frame, "F", factors, model="2fi", transform=Transform("inverse-sqrt", k=6))
+    return [("fitted quadratic", quad), ("fitted ln cubic, backward", cubic),
+            ("fitted 1/sqrt(F + 6) 2FI", drag_like)]
 
 
 @pytest.fixture(scope="module")
