@@ -125,9 +125,10 @@ def fit_statistics(
         note = f"PRESS and Pred R² undefined: leverage 1 at run(s) {runs}"
     spread = float(np.max(fitted) - np.min(fitted))
     adeq = spread / math.sqrt(n_columns * ms_res / len(z)) if ms_res > 0 else math.inf
-    return {
+    values = {
         "std_dev": std_dev, "mean": mean,
         "cv_percent": 100 * std_dev / mean if mean != 0 else math.nan,
         "r2": r2, "adj_r2": adj, "pred_r2": pred, "press": press, "adeq_precision": adeq,
-        "pred_r2_base": pred_r2_base, "note": note,
     }
+    out = {k: None if v is None else float(v) for k, v in values.items()}
+    return {**out, "pred_r2_base": pred_r2_base, "note": note}

@@ -316,8 +316,11 @@ def format_result(result: FitResult) -> str:
             + f"   Transform: {shown}"]
     if sel:
         how = sel.get("select") or "no selection"
+        alpha = {"backward": f"alpha out {sel.get('alpha_out')}, ",
+                 "forward": f"alpha in {sel.get('alpha_in')}, ",
+                 "stepwise": f"alpha in {sel.get('alpha_in')}, out {sel.get('alpha_out')}, "}
         head.append(f"Model space: {sel.get('model')}; selection: {how}"
-                    + (f" (alpha out {sel.get('alpha_out')}, hierarchy {sel.get('hierarchy')})"
+                    + (f" ({alpha.get(how, '')}hierarchy {sel.get('hierarchy')})"
                        if sel.get("select") else ""))
     if result.aliased:
         head.append(f"Aliased terms removed before fitting: {', '.join(result.aliased)}")
