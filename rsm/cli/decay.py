@@ -51,6 +51,8 @@ def register(subparsers) -> None:
     p.add_argument("--resume", action="store_true",
                    help="continue an interrupted batch: skip traces already in the journal")
     p.add_argument("--force", action="store_true", help="replace an existing output file")
+    p.add_argument("-j", "--jobs", type=int, default=1,
+                   help="worker processes (default 1; 2 on a 2-core machine is fastest)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -75,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         expand(args.traces), method=args.method, output=args.output, runs=args.runs,
         match=args.match, run_column=args.run_column, resume=args.resume, force=args.force,
         plots=args.plots, progress=not args.no_progress and sys.stderr.isatty(),
-        read_options=read_options,
+        read_options=read_options, jobs=args.jobs,
     )
     if args.json:
         print(json.dumps(json.loads(table.to_json(orient="records")), indent=1))

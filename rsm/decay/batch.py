@@ -82,6 +82,7 @@ def batch(
     plots: str | os.PathLike | None = None,
     progress: bool = False,
     read_options: Mapping | None = None,
+    jobs: int = 1,
 ) -> pd.DataFrame:
     """Analyse every trace; one row per trace (and per run-sheet run without a trace).
 
@@ -97,6 +98,9 @@ def batch(
     force : replace an existing ``output``.
     plots : folder for one diagnostic PNG per trace.
     read_options : ``format``, ``time``, ``signal``, ``unit`` for :func:`rsm.decay.read`.
+    jobs : worker processes; with ``jobs > 1`` traces are analysed in parallel by
+        fresh interpreters with single-threaded BLAS (many small matrix
+        factorisations on a shared machine are slower with BLAS threads).
 
     Returns
     -------
@@ -118,19 +122,19 @@ def batch(
     done = _load_journal(journal) if (resume and journal is not None) else {}
     if journal is not None and not resume:
         journal.unlink(missing_ok=True)
-    rows = []
+    keys = [f"{rid}\t{path}" for rid, path in items]
+    rows = {k: done[k] for k in keys if k in done}
+    todo = [(k, item) for k, item in zip(keys, items, strict=True) if k not in rows]
+    task = (method, dict(read_options or {}), plots, force or resume)
     bar = _progress(len(items), progress)
-    for rid, path in items:
-        key = f"{rid}\t{path}"
-        row = done.get(key)
-        if row is None:
-            row = _one(rid, path, method, read_options or {}, plots, force or resume)
-            if journal is not None:
-                _append(journal, key, row)
-        rows.append(row)
+    bar.update(len(rows))
+    for key, row in _run_all(todo, task, jobs):
+        if journal is not None:
+            _append(journal, key, row)
+        rows[key] = row
         bar.update(1)
     bar.close()
-    table = _join(pd.DataFrame(rows), sheet, id_col)
+    table = _join(pd.DataFrame([rows[k] for k in keys]), sheet, id_col)
     if out is not None:
         write_text_atomic(out, table.to_csv(index=False), force=True)
     return table
@@ -174,6 +178,33 @@ def _read_sheet(path) -> pd.DataFrame:
         return pd.read_csv(path, comment="#")
     except (OSError, ValueError) as exc:
         raise RsmError(f"{path}: cannot read the run sheet: {exc}") from exc
+
+
+def _run_all(todo, task, jobs):
+    """Yield ``(key, row)`` as traces finish, in-process or on ``jobs`` workers."""
+    if jobs <= 1 or len(todo) < 2:
+        for key, (rid, path) in todo:
+            yield key, _one(rid, path, *task)
+        return
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    saved = {v: os.environ.get(v) for v in _BLAS_THREADS}
+    os.environ.update({v: "1" for v in _BLAS_THREADS})  # inherited by the spawned workers
+    try:
+        with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+            futures = {pool.submit(_one, rid, path, *task): key for key, (rid, path) in todo}
+            for fut in as_completed(futures):
+                yield futures[fut], fut.result()
+    finally:
+        for var, value in saved.items():
+            if value is None:
+                os.environ.pop(var, None)
+            else:
+                os.environ[var] = value
+
+
+_BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def _one(rid: str, path: str, method: str, read_options: Mapping, plots, force: bool) -> dict:

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rsm.decay.readers.text import build_trace, located, numeric_rows, pick_column
+from rsm.decay.readers.text import build_trace, located, numeric_rows, pick_column, split_fields
 from rsm.decay.trace import Trace
 from rsm.decay.units import split_header
 
@@ -42,9 +42,7 @@ class Table:
 
 
 def _split(line: str, delim: str) -> list[str]:
-    if delim == " ":
-        return line.split()
-    return [tok.strip() for tok in line.split(delim)]
+    return split_fields(line, None if delim == " " else delim)
 
 
 def _is_numeric(tokens: list[str]) -> bool:
@@ -100,8 +98,7 @@ def read_table(path: str, lines: list[str]) -> Table:
     split = [split_header(n) for n in raw]
     names, units = [n for n, _ in split], [u for _, u in split]
     body = content[first_data:]
-    data = numeric_rows(path, [_split(ln, delim) for _, ln in body], body[0][0], names, decimal,
-                        lines=[k for k, _ in body])
+    data = numeric_rows(path, body, names, None if delim == " " else delim, decimal)
     preamble = [ln for _, ln in content[: max(0, first_data - 1)]]
     comments = [ln.strip() for ln in lines[: body[0][0]] if ln.lstrip().startswith(_COMMENT)]
     return Table(names, units, data, comments + preamble, delim, decimal)

@@ -55,10 +55,10 @@ def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Tra
     if names[0].lower() == "iteration" and "flow-time" not in names:
         raise located(path, 3, 1, "steady report file (indexed by 'Iteration', no "
                       "'flow-time'): a decay needs a transient run's report file")
-    body = [(i + 4, ln.split()) for i, ln in enumerate(lines[3:]) if ln.strip()]
+    body = [(i, ln) for i, ln in enumerate(lines[3:], 4) if ln.strip()]
     if not body:
         raise located(path, 4, None, "no data rows after the header")
-    data = numeric_rows(path, [b for _, b in body], 4, names, lines=[k for k, _ in body])
+    data = numeric_rows(path, body, names)
     if "flow-time" in names:
         default_time = names.index("flow-time")
     elif time is None:

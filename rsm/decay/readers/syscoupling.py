@@ -38,11 +38,10 @@ def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Tra
         raise located(path, start + 1, 3, "steady System Coupling chart (no 'Time' column): "
                       "a decay needs a transient coupled run")
     series = [i for i in range(3, len(names)) if not names[i].startswith(_CONVERGENCE)]
-    body = [(i + 1, ln.split(",")) for i, ln in enumerate(lines[start + 1:], start + 1)
-            if ln.strip()]
+    body = [(i, ln) for i, ln in enumerate(lines[start + 1:], start + 2) if ln.strip()]
     if not body:
         raise located(path, start + 2, None, "no data rows after the header")
-    data = numeric_rows(path, [b for _, b in body], start + 2, names, lines=[k for k, _ in body])
+    data = numeric_rows(path, body, names, delim=",")
     ti = pick_column(path, names, time, "time", 2)
     xi = pick_column(path, names, signal, "signal", series[0] if series else None)
     # Rows are in iteration order: the last row of each step is its converged value.

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import os
 import warnings
 from collections.abc import Sequence
@@ -63,54 +64,66 @@ def to_float(token: str, decimal: str = ".") -> float:
     return value
 
 
+def split_fields(line: str, delim: str | None) -> list[str]:
+    """Fields of one line; ``delim=None`` splits on runs of whitespace."""
+    if delim is None:
+        return line.split()
+    return [tok.strip() for tok in line.split(delim)]
+
+
 def numeric_rows(
     path: str,
-    rows: Sequence[list[str]],
-    first_line: int,
+    body: Sequence[tuple[int, str]],
     names: Sequence[str],
+    delim: str | None = None,
     decimal: str = ".",
-    lines: Sequence[int] | None = None,
 ) -> np.ndarray:
-    """Rows of tokens → float array (n_rows × len(names)).
+    """Data lines ``(line number, text)`` → float array (n_rows × len(names)).
 
     A last row with the wrong field count or an unreadable number is a run cut
     short: dropped with a :class:`DecayReadWarning`. Anywhere else the error
-    names the file, line and column. ``lines`` gives each row's line number
-    (default consecutive from ``first_line``).
+    names the file, line and column.
     """
     ncol = len(names)
-    fast = _fast_rows(rows, ncol, decimal)
+    fast = _fast_rows([ln for _, ln in body], ncol, delim, decimal)
     if fast is not None:
         return fast
-    lineno = list(lines) if lines is not None else list(range(first_line, first_line + len(rows)))
-    out = np.empty((len(rows), ncol))
-    for i, toks in enumerate(rows):
+    out = np.empty((len(body), ncol))
+    for i, (lineno, line) in enumerate(body):
+        toks = split_fields(line, delim)
         try:
             if len(toks) != ncol:
                 raise ValueError(f"{len(toks)} fields, the header has {ncol}")
             out[i] = [to_float(tok, decimal) for tok in toks]
         except ValueError as exc:
-            if i == len(rows) - 1 and i > 0:
+            if i == len(body) - 1 and i > 0:
                 warnings.warn(
-                    f"{path}, line {lineno[i]}: truncated last row dropped (run cut short?)",
+                    f"{path}, line {lineno}: truncated last row dropped (run cut short?)",
                     DecayReadWarning,
                     stacklevel=3,
                 )
                 return out[:i]
-            raise _bad_field(path, lineno[i], toks, names, decimal, exc) from None
+            raise _bad_field(path, lineno, toks, names, decimal, exc) from None
     return out
 
 
-def _fast_rows(rows: Sequence[list[str]], ncol: int, decimal: str) -> np.ndarray | None:
-    """Whole-table conversion in C; None when anything is off (then rows are checked one by one)."""
-    if not rows or any(len(r) != ncol for r in rows):
+def _fast_rows(lines: list[str], ncol: int, delim: str | None, decimal: str) -> np.ndarray | None:
+    """Whole table through pandas' C parser; None when anything is off (then the
+    slow path reads line by line and says where)."""
+    import pandas as pd
+
+    if not lines:
         return None
-    if decimal == ",":
-        rows = [[tok.replace(",", ".") for tok in r] for r in rows]
     try:
-        out = np.array(rows, dtype=float)
-    except ValueError:
+        frame = pd.read_csv(io.StringIO("\n".join(lines)), sep=r"\s+" if delim is None else delim,
+                            header=None, names=range(ncol), decimal=decimal, engine="c",
+                            skip_blank_lines=False, quoting=3, comment=None)
+    except (ValueError, pd.errors.ParserError):
         return None
+    if frame.shape != (len(lines), ncol) or not all(k == "f" or k == "i" for k in
+                                                     frame.dtypes.map(lambda d: d.kind)):
+        return None
+    out = frame.to_numpy(dtype=float)
     return out if np.all(np.isfinite(out)) else None
 
 
