@@ -132,8 +132,6 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
     Figures go beside it as PNG files. Returns the HTML path; refuses to
     overwrite an existing report unless ``force``.
     """
-    import matplotlib.pyplot as plt
-
     from drillstring.sweep.uncertainty import UncertaintyResult
 
     out = Path(path)
@@ -165,7 +163,6 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
                 fig = plot_sweep(frame, x, metric, params)
                 figures.append((f"{metric} vs {x}", _figure(fig, out, f"{metric}_vs_{x}")))
         table_title, table = "Points", frame[["status", *params, *metrics]]
-    plt.close("all")
     failed = frame.loc[frame["status"] == "failed", [*params, "error"]]
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>drillrsm sweep report</title>",
@@ -187,6 +184,9 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
 
 
 def _figure(fig, out: Path, name: str) -> str:
+    import matplotlib.pyplot as plt
+
     png = out.with_name(f"{out.stem}_{name}.png")
     _save_png(fig, png)
+    plt.close(fig)
     return png.name
