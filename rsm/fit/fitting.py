@@ -133,10 +133,8 @@ def fit(
         covariance_coded=tuple(tuple(float(v) for v in row) for row in cov[np.ix_(poly, poly)]),
         statistics=statistics, provenance=_provenance(fd),
     )
-    result = FitResult(model=rm, anova=table, stats=stats, coef_table=coef_table, steps=steps,
-                       aliased=space.aliased, data=fd, space=final)
-    result._diagnostics = diag
-    return result
+    return FitResult(model=rm, anova=table, stats=stats, coef_table=coef_table, steps=steps,
+                     aliased=space.aliased, data=fd, space=final, diagnostics=diag)
 
 
 def _coefficient_table(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,

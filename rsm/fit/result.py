@@ -81,7 +81,7 @@ class FitResult:
     def __init__(
         self, model: ResponseModel, anova: pd.DataFrame, stats: dict, coef_table: pd.DataFrame,
         steps: pd.DataFrame, aliased: Mapping, data: FitData | None = None,
-        space: ModelSpace | None = None,
+        space: ModelSpace | None = None, diagnostics: pd.DataFrame | None = None,
     ):
         self.model = model
         self.anova = anova
@@ -91,7 +91,7 @@ class FitResult:
         self.aliased = dict(aliased)
         self._data = data
         self._space = space
-        self._diagnostics: pd.DataFrame | None = None
+        self._diagnostics = diagnostics
 
     @property
     def terms(self) -> list[str]:
