@@ -1,0 +1,175 @@
+"""`drillrsm casestudy --quick` end to end, and the refit's recovery of the published Eq. 6."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+import statsmodels.api as sm
+
+import rsm
+from drillstring.casestudy import STAGES
+from drillstring.casestudy.findings import check_findings
+from drillstring.casestudy.published import zeta_eq6_mm
+from drillstring.casestudy.refit import COEFFICIENT_TOLERANCE, PREDICTION_TOLERANCE_PP
+from rsm.cli.main import main
+from rsm.terms import model_matrix, parse_term
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cs") / "casestudy-output"
+    assert main(["casestudy", "-o", str(out), "--quick"]) == 0
+    return out
+
+
+def _model_dict(path):
+    d = json.loads(path.read_text(encoding="utf-8"))
+    d["provenance"].pop("created", None)  # a timestamp; everything else must agree
+    return d
+
+
+def test_output_folder_holds_every_stage_file(quick):
+    for name in ("design.csv", "design.design.json", "traces/runs.csv", "traces/README.md",
+                 "responses.csv", "zeta_model.json", "zeta_model.py", "zeta_model.h",
+                 "zeta_model.mo", "zeta_model.txt", "zeta_model.tex", "anova.csv",
+                 "refit_vs_published.csv", "metrics.csv", "report.md", "report.html"):
+        assert (quick / name).is_file(), name
+    sims = sorted(p.name for p in (quick / "simulations").iterdir())
+    assert sims == ["fixed_rpm30.parquet", "fixed_rpm50.parquet", "model_rpm30.parquet",
+                    "model_rpm50.parquet"]
+    pngs = {p.name for p in (quick / "figures").glob("*.png")}
+    assert {"design.png", "zeta_fit.png", "fig19_bending_moment.png",
+            "fig20_apparent_weight.png", "metrics_vs_rpm.png"} <= pngs
+    assert len([p for p in pngs if p.startswith("decay_run")]) == 3
+
+
+def test_default_traces_are_the_bundled_virtual_fsi_set(quick):
+    bundled = rsm.datasets.path("virtual_fsi")
+    runs = pd.read_csv(quick / "traces" / "runs.csv")
+    assert len(runs) == 78
+    for name in [*runs["trace"], "runs.csv", "truth.csv"]:
+        assert (quick / "traces" / name).read_bytes() == (bundled / name).read_bytes(), name
+    assert (quick / "design.csv").read_bytes() == (bundled / "design.csv").read_bytes()
+
+
+def test_report_has_every_section_filled_from_this_run(quick):
+    md = (quick / "report.md").read_text(encoding="utf-8")
+    for heading in ("## Findings", "## 1. Design", "## 2. Traces", "## 3. Decay analysis",
+                    "## 4. Refit", "### ANOVA", "## 5. Refit vs published", "## 6. Generated",
+                    "## 7. Simulations"):
+        assert heading in md, heading
+    assert "| nan |" not in md.lower() and " nan " not in md.lower()
+    html = (quick / "report.html").read_text(encoding="utf-8")
+    assert html.count("<img") == md.count("![")
+    stats = json.loads((quick / "fit.json").read_text(encoding="utf-8"))["fit_statistics"]
+    assert f"{stats['r2']:.4g}" in md
+    for finding in check_findings(pd.read_csv(quick / "metrics.csv")):
+        assert finding.verdict in md and finding.evidence in md
+
+
+def test_refit_recovers_the_published_zeta_model(quick):
+    table = pd.read_csv(quick / "refit_vs_published.csv", keep_default_na=False, na_values=[""])
+    published = table[table["in_published"]]
+    # Paper Eq. 6 (published-models.md): 24 terms, all of them found again.
+    assert len(published) == 24
+    # Every published term with a large |t| on these data is kept by backward elimination.
+    large = published[published["large_t"]]
+    assert len(large) >= 20 and large["kept"].all(), large[~large["kept"]]["term"].tolist()
+    # Every published coefficient within 10 % or with a documented reason (never UNEXPLAINED).
+    off = published[~published["within_tolerance"]]
+    assert (published["within_tolerance"]).sum() >= 20
+    assert not (off["reason"] == "UNEXPLAINED").any(), off[["term", "rel_diff", "reason"]]
+    assert (published[published["within_tolerance"]]["rel_diff"].abs()
+            <= COEFFICIENT_TOLERANCE).all()
+    # ζ predictions within 0.5 percentage points of Eq. 6 over the box.
+    gap = json.loads((quick / "fit.json").read_text(encoding="utf-8"))["max_prediction_gap_pp"]
+    assert gap <= PREDICTION_TOLERANCE_PP
+    model = rsm.ResponseModel.load(quick / "zeta_model.json")
+    rng = np.random.default_rng(11)
+    box = pd.DataFrame({f.name: rng.uniform(f.low, f.high, 5000) for f in model.factors})
+    assert np.max(np.abs(model.predict(box) - zeta_eq6_mm().predict(box))) <= gap + 1e-9
+
+
+def test_refit_coefficients_match_statsmodels_ols(quick):
+    # Independent implementation: statsmodels OLS on the kept terms (coded factors).
+    model = rsm.ResponseModel.load(quick / "zeta_model.json")
+    responses = pd.read_csv(quick / "responses.csv")
+    coded = rsm.factors.to_coded(model.factors, responses[list(model.factor_names)].to_numpy())
+    X = model_matrix(coded, [parse_term(t, model.factor_names) for t in model.terms])
+    ols = sm.OLS(responses["zeta_percent"].to_numpy(), X).fit()
+    assert np.allclose(ols.params, list(model.coefficients_coded.values()), rtol=1e-9,
+                       atol=1e-12)
+
+
+def test_generated_module_reproduces_the_model(quick):
+    from rsm.codegen.compile import load_module
+
+    model = rsm.ResponseModel.load(quick / "zeta_model.json")
+    module = load_module(quick / "zeta_model.py")
+    x = [10.0, 3.0, 1.5, 1000.0, 0.5]
+    expected = float(model.predict(np.array([x]))[0])
+    assert float(np.squeeze(module.predict(*x))) == pytest.approx(expected, rel=1e-12)
+    assert module.predict_scalar(*x) == pytest.approx(expected, rel=1e-12)
+
+
+def test_model_case_carries_buoyancy_and_drag_and_fixed_case_does_not(quick):
+    # Static balance of the vertical string: hook load + WOB = weight − buoyancy − drag
+    # (Archimedes, U = V·ρ·g per element, spec §8.4). The difference between the two cases
+    # isolates U + F_a, which the fixed-damping case (the paper's FD file) does not have.
+    # 2 %: in the 3 s quick run the string is still settling axially (mean m·a_z ≠ 0).
+    metrics = pd.read_csv(quick / "metrics.csv").set_index(["case", "rpm"])
+    g, volume, rho, n = 9.8066, 0.0252, 1150.0, 22
+    for rpm in (30.0, 50.0):
+        frame = pd.read_parquet(quick / "simulations" / f"model_rpm{rpm:g}.parquet")
+        late = frame[frame["t"] >= 0.5]
+        drag = late[[f"drag_e{e}" for e in range(1, n + 1)]].sum(axis=1).mean()
+        support = {c: metrics.loc[(c, rpm), "hook_load_mean"] + metrics.loc[(c, rpm), "wob_mean"]
+                   for c in ("fixed", "model")}
+        assert support["fixed"] - support["model"] == pytest.approx(
+            n * volume * rho * g + drag, rel=0.02)
+
+
+def test_stages_one_by_one_give_the_same_model(quick, tmp_path):
+    out = tmp_path / "staged"
+    for stage in STAGES[:4]:  # design, traces, responses, fit
+        assert main(["casestudy", "-o", str(out), "--quick", "--stages", stage]) == 0
+    assert _model_dict(out / "zeta_model.json") == _model_dict(quick / "zeta_model.json")
+
+
+def test_user_traces_give_the_same_model(quick, tmp_path):
+    bundled = rsm.datasets.path("virtual_fsi")
+    out = tmp_path / "user"
+    assert main(["casestudy", "-o", str(out), "--traces", str(bundled), "--runs",
+                 str(bundled / "runs.csv"), "--stages", "traces,responses,fit"]) == 0
+    assert _model_dict(out / "zeta_model.json") == _model_dict(quick / "zeta_model.json")
+
+
+def test_refuses_to_overwrite_without_force(quick, capsys):
+    assert main(["casestudy", "-o", str(quick), "--quick"]) == 2
+    assert "--force" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--traces", "somewhere"], "--traces needs --runs"),
+    (["--rpm", "30,-5"], "positive"),
+    (["--stages", "design,bogus"], "unknown case-study stage"),
+])
+def test_bad_options_name_the_problem(tmp_path, capsys, argv, message):
+    try:
+        code = main(["casestudy", "-o", str(tmp_path / "x"), *argv])
+    except SystemExit as exc:  # argparse rejects a bad --rpm itself
+        code = exc.code
+    assert code == 2
+    assert message in capsys.readouterr().err
+
+
+def test_findings_statement_is_plain_either_way():
+    metrics = pd.DataFrame({"case": ["fixed", "model"] * 2, "rpm": [30.0, 30.0, 50.0, 50.0],
+                            "bending_moment_j10_std": [2.0, 1.0, 1.0, 1.0],
+                            "contact_count": [1.0, 4.0, 1.0, 4.0]})
+    first, second = check_findings(metrics)
+    assert not first.agrees and "does NOT agree" in first.verdict
+    assert not second.agrees
