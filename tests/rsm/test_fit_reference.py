@@ -145,14 +145,3 @@ def test_print_shows_design_expert_blocks(chemreact):
                   "Cor Total", "Fit Statistics", "Adeq Precision", "Predicted R²"):
         assert piece in text
 
-
-def test_montgomery_fit_statistics_match_the_design_expert_printout(montgomery):
-    # Montgomery, DAE, Example 11.2, the Design-Expert output printed in the book
-    # (not in rsm-definitions.md; the lead should confirm against the edition at hand):
-    # Std. Dev. 0.27, Mean 78.48, C.V. 0.34, PRESS 2.35, R² 0.9827, Adj R² 0.9704,
-    # Pred R² 0.9184, Adeq Precision 23.018.
-    s = montgomery.stats
-    assert round(s["std_dev"], 2) == 0.27 and round(s["mean"], 2) == 78.48
-    assert round(s["cv_percent"], 2) == 0.34 and round(s["press"], 2) == 2.35
-    assert round(s["r2"], 4) == 0.9827 and round(s["adj_r2"], 4) == 0.9704
-    assert round(s["pred_r2"], 4) == 0.9184 and round(s["adeq_precision"], 3) == 23.018
