@@ -30,6 +30,7 @@ Examples
 from __future__ import annotations
 
 import math
+import re
 import time
 from dataclasses import dataclass, field
 
@@ -60,9 +61,11 @@ _C = _ALPHA.sum(axis=1)
 
 # integrator state vector ``st``
 (ST_T, ST_H, ST_HW, ST_AGE, ST_STEPS, ST_REJECT, ST_JAC, ST_LU, ST_RHS, ST_STATUS, ST_BAD,
- ST_NEED_JAC) = range(12)
-N_ST = 12
-OK, NON_FINITE, STEP_COLLAPSE, SINGULAR = 0, 1, 2, 3
+ ST_NEED_JAC, ST_FAILS) = range(13)
+N_ST = 13
+OK, NON_FINITE, STEP_COLLAPSE, SINGULAR, RUNAWAY = 0, 1, 2, 3, 4
+#: Displacement (m) of any centre of mass that counts as a runaway (energy growth).
+RUNAWAY_LIMIT = 1.0
 # buffer rows
 _K0, _Y, _F, _R, _YN, _ERR, _YT, _FT, _F1 = 0, 4, 5, 6, 7, 8, 9, 10, 11
 N_BUF = 12
@@ -77,9 +80,20 @@ def _all_finite(x) -> int:
 
 
 @njit(cache=True)
+def _runaway(lay, y) -> int:
+    n = lay[0]
+    for i in range(n):
+        eo = lay[5 + i]
+        for c in range(3):
+            if abs(y[eo + 6 + c]) > RUNAWAY_LIMIT:
+                return eo + 6 + c
+    return -1
+
+
+@njit(cache=True)
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
                jac_every, kl, ku, jb, ab, piv, buf, breaks, st, alpha, gam_ij, b, bhat, c,
-               gamma):
+               gamma, facmax, rej_jac):
     """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k."""
     n = y.shape[0]
     empty = np.zeros(0)
@@ -87,14 +101,11 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
     h = st[ST_H]
     nout = t_out.shape[0]
     adaptive = fixed_h <= 0.0
-    while t < t_stop and st[ST_STATUS] == OK:
+    while t_stop - t > 1e-12 * max(1.0, abs(t)) and st[ST_STATUS] == OK:
         hstep = min(h, hmax, t_stop - t) if adaptive else min(fixed_h, t_stop - t)
         for bp in breaks:
-            if t < bp < t + hstep * (1.0 + 1e-12):
+            if t + 1e-12 * max(1.0, abs(t)) < bp < t + hstep * (1.0 + 1e-12):
                 hstep = bp - t
-        if hstep < 1e-14 * max(1.0, abs(t)):
-            st[ST_STATUS] = STEP_COLLAPSE
-            break
         if st[ST_NEED_JAC] != 0.0:
             st[ST_RHS] += band_jacobian(t, y, f0, model, kl, ku, jb, buf[_YT], buf[_FT], empty)
             st[ST_JAC] += 1
@@ -153,7 +164,8 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
         if adaptive and en > 1.0:
             st[ST_REJECT] += 1
             h = hstep * max(0.2, 0.9 * en ** (-1.0 / 3.0))
-            if st[ST_AGE] > 0:
+            st[ST_FAILS] += 1
+            if st[ST_AGE] > 0 and st[ST_FAILS] >= rej_jac:
                 st[ST_NEED_JAC] = 1.0
             if h < 1e-12 * max(1.0, abs(t)):
                 st[ST_STATUS] = STEP_COLLAPSE
@@ -174,6 +186,9 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             st[ST_BAD] = bad
             break
         tn = t + hstep
+        for bp in breaks:
+            if abs(tn - bp) <= 1e-12 * max(1.0, abs(bp)):
+                tn = bp
         while k_out < nout and t_out[k_out] <= tn * (1.0 + 1e-14) + 1e-14:
             th = (t_out[k_out] - t) / hstep
             h00 = (1.0 + 2.0 * th) * (1.0 - th) ** 2
@@ -190,12 +205,21 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             f0[i] = f1[i]
         st[ST_STEPS] += 1
         st[ST_AGE] += 1
+        bad = _runaway(model[1], y)
+        if bad >= 0:
+            st[ST_STATUS] = RUNAWAY
+            st[ST_BAD] = bad
+            break
         if st[ST_AGE] >= jac_every:
             st[ST_NEED_JAC] = 1.0
         if adaptive:
-            fac = 4.0 if en == 0.0 else min(4.0, max(0.2, 0.9 * en ** (-1.0 / 3.0)))
+            top = 1.0 if st[ST_FAILS] > 0 else facmax
+            fac = top if en == 0.0 else min(top, max(0.2, 0.9 * en ** (-1.0 / 3.0)))
+            st[ST_FAILS] = 0
             # a step clipped to a breakpoint or chunk end must not shrink the next one
             h = max(h, hstep * fac) if (hstep < h and fac >= 1.0) else hstep * fac
+    if st[ST_STATUS] == OK:
+        t = t_stop
     st[ST_T] = t
     st[ST_H] = h
     return k_out
@@ -244,13 +268,16 @@ def band_structure(km, rng_seed: int = 0) -> tuple[int, int]:
 
 def _state_message(km, index: int, t: float, what: str) -> str:
     name = km.state_names[index] if 0 <= index < km.n_states else "?"
-    return f"{what} at t = {t:.6g} s in state {name!r} (state {index})"
+    where = re.search(r"_([ej])(\d+)_", name)
+    part = "" if where is None else \
+        f"{'element' if where[1] == 'e' else 'joint'} {where[2]}, "
+    return f"{what} at t = {t:.6g} s in {part}quantity {name!r} (state {index})"
 
 
 def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
               atol: float | None = None, output_rate: float = 100.0, progress: bool = False,
-              y0: np.ndarray | None = None, h: float | None = None, jac_every: int = 40,
-              hmax: float = 0.05) -> Solution:
+              y0: np.ndarray | None = None, h: float | None = None, jac_every: int = 6,
+              hmax: float = 0.05, facmax: float = 2.0, rej_jac: int = 2) -> Solution:
     """Integrate the kernel model ``km`` from rest (or ``y0``) to ``t_end`` s.
 
     ``atol`` defaults to ``rtol`` (20-sim's absolute = relative tolerance);
@@ -272,13 +299,15 @@ def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
         sol = _scipy_bdf(km, y, t_out, t_end, rtol, atol, method == "bdf")
     else:
         fixed = 0.0 if method in ("auto", "rosw") else (1e-3 if h is None else float(h))
-        sol = _rosw(km, y, t_out, t_end, rtol, atol, fixed, jac_every, hmax, progress)
+        sol = _rosw(km, y, t_out, t_end, rtol, atol, fixed, jac_every, hmax, progress, facmax,
+                    rej_jac)
     sol.stats["wall_time"] = time.perf_counter() - start
     sol.stats["method"] = "rosw" if method == "auto" else method
     return sol
 
 
-def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress) -> Solution:
+def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, facmax,
+          rej_jac) -> Solution:
     n = km.n_states
     kl, ku = band_structure(km)
     jb = np.zeros((n, kl + ku + 1))
@@ -306,7 +335,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress) -
             t_stop = t_end * c / chunks
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
                                fixed_h, jac_every, kl, ku, jb, ab, piv, buf, breaks, st, _ALPHA,
-                               _GAMMA_IJ, _B, _BHAT, _C, _GAMMA)
+                               _GAMMA_IJ, _B, _BHAT, _C, _GAMMA, facmax, rej_jac)
             if bar is not None:
                 bar.update(st[ST_T] - bar.n)
             status = int(st[ST_STATUS])
@@ -316,12 +345,10 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress) -
                                                "non-finite value (NaN/Inf)"),
                     STEP_COLLAPSE: f"step size collapsed at t = {st[ST_T]:.6g} s",
                     SINGULAR: f"singular iteration matrix at t = {st[ST_T]:.6g} s",
+                    RUNAWAY: _state_message(km, int(st[ST_BAD]), st[ST_T],
+                                            f"runaway displacement beyond {RUNAWAY_LIMIT} m "
+                                            "(energy growth)"),
                 }[status]
-                break
-            runaway = _runaway(km, y)
-            if runaway is not None:
-                message = _state_message(km, runaway, st[ST_T],
-                                         "runaway displacement beyond 1 m (energy growth)")
                 break
     finally:
         if bar is not None:
@@ -330,16 +357,6 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress) -
              "jacobians": int(st[ST_JAC]), "factorizations": int(st[ST_LU]),
              "rhs_evaluations": int(st[ST_RHS]), "bandwidth": (kl, ku)}
     return Solution(t_out[:k_out], y_out[:k_out], stats, message)
-
-
-def _runaway(km, y) -> int | None:
-    lay = km.lay
-    n = int(lay[0])
-    for i in range(n):
-        eo = int(lay[5 + i])
-        if abs(y[eo + 6]) > 1.0 or abs(y[eo + 7]) > 1.0 or abs(y[eo + 8]) > 1.0:
-            return eo + 6 + int(np.argmax(np.abs(y[eo + 6:eo + 9])))
-    return None
 
 
 def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
@@ -377,7 +394,7 @@ def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
     for a, b in zip(edges[:-1], edges[1:]):
         mask = (t_out >= a) & ((t_out < b) if b < t_end else (t_out <= b))
         res = solve_ivp(fun, (a, b), y, method="BDF", rtol=rtol, atol=atol, jac=jac,
-                        t_eval=np.append(t_out[mask], b))
+                        t_eval=np.union1d(t_out[mask], [b]))
         keep = res.t < b if b < t_end else res.t <= b
         ts.append(res.t[keep])
         ys.append(res.y.T[keep])

@@ -138,5 +138,6 @@ def build_model(config, t_end: float) -> KernelModel:
     wk = np.zeros((n, L.N_SLOTS, 3))
     aux = np.zeros((5, 5))
     arrays = (par, lay, times, values, counts, take_abs, *damping, *drag, wk, aux)
-    breaks = sorted({x for x in (pu.start, pu.stop, td.ramp) if 0.0 < x < t_end})
+    edges = (pu.start, pu.stop) if pu.element > 0 else ()
+    breaks = sorted({x for x in (*edges, td.ramp) if 0.0 < x < t_end})
     return KernelModel(arrays, tuple(state_names), tuple(L.signal_names(n)), tuple(breaks))
