@@ -58,6 +58,7 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import quad
 
+from drillstring.config import Geometry
 from rsm.errors import RsmError
 from rsm.fileio import write_text_atomic
 
@@ -89,16 +90,20 @@ def _clamped_mode_mass_ratio() -> float:
 MODE_MASS_RATIO = _clamped_mode_mass_ratio()
 
 
+#: The reference model's element (drillstring-reference-model.md §1), the simulator's defaults.
+_REFERENCE = Geometry()
+
+
 @dataclass(frozen=True)
 class PipeUnit:
     """The fixed–fixed FSI repeating unit (reference-model geometry, SI units)."""
 
-    length_m: float = 9.32
+    length_m: float = _REFERENCE.length
     youngs_modulus_pa: float = 2.0e11
-    outer_radius_m: float = 0.04445
-    inner_radius_m: float = 0.0351
-    mass_per_length_kg_m: float = 196.8 / 9.32
-    wellbore_radius_m: float = 0.1
+    outer_radius_m: float = _REFERENCE.r_pipe_outer
+    inner_radius_m: float = _REFERENCE.r_pipe_inner
+    mass_per_length_kg_m: float = _REFERENCE.mass / _REFERENCE.length
+    wellbore_radius_m: float = _REFERENCE.r_well
 
     @property
     def bending_stiffness_nm2(self) -> float:
