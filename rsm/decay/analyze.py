@@ -29,6 +29,8 @@ from rsm.errors import RsmError
 METHODS = ("auto", "logdec", "regression", "nls", "pencil", "hilbert")
 #: samples handed to the pencil SVD (start values only; cost grows like n³)
 PENCIL_SAMPLES = 200
+#: decimated rate for the pencil: 200 samples at 8 per cycle span 25 cycles
+PENCIL_PER_CYCLE = 8.0
 MAX_MODES = 3
 #: peak methods ignore peaks below this fraction of the first amplitude
 PEAK_FLOOR = 0.02
@@ -107,7 +109,7 @@ def _free_decay_start(t: np.ndarray, x: np.ndarray) -> int:
 
 def _reference(t: np.ndarray, x: np.ndarray, f0: float) -> Estimate:
     """Pencil poles for start values, then the multi-mode least-squares fit."""
-    td, xd = decimated(t, x, f0, per_cycle=8.0)
+    td, xd = decimated(t, x, f0, per_cycle=PENCIL_PER_CYCLE)
     td, xd = td[:PENCIL_SAMPLES], xd[:PENCIL_SAMPLES]
     trend = np.polyval(np.polyfit(td - td[0], xd, 1), td - td[0])
     nyquist = 0.5 / float(np.median(np.diff(t)))
@@ -178,7 +180,7 @@ _ESTIMATORS = {
 
 
 def _pencil(t, x, f0):
-    td, xd = decimated(t, x, f0)
+    td, xd = decimated(t, x, f0, per_cycle=PENCIL_PER_CYCLE)
     est = pencil.fit(td[:PENCIL_SAMPLES], xd[:PENCIL_SAMPLES])
     if not est.modes:
         raise RsmError("pencil: no oscillatory pole found")
