@@ -66,6 +66,9 @@ def register(subparsers) -> None:
                         help="constant added to the response before transforming (default 0)")
     parser.add_argument("--lam", type=float, default=None,
                         help="Box-Cox exponent for --transform power")
+    parser.add_argument("--pred-r2-base", choices=("model", "total"), default="model",
+                        help="denominator of predicted R²: SS_model + SS_residual (current "
+                        "Design-Expert, default) or the corrected total (older versions)")
     parser.add_argument("-o", "--output", required=True, metavar="model.json",
                         help="model JSON to write (drillrsm.model/1)")
     parser.add_argument("--report", metavar="report.html", default=None,
@@ -148,7 +151,7 @@ def run(args) -> int:
         result = rsm.fit(data, args.response, factors, model=model, select=args.select,
                          alpha_out=args.alpha_out, alpha_in=args.alpha_in,
                          hierarchy=args.hierarchy, block=args.block, transform=transform,
-                         response_unit=args.response_unit)
+                         response_unit=args.response_unit, pred_r2_base=args.pred_r2_base)
     for w in caught:
         print(f"drillrsm fit: warning: {w.message}", file=sys.stderr)
     out = result.save(args.output, force=args.force)

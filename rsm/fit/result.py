@@ -26,7 +26,7 @@ from rsm.fit.inputs import FitData
 from rsm.fit.modelspace import ModelSpace
 from rsm.fit.summary import sequential_summary
 from rsm.model import ResponseModel
-from rsm.terms import model_matrix
+from rsm.terms import model_matrix, parse_term, term_label
 
 #: Columns of :attr:`FitResult.steps` (indexed by ``step``).
 STEP_COLUMNS = ("action", "term", "p", "criterion")
@@ -169,16 +169,22 @@ class FitResult:
                 T[actual_labels.index(lbl), j] = c
         return T
 
-    def equation(self, coded: bool = True, digits: int = 6) -> str:
+    def equation(self, coded: bool = True, digits: int = 6, style: str = "name") -> str:
         """The final equation in the transformed response, Design-Expert style.
 
         One line per term (``+0.9325 * Time``); ``coded=False`` gives it in
-        actual units. Full precision lives in :meth:`coefficients`.
+        actual units. ``style="letter"`` writes coded terms as Design-Expert's
+        letters (``A``, ``AB``, ``A²``). Full precision lives in :meth:`coefficients`.
         """
+        if style not in ("name", "letter"):
+            raise RsmError(f"style must be 'name' or 'letter', not {style!r}")
+        names = self.model.factor_names
         lhs = self.model.transform.label(self.response)
         lines = [f"{lhs} ="]
         for label, c in self.coefficients(coded).items():
             num = f"{c:+.{digits}g}"
+            if style == "letter":
+                label = term_label(parse_term(label, names), names, style="letter")
             lines.append(f"  {num}" if label == "Intercept" else f"  {num} * {label}")
         return "\n".join(lines)
 

@@ -45,6 +45,21 @@ def test_json_output(tmp_path, capsys):
     assert doc["coefficients"]["actual"]["Intercept"]
 
 
+def test_pred_r2_base_option(tmp_path, capsys):
+    docs = {}
+    for base in ("model", "total"):
+        assert main(["fit", CHEM, "--response", "Yield", *FACTORS, "--block", "Block", "--json",
+                     "--pred-r2-base", base, "-o", str(tmp_path / f"{base}.json")]) == 0
+        docs[base] = json.loads(capsys.readouterr().out)
+    press = docs["model"]["fit_statistics"]["press"]
+    anova = {row["source"]: row for row in docs["model"]["anova"]}
+    # rsm-definitions.md: Pred R² = 1 − PRESS/(SS_model + SS_res); older: over the corrected total
+    assert docs["model"]["fit_statistics"]["pred_r2"] == pytest.approx(
+        1 - press / (anova["Model"]["SS"] + anova["Residual"]["SS"]), rel=1e-12)
+    assert docs["total"]["fit_statistics"]["pred_r2"] == pytest.approx(
+        1 - press / anova["Cor Total"]["SS"], rel=1e-12)
+
+
 def test_design_file_and_transform(tmp_path, capsys):
     f = [rsm.Factor("A", 0, 10, "Pa"), rsm.Factor("B", 1, 3, "m/s")]
     design = rsm.central_composite(f, seed=1)

@@ -145,3 +145,19 @@ def test_print_shows_design_expert_blocks(chemreact):
                   "Cor Total", "Fit Statistics", "Adeq Precision", "Predicted R²"):
         assert piece in text
 
+
+
+def test_equations_coded_letters_and_actual(chemreact):
+    coded = chemreact.equation(coded=True, style="letter").splitlines()
+    assert coded[0] == "Yield =" and coded[1] == "  +81.8667"  # 84.095427 − 4.457530/2
+    assert coded[2:] == ["  +0.932541 * A", "  +0.577712 * B", "  +0.125 * AB",
+                         "  -1.30856 * A²", "  -0.933442 * B²"]
+    actual = chemreact.coefficients(coded=False)
+    # exact expansion of the coded model in Time, Temp (x1 = (Time − 85)/5, x2 = (Temp − 175)/5)
+    assert actual["Time*Temp"] == pytest.approx(0.125 / 25, rel=1e-12)
+    assert actual["Time^2"] == pytest.approx(-1.308555 / 25, abs=5e-8)
+    probe = pd.DataFrame({"Time": [83.0, 88.5], "Temp": [171.0, 179.0]})
+    lin = chemreact.model.linear_predictor(probe)
+    X = np.column_stack([np.ones(2), probe["Time"], probe["Temp"], probe["Time"] * probe["Temp"],
+                         probe["Time"] ** 2, probe["Temp"] ** 2])
+    np.testing.assert_allclose(X @ actual.to_numpy(), lin, rtol=1e-12)
