@@ -1,0 +1,65 @@
+"""Configuration, overrides and presets (spec: drillstring-reference-model.md §1, §12)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from drillstring import SimulationError, StringConfig, presets
+from drillstring.config import apply_overrides
+
+
+def test_defaults_are_the_file_values():
+    c = StringConfig()
+    # spec §1: m = 196.8 kg, L = 9.32 m, C_A, C_B, C_S, C_T, R_CON, k_w, R_WB, V
+    assert (c.geometry.mass, c.geometry.length, c.geometry.volume) == (196.8, 9.32, 0.0252)
+    assert (c.compliance.axial, c.compliance.bending, c.compliance.shear,
+            c.compliance.torsion) == (1.9e-8, 1.45e-5, 2.37e-7, 1.2e-5)
+    assert (c.contact.stiffness, c.contact.wall_damping) == (1e6, 100.0)
+    # spec §6.1: 10 rad/s set-point is 95.49 rpm, not the comment's 100 rpm
+    assert c.top_drive.rpm == pytest.approx(95.493, abs=1e-3)
+
+
+def test_overrides_short_names_and_paths():
+    c = apply_overrides(presets.reference_2022(), {"rpm": 120, "tau": 3, "kappa": 0.5,
+                                                    "rho": 1100, "v": 1.0, "t_end": 30,
+                                                    "supports.bottom_frame": "inertial"})
+    assert c.top_drive.speed == pytest.approx(120 * 2 * math.pi / 60)
+    assert (c.fluid.kind, c.fluid.tau, c.fluid.kappa, c.fluid.rho, c.fluid.v) == (
+        "constant", 3.0, 0.5, 1100.0, 1.0)
+    assert c.t_end == 30.0 and c.supports.bottom_frame == "inertial"
+    assert apply_overrides(c, {"damping_r": 5000}).models.damping == "fixed"
+    with pytest.raises(SimulationError, match="short names"):
+        apply_overrides(c, {"speed": 3})
+    with pytest.raises(SimulationError, match="cannot convert"):
+        apply_overrides(c, {"rpm": "fast"})
+
+
+def test_to_dict_is_canonical_json():
+    c = presets.reference_2022()
+    text = json.dumps(c.to_dict(), sort_keys=True)
+    assert json.dumps(apply_overrides(c, {}).to_dict(), sort_keys=True) == text
+    assert json.loads(text)["models"]["damping_model"] == "eq6"
+    assert json.dumps(apply_overrides(c, {"rho": 1001}).to_dict(), sort_keys=True) != text
+
+
+def test_presets_and_switches():
+    fd = presets.reference_2022(damping=10000.0, drag=None, buoyancy=False)
+    assert fd.fluid.seeds == presets.FD_SEEDS and fd.models.damping_value == 1e4
+    dm = presets.reference_2022()
+    assert dm.fluid.seeds == presets.DM_SEEDS and dm.models.model_units == "metres"
+    assert presets.reference_2022(damping="zeta:17.35").models.damping == "zeta"
+    cor = presets.corrected()
+    # spec §12-13: L/(G·J) with G = 80 GPa is 3.11e-5 rad/(N·m)
+    assert cor.compliance.torsion == pytest.approx(3.11e-5, rel=2e-3)
+    assert (cor.contact.law, cor.contact.clearance, cor.models.dmin, cor.models.model_units,
+            cor.supports.bottom_frame, cor.contact.wall_damping_always) == (
+        "radial", "upset", "radial", "declared", "inertial", False)
+    assert cor.models.drag_guard == pytest.approx(196.8 * 9.8066)
+    keep = presets.corrected(radial_contact=False, torsion_from_g=False, drag_guard=False)
+    assert keep.contact.law == "componentwise" and keep.compliance.torsion == 1.2e-5
+    assert keep.models.drag_guard is None
+    with pytest.raises(SimulationError, match="fluid"):
+        presets.reference_2022(fluid="wavy")
