@@ -18,6 +18,7 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -25,6 +26,10 @@ import scipy.stats
 from matplotlib.figure import Figure
 
 from rsm.errors import RsmError
+
+if TYPE_CHECKING:
+    from rsm.fit.boxcox import BoxCoxResult
+    from rsm.fit.result import FitResult
 
 #: Externally studentized residuals beyond this are flagged as Design-Expert does.
 OUTLIER_LIMIT = 3.0
@@ -35,12 +40,12 @@ def _figure(size=(5.0, 4.0)) -> tuple[Figure, object]:
     return fig, fig.add_subplot()
 
 
-def _response_label(result) -> str:
+def _response_label(result: FitResult) -> str:
     m = result.model
     return m.transform.label(m.response) if not m.transform.is_identity else m.response
 
 
-def predicted_vs_actual(result) -> Figure:
+def predicted_vs_actual(result: FitResult) -> Figure:
     """Predicted against actual values on the fitted (transformed) scale, with the 1:1 line."""
     d = result.diagnostics
     fig, ax = _figure()
@@ -54,7 +59,7 @@ def predicted_vs_actual(result) -> Figure:
     return fig
 
 
-def normal_probability(result) -> Figure:
+def normal_probability(result: FitResult) -> Figure:
     """Normal probability plot of the externally studentized residuals."""
     r = result.diagnostics["ext_studentized"].dropna().sort_values().to_numpy()
     n = len(r)
@@ -75,7 +80,9 @@ def normal_probability(result) -> Figure:
     return fig
 
 
-def _residual_plot(result, x: np.ndarray, xlabel: str, title: str, connect: bool) -> Figure:
+def _residual_plot(
+    result: FitResult, x: np.ndarray, xlabel: str, title: str, connect: bool
+) -> Figure:
     r = result.diagnostics["ext_studentized"].to_numpy()
     fig, ax = _figure()
     ax.plot(x, r, "o-" if connect else "o", ms=4, lw=0.8, color="C0")
@@ -88,20 +95,20 @@ def _residual_plot(result, x: np.ndarray, xlabel: str, title: str, connect: bool
     return fig
 
 
-def residuals_vs_predicted(result) -> Figure:
+def residuals_vs_predicted(result: FitResult) -> Figure:
     """Externally studentized residuals against predicted values, with ±3 limits."""
     return _residual_plot(result, result.diagnostics["predicted"].to_numpy(), "Predicted",
                           "Residuals vs. Predicted", connect=False)
 
 
-def residuals_vs_run(result) -> Figure:
+def residuals_vs_run(result: FitResult) -> Figure:
     """Externally studentized residuals in run (data) order, with ±3 limits."""
     d = result.diagnostics
     return _residual_plot(result, d.index.to_numpy(), "Run Number", "Residuals vs. Run",
                           connect=True)
 
 
-def cooks_distance(result) -> Figure:
+def cooks_distance(result: FitResult) -> Figure:
     """Cook's distance per run."""
     d = result.diagnostics
     fig, ax = _figure()
@@ -114,7 +121,7 @@ def cooks_distance(result) -> Figure:
     return fig
 
 
-def box_cox_plot(bc) -> Figure:
+def box_cox_plot(bc: BoxCoxResult) -> Figure:
     """The Box–Cox curve ln(residual SS) vs λ, its optimum, 95 % interval and threshold."""
     fig, ax = _figure()
     ax.plot(bc.lambdas, bc.ln_ss, color="C0")
@@ -128,7 +135,7 @@ def box_cox_plot(bc) -> Figure:
     return fig
 
 
-def _span(result, factor, points: int) -> np.ndarray:
+def _span(result: FitResult, factor, points: int) -> np.ndarray:
     """The factor's range, widened to the runs (axial points) when they are known."""
     lo, hi = factor.low, factor.high
     if result.has_data:
@@ -137,7 +144,7 @@ def _span(result, factor, points: int) -> np.ndarray:
     return np.linspace(lo, hi, points)
 
 
-def _grid(result, x: str, y: str, hold: Mapping[str, float] | None, points: int):
+def _grid(result: FitResult, x: str, y: str, hold: Mapping[str, float] | None, points: int):
     factors = {f.name: f for f in result.model.factors}
     for name in (x, y):
         if name not in factors:
@@ -158,7 +165,7 @@ def _grid(result, x: str, y: str, hold: Mapping[str, float] | None, points: int)
     return fx, fy, gx, gy, z, held
 
 
-def contour(result, x: str, y: str, hold: Mapping[str, float] | None = None,
+def contour(result: FitResult, x: str, y: str, hold: Mapping[str, float] | None = None,
             levels: int = 12, points: int = 61) -> Figure:
     """Contour plot of the back-transformed prediction over two factors (actual units).
 
@@ -181,7 +188,7 @@ def contour(result, x: str, y: str, hold: Mapping[str, float] | None = None,
     return fig
 
 
-def surface(result, x: str, y: str, hold: Mapping[str, float] | None = None,
+def surface(result: FitResult, x: str, y: str, hold: Mapping[str, float] | None = None,
             points: int = 41) -> Figure:
     """3D response surface over two factors, others held (see :func:`contour`)."""
     fx, fy, gx, gy, z, held = _grid(result, x, y, hold, points)
@@ -195,7 +202,7 @@ def surface(result, x: str, y: str, hold: Mapping[str, float] | None = None,
     return fig
 
 
-def diagnostic_figures(result) -> dict[str, Figure]:
+def diagnostic_figures(result: FitResult) -> dict[str, Figure]:
     """The standard set, keyed by title: what the HTML report embeds."""
     figs = {
         "Normal plot of residuals": normal_probability(result),

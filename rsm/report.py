@@ -22,10 +22,16 @@ import io
 import os
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
 from rsm.fileio import write_text_atomic
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from rsm.fit.result import FitResult
 
 STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 70em; color: #222; }
@@ -59,7 +65,7 @@ def table_html(frame: pd.DataFrame, float_format: str = "{:.6g}", index: bool = 
                          formatters={c: fmt for c in frame.columns}, na_rep="")
 
 
-def figure_html(fig, caption: str = "", dpi: int = 110) -> str:
+def figure_html(fig: Figure, caption: str = "", dpi: int = 110) -> str:
     """A matplotlib figure as an embedded PNG (base64 data URI) with an escaped caption."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
@@ -92,7 +98,7 @@ def write_page(path: str | os.PathLike, document: str, force: bool = False) -> P
     return write_text_atomic(path, document, force=force)
 
 
-def html(result, path: str | os.PathLike, title: str | None = None, force: bool = False,
+def html(result: FitResult, path: str | os.PathLike, title: str | None = None, force: bool = False,
          plots: bool = True) -> Path:
     """Write the fit report of a :class:`rsm.FitResult` to ``path`` and return the path.
 

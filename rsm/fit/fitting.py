@@ -192,5 +192,12 @@ def load_model(path: str | os.PathLike) -> FitResult:
 
     Predictions are identical to the last bit; the tables print as before.
     Diagnostics and the fit summary need the runs and are not available.
+
+    Examples
+    --------
+    >>> import rsm
+    >>> eq7 = rsm.load_model(rsm.datasets.path("models/drag_eq7"))
+    >>> eq7.equation(coded=False).splitlines()[0]
+    '1/sqrt(F_axial + 6) ='
     """
     return FitResult.from_model(ResponseModel.load(path))

@@ -76,6 +76,20 @@ class FitResult:
         ``r2``, ``adj_r2``, ``pred_r2``, ``press``, ``adeq_precision``).
     steps: DataFrame of the selection history (step, action, term, p, criterion).
     aliased: dict of removed (non-estimable) terms and their aliases.
+
+    Examples
+    --------
+    >>> import pandas as pd, rsm
+    >>> data = pd.read_csv(rsm.datasets.path("chemreact"))
+    >>> res = rsm.fit(data, "Yield", [rsm.Factor("Time", 80, 90, "min"),
+    ...                               rsm.Factor("Temp", 170, 180, "degF")], block="Block",
+    ...               select="backward")
+    >>> res.terms
+    ['Intercept', 'Time', 'Temp', 'Time^2', 'Temp^2']
+    >>> list(res.steps["term"])
+    ['Time*Temp']
+    >>> res.predict(pd.DataFrame({"Time": [85.0], "Temp": [175.0]})).round(4).tolist()
+    [81.8667]
     """
 
     def __init__(
