@@ -1,0 +1,141 @@
+"""``drillrsm simulate``: run one drill-string simulation and write its signals.
+
+Examples
+--------
+>>> import argparse
+>>> sub = argparse.ArgumentParser(prog="drillrsm").add_subparsers()
+>>> register(sub).prog
+'drillrsm simulate'
+>>> parse_fluid("tau=5,kappa=1,rho=1000,v=0.75")
+{'tau': 5.0, 'kappa': 1.0, 'rho': 1000.0, 'v': 0.75}
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+PRESETS = ("reference-2022", "corrected")
+FLUID_NAMES = ("tau", "kappa", "rho", "v")
+
+
+def parse_fluid(text: str) -> dict[str, float]:
+    """``tau=5,kappa=1,rho=1000,v=0.75`` → constant fluid inputs (SI units)."""
+    out = {}
+    for part in text.split(","):
+        name, sep, value = part.partition("=")
+        name = name.strip()
+        try:
+            number = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or name not in FLUID_NAMES:
+            raise argparse.ArgumentTypeError(
+                f"{part!r}: write NAME=VALUE with NAME one of {list(FLUID_NAMES)}, "
+                "e.g. tau=5,kappa=1,rho=1000,v=0.75")
+        out[name] = number
+    return out
+
+
+def _model_source(text: str):
+    """``fixed:R``, ``zeta:PERCENT``, ``eq6``/``eq7``, ``none``, MODEL.json or MODULE.py."""
+    if text in ("none", "fixed", "zeta") or text.startswith(("fixed:", "zeta:")):
+        return None if text == "none" else text
+    if text in ("eq6", "eq7"):
+        return text
+    path = Path(text)
+    if path.suffix == ".py":
+        import importlib.util
+
+        from drillstring.errors import SimulationError
+
+        if not path.exists():
+            raise SimulationError(f"{path}: generated model module not found")
+        spec = importlib.util.spec_from_file_location(path.stem, path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+    return path
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the ``simulate`` parser to the ``drillrsm`` subcommands."""
+    p = subparsers.add_parser(
+        "simulate",
+        help="simulate the 22-element drill string (reference 20-sim model) to Parquet/CSV",
+        description="Run the 3D lumped-segment drill-string model (22 rigid elements, "
+        "body-frame joints, penalty wellbore contact, PID top drive, pulse and unbalance) "
+        "from rest and write every signal (t in s, forces in N, moments in N*m, lengths in "
+        "m, speeds in rad/s) to a Parquet or CSV file by extension.",
+        epilog="Examples: drillrsm simulate --preset reference-2022 --damping fixed:10000 "
+        "--drag none --no-buoyancy --t-end 30 -o fd.parquet --plot figs/ ; drillrsm simulate "
+        "--damping eq6 --drag eq7 --fluid tau=5,kappa=1,rho=1000,v=0.75 -o dm.csv",
+    )
+    p.add_argument("--preset", choices=PRESETS, default="reference-2022",
+                   help="reference-2022 reproduces the published file with its quirks; "
+                   "corrected fixes them (see drillstring.presets). Default: reference-2022")
+    p.add_argument("--damping", default="eq6", metavar="SPEC",
+                   help="lateral damping: fixed:R (N*s/m), zeta:PERCENT (of C_c = 2*sqrt(k_s*m)),"
+                   " eq6 (published model), MODEL.json or MODULE.py (generated module "
+                   "exposing `model`). Default: eq6")
+    p.add_argument("--drag", default="eq7", metavar="SPEC",
+                   help="axial drag: none, eq7 (published model) or MODEL.json / MODULE.py. "
+                   "Default: eq7")
+    p.add_argument("--buoyancy", action=argparse.BooleanOptionalAction, default=True,
+                   help="buoyancy U = V*rho*g per element (default: on)")
+    p.add_argument("--rpm", type=float, metavar="RPM",
+                   help="top-drive set-point in rev/min (default: the file's 10 rad/s = 95.49)")
+    p.add_argument("--fluid", type=parse_fluid, metavar="tau=..,kappa=..,rho=..,v=..",
+                   help="constant fluid inputs (Pa, Pa*s^n, kg/m^3, m/s); names not given keep "
+                   "the defaults 5, 1, 1000, 0.75. Without --fluid the reference's random "
+                   "inputs are used")
+    p.add_argument("--t-end", type=float, default=None, metavar="S",
+                   help="simulated time, s (default: the preset's 100 s)")
+    p.add_argument("--output-rate", type=float, default=None, metavar="HZ",
+                   help="samples per second in the output (default: 100)")
+    p.add_argument("--method", default="auto",
+                   choices=("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense"),
+                   help="integrator: auto/rosw = error-controlled Rosenbrock-W (reference), "
+                   "rosw-fixed = fixed step (fast), bdf = scipy BDF with band Jacobian, "
+                   "bdf-dense = scipy BDF with dense differences. Default: auto")
+    p.add_argument("--rtol", type=float, default=1e-5,
+                   help="relative (and absolute) tolerance, as in 20-sim. Default: 1e-5")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE",
+                   help="result file, .parquet or .csv")
+    p.add_argument("--plot", type=Path, metavar="DIR",
+                   help="also write PNG plots of the file's signals (joint-13 bending moment, "
+                   "hook load, element-11 contact, d_min and R of element 13, top speed)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing output file")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    from drillstring import presets, simulate
+    from drillstring.config import apply_overrides
+
+    make = presets.reference_2022 if args.preset == "reference-2022" else presets.corrected
+    fluid = "noise" if args.fluid is None else "constant"
+    cfg = make(damping=_model_source(args.damping), drag=_model_source(args.drag),
+               buoyancy=args.buoyancy, fluid=fluid)
+    overrides = dict(args.fluid or {})
+    if args.rpm is not None:
+        overrides["rpm"] = args.rpm
+    cfg = apply_overrides(cfg, overrides)
+    if args.output.exists() and not args.force:
+        print(f"drillrsm simulate: {args.output} exists; pass --force to overwrite",
+              file=sys.stderr)
+        return 2
+    result = simulate(cfg, t_end=args.t_end, method=args.method, rtol=args.rtol,
+                      progress=not args.no_progress, output_rate=args.output_rate)
+    result.save(args.output, force=args.force)
+    if args.plot is not None:
+        args.plot.mkdir(parents=True, exist_ok=True)
+        result.plot(path=args.plot / f"{args.output.stem}.png")
+    s = result.stats
+    print(f"simulated {result.t[-1]:g} s in {s['wall_time']:.1f} s wall "
+          f"({result.t[-1] / s['wall_time']:.1f}x real time, {s.get('steps', '?')} steps) "
+          f"-> {args.output}")
+    return 0
