@@ -40,7 +40,7 @@ from rsm.fileio import write_text_atomic
 #: Paper §3 / Fig. 19–20 compare speeds; 95.5 rpm is the reference model's 10 rad/s set-point.
 DEFAULT_RPM = (30.0, 50.0, 70.0, 95.5)
 QUICK_RPM = (30.0, 50.0)
-DEFAULT_T_END = 10.0
+DEFAULT_T_END = 20.0
 QUICK_T_END = 3.0
 FACTOR_NAMES = tuple(f.name for f in CASE_FACTORS)
 

@@ -46,8 +46,8 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help=f"output folder (default: {DEFAULT_OUTPUT}/); existing files are not "
                    "overwritten without --force")
     p.add_argument("--quick", action="store_true",
-                   help="fewer speeds (30, 50 rpm) and 3 s of simulated time instead of "
-                   "30, 50, 70, 95.5 rpm and 10 s (a couple of minutes in all)")
+                   help="fewer speeds (30, 50 rpm) and 3 s of simulated time, about a minute "
+                   "in all, instead of 30, 50, 70, 95.5 rpm and 20 s (a few minutes)")
     p.add_argument("--traces", type=Path, metavar="DIR",
                    help="use your own decay traces from DIR instead of the virtual FSI lab "
                    "(needs --runs)")
@@ -58,7 +58,7 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="comma-separated rotary speeds in rpm (default 30,50,70,95.5; "
                    "--quick: 30,50)")
     p.add_argument("--t-end", type=float, metavar="S",
-                   help="simulated time per run in seconds (default 10; --quick: 3)")
+                   help="simulated time per run in seconds (default 20; --quick: 3)")
     p.add_argument("--seed", type=int, default=None,
                    help="seed of the design's run order and the virtual lab's noise "
                    "(default: the bundled data set's seed)")

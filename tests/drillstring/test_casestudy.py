@@ -139,6 +139,19 @@ def test_stages_one_by_one_give_the_same_model(quick, tmp_path):
     assert _model_dict(out / "zeta_model.json") == _model_dict(quick / "zeta_model.json")
 
 
+def test_generic_fit_command_on_the_responses_gives_the_same_model(quick, tmp_path):
+    # The fit stage is exactly `drillrsm fit` with the paper's options on responses.csv.
+    factors = ["dmin:0:36.5:mm", "tau:0:10:Pa", "kappa:0:2:Pa*s^n", "rho:800:1500:kg/m^3",
+               "v:0:1.5:m/s"]
+    argv = ["fit", str(quick / "responses.csv"), "--response", "zeta_percent",
+            "--response-unit", "%", "--model", "reduced-cubic", "--select", "backward",
+            "--alpha-out", "0.1", "--hierarchy", "enforce", "-o", str(tmp_path / "m.json")]
+    for f in factors:
+        argv += ["--factor", f]
+    assert main(argv) == 0
+    assert _model_dict(tmp_path / "m.json") == _model_dict(quick / "zeta_model.json")
+
+
 def test_user_traces_give_the_same_model(quick, tmp_path):
     bundled = rsm.datasets.path("virtual_fsi")
     out = tmp_path / "user"
