@@ -67,7 +67,7 @@ def expand(patterns: list[str]) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rsm.decay.batch import batch
+    from rsm.decay.batching import batch
 
     read_options = {k: getattr(args, k) for k in ("time", "signal", "unit")
                     if getattr(args, k) is not None}

@@ -3,8 +3,9 @@
 * :func:`read` — Fluent report files, System Coupling chart CSV, Mechanical
   tabular exports, laser-sensor logs, generic delimited text → :class:`Trace` (SI);
 * :func:`analyze` — :class:`DecayResult` (``zeta`` as a fraction, ``f_n`` in Hz, flags);
-* :func:`batch` — many files → one table, incremental and resumable;
-* :func:`synthetic` — traces with known truth; :func:`plot` — a diagnostic figure.
+* :func:`batch` — many files → one table, incremental and resumable (:mod:`.batching`);
+* :func:`synthetic` — traces with known truth; :func:`plot` — a diagnostic figure
+  (:mod:`.plotting`).
 
 Examples
 --------
@@ -33,11 +34,11 @@ def __getattr__(name: str):
 
         return read
     if name == "batch":
-        from rsm.decay.batch import batch
+        from rsm.decay.batching import batch
 
         return batch
     if name == "plot":
-        from rsm.decay.plot import plot
+        from rsm.decay.plotting import plot
 
         return plot
     raise AttributeError(f"module 'rsm.decay' has no attribute {name!r}")

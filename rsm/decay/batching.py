@@ -218,7 +218,7 @@ def _one(rid: str, path: str, method: str, read_options: Mapping, plots, force: 
             res = analyze(read(path, **read_options), method=method)
             row.update(res.to_dict())
             if plots is not None:
-                from rsm.decay.plot import plot
+                from rsm.decay.plotting import plot
 
                 plot(res, save=Path(plots) / f"{rid}.png", force=force)
         except Exception as exc:  # a bad file must not stop the batch

@@ -1,0 +1,105 @@
+"""Batch and the ``drillrsm decay`` command: join to the run sheet, bad files, resume."""
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rsm import RsmError
+from rsm.cli.main import main
+from rsm.decay import batch, synthetic
+
+FIX = Path(__file__).parent / "fixtures"
+ZETAS = {1: 0.02, 2: 0.05, 3: 0.1}
+
+
+def _fluent(path: Path, zeta: float) -> None:
+    tr = synthetic(zeta=zeta, f_n=4.5, dt=0.03, duration=8.0)
+    rows = "\n".join(f"{k + 1} {x:.8e} {t:.4f}" for k, (t, x) in enumerate(zip(tr.t, tr.x)))
+    path.write_text('"d-rfile"\n"Time Step" "d" etc..\n("Time Step" "d" "flow-time")\n'
+                    + rows + "\n")
+
+
+@pytest.fixture
+def runs(tmp_path):
+    """A run sheet like `drillrsm design` writes, three traces, one broken file."""
+    sheet = pd.DataFrame({"std_order": [1, 2, 3, 4], "run_order": [3, 1, 2, 4],
+                          "block": 1, "tau": [1.0, 5.0, 9.0, 5.0], "rho": [1000, 1100, 1200, 1300]})
+    sheet.to_csv(tmp_path / "runs.csv", index=False)
+    for k, z in ZETAS.items():
+        _fluent(tmp_path / f"run_{k:03d}-rfile.out", z)
+    shutil.copy(FIX / "fluent_steady.out", tmp_path / "run_004-rfile.out")
+    return tmp_path
+
+
+def test_batch_joins_run_sheet_and_keeps_going(runs):
+    files = sorted(runs.glob("run_*.out"))
+    table = batch(files, runs=runs / "runs.csv", match=r"run_(\d+)", run_column="std_order")
+    assert list(table.columns[:7]) == ["std_order", "run_order", "block", "tau", "rho", "zeta",
+                                       "f_n"]
+    ok = table[table["error"] == ""]
+    assert dict(zip(ok["std_order"].astype(int), ok["zeta"], strict=True)) == pytest.approx(ZETAS)
+    bad = table[table["std_order"] == "4"].iloc[0]
+    assert "steady report file" in bad["error"] and np.isnan(bad["zeta"])
+    assert table.loc[table["std_order"] == "1", "tau"].item() == 1.0
+
+
+def test_run_without_trace_and_trace_without_run(runs):
+    (runs / "run_004-rfile.out").unlink()
+    _fluent(runs / "run_009-rfile.out", 0.03)
+    table = batch(sorted(runs.glob("run_*.out")), runs=runs / "runs.csv", match=r"run_(\d+)",
+                  run_column="std_order")
+    errors = dict(zip(table["std_order"], table["error"], strict=True))
+    assert errors["4"] == "no trace file for this run"
+    assert "not in the run sheet" in errors["9"]
+
+
+def test_resume_skips_journalled_traces(runs, monkeypatch):
+    out = runs / "responses.csv"
+    files = sorted(runs.glob("run_00[12]*.out"))
+    batch(files, output=out, match=r"run_(\d+)")
+    journal = out.with_suffix(".csv.jsonl")
+    assert len(journal.read_text().splitlines()) == 2
+    with pytest.raises(RsmError, match="exists; pass force"):
+        batch(files, output=out, match=r"run_(\d+)")
+    import rsm.decay.batching as b
+
+    seen = []
+    real = b._one
+    monkeypatch.setattr(b, "_one", lambda rid, *a: seen.append(rid) or real(rid, *a))
+    table = batch(sorted(runs.glob("run_00[123]*.out")), output=out, match=r"run_(\d+)",
+                  resume=True)
+    assert seen == ["3"]  # runs 1 and 2 came from the journal
+    assert list(table["run"]) == ["1", "2", "3"]
+    assert table["zeta"].tolist() == pytest.approx([0.02, 0.05, 0.1])
+
+
+def test_cli_writes_responses_and_fails_on_bad_file(runs, capsys):
+    out = runs / "responses.csv"
+    rc = main(["decay", str(runs / "run_*.out"), "--runs", str(runs / "runs.csv"), "--match",
+               r"run_(\d+)", "--run-column", "std_order", "-o", str(out), "--plots",
+               str(runs / "plots"), "--no-progress"])
+    assert rc == 1  # run 4 is a steady file
+    err = capsys.readouterr().err
+    assert "run 4" in err and "steady" in err
+    table = pd.read_csv(out)
+    assert table.loc[table["std_order"] == 2, "zeta"].item() == pytest.approx(0.05, rel=1e-4)
+    assert sorted(p.name for p in (runs / "plots").iterdir()) == ["1.png", "2.png", "3.png"]
+
+
+def test_cli_json_and_exit_zero(runs, capsys):
+    rc = main(["decay", str(runs / "run_001-rfile.out"), "--json", "--method", "logdec"])
+    assert rc == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert rows[0]["run"] == "run_001-rfile" and rows[0]["method"] == "logdec"
+    assert rows[0]["zeta"] == pytest.approx(0.02, rel=0.03)
+
+
+def test_parallel_jobs_match_serial(runs):
+    files = sorted(runs.glob("run_00[123]*.out"))
+    serial = batch(files, match=r"run_(\d+)")
+    parallel = batch(files, match=r"run_(\d+)", jobs=2)
+    assert parallel["zeta"].tolist() == pytest.approx(serial["zeta"].tolist(), rel=1e-12)
