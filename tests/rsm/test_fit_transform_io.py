@@ -9,6 +9,8 @@ import numpy as np
 import pandas as pd
 import pytest
 import scipy.stats
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import rsm
 
@@ -123,3 +125,20 @@ def test_box_cox_optimum_matches_scipy_for_the_mean_model():
     d = pd.DataFrame({"A": np.linspace(-1, 1, 30), "y": y})
     bc = rsm.box_cox(d, "y", [rsm.Factor("A", -1, 1)], model="mean")
     assert bc.optimum == pytest.approx(scipy.stats.boxcox(y)[1], abs=1e-5)
+
+
+@settings(max_examples=12, deadline=None)
+@given(seed=st.integers(0, 10_000),
+       kind=st.sampled_from(["none", "sqrt", "ln", "log10", "inverse-sqrt", "inverse"]),
+       low=st.floats(-1e3, 1e3), width=st.floats(1e-3, 1e4))
+def test_save_load_is_bit_identical_for_any_ranges_and_transform(tmp_path_factory, seed, kind,
+                                                                  low, width):
+    rng = np.random.default_rng(seed)
+    f = [rsm.Factor("a", low, low + width, "u1"), rsm.Factor("b", 0.0, 1.0, "u2")]
+    x = np.column_stack([rng.uniform(f[0].low, f[0].high, 20), rng.uniform(0, 1, 20)])
+    y = 5 + rng.uniform(1, 2, 20)
+    d = pd.DataFrame({"a": x[:, 0], "b": x[:, 1], "y": y})
+    res = rsm.fit(d, "y", f, model="quadratic", transform=rsm.Transform(kind))
+    loaded = rsm.load_model(res.save(tmp_path_factory.mktemp("m") / "m.json"))
+    assert np.array_equal(loaded.predict(d), res.predict(d))
+    assert loaded.coefficients(coded=False).equals(res.coefficients(coded=False))
