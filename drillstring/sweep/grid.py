@@ -209,7 +209,8 @@ def load_spec(path: str | os.PathLike) -> dict[str, Any]:
     Tables: ``[base]`` overrides applied to the preset before the grid; ``[grid]``
     (lists, ``"START:STOP:STEP"`` strings or ``{start, stop, step}``);
     ``[samples]`` with ``n``, ``method``, ``seed`` and ``[samples.ranges]``;
-    ``[uncertainty]`` with ``n``, ``seed``, ``damping``/``drag`` model paths;
+    ``[uncertainty]`` with ``n``, ``seed``, ``level``, ``damping``/``drag`` model paths
+    (relative to the spec file);
     ``[run]`` with ``scheduler``, ``workers``, ``series``. Top-level keys
     ``preset`` and ``t_end`` (s) pick the base configuration.
 
@@ -238,10 +239,14 @@ def load_spec(path: str | os.PathLike) -> dict[str, Any]:
     base = dict(spec.get("base", {}))
     if "t_end" in spec:
         base["t_end"] = spec["t_end"]
+    uncertainty = dict(spec.get("uncertainty", {}))
+    for kind in ("damping", "drag"):  # model files are relative to the spec file
+        if kind in uncertainty:
+            uncertainty[kind] = str(p.parent / uncertainty[kind])
     return {
         "preset": spec.get("preset", "reference-2022"),
         "base": base,
         "points": combine(grid, samples),
-        "uncertainty": dict(spec.get("uncertainty", {})),
+        "uncertainty": uncertainty,
         "run": dict(spec.get("run", {})),
     }

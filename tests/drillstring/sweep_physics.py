@@ -11,7 +11,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 from scipy.integrate import solve_ivp
+
+from drillstring.sweep.points import PointResult
 
 #: Base configuration: natural frequency f_n (Hz), damping ratio zeta (fraction),
 #: imbalance eccentricity e (m), rotary speed rpm (rev/min), simulated periods.
@@ -24,8 +27,11 @@ def analytic_amplitude(c: dict) -> float:
     return c["e"] * r**2 / math.sqrt((1 - r**2) ** 2 + (2 * c["zeta"] * r) ** 2)
 
 
-def imbalance_response(c: dict) -> dict[str, float]:
-    """Integrate the SDOF rotor and measure its steady-state amplitude (last 10 periods)."""
+def imbalance_response(c: dict, series: bool = False):
+    """Integrate the SDOF rotor and measure its steady-state amplitude (last 10 periods).
+
+    With ``series`` the last 10 periods come back too (a PointResult with t, x in s, m).
+    """
     if c["zeta"] <= 0:
         raise ValueError(f"zeta = {c['zeta']}: an undamped rotor has no steady state")
     w = 2 * math.pi * c["f_n"]
@@ -40,7 +46,10 @@ def imbalance_response(c: dict) -> dict[str, float]:
     t_eval = np.linspace(t_end - 10 * period, t_end, 2001)
     sol = solve_ivp(rhs, (0.0, t_end), [0.0, 0.0], method="DOP853", rtol=1e-10, atol=1e-14,
                     t_eval=t_eval)
-    return {"amplitude_m": float(np.max(np.abs(sol.y[0]))), "analytic_m": analytic_amplitude(c)}
+    metrics = {"amplitude_m": float(np.max(np.abs(sol.y[0]))), "analytic_m": analytic_amplitude(c)}
+    if not series:
+        return metrics
+    return PointResult(metrics, pd.DataFrame({"t": sol.t, "x": sol.y[0]}))
 
 
 #: Fluid state (case-study factors, paper Eq. 6 units with d_min in mm) and rotor at resonance.
@@ -51,3 +60,22 @@ def fluid_damped_rotor(c: dict) -> dict[str, float]:
     """The rotor with ζ (percent) from the damping model ``c["damping"]`` at the fluid state."""
     zeta = float(c["damping"].predict({k: [c[k]] for k in FLUID})[0]) / 100.0
     return {"zeta": zeta, **imbalance_response(dict(c, zeta=zeta))}
+
+
+def eq6_refits(sigmas: tuple[float, ...], seed: int) -> dict:
+    """Eq. 6's terms refitted on the case-study design to Eq. 6 + white noise of each σ (pp).
+
+    The case-study model with a known truth: its coefficient covariance is σ²(XᵀX)⁻¹.
+    """
+    import rsm
+    from drillstring.casestudy.design import CASE_FACTORS, case_study_design
+    from drillstring.casestudy.published import zeta_eq6_mm
+
+    runs = case_study_design().to_frame()
+    truth = zeta_eq6_mm()
+    rng = np.random.default_rng(seed)
+    return {
+        sigma: rsm.fit(runs.assign(zeta=truth.predict(runs) + rng.normal(0.0, sigma, len(runs))),
+                       "zeta", CASE_FACTORS, model=list(truth.terms), response_unit="%")
+        for sigma in sigmas
+    }

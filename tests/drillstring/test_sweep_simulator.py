@@ -4,11 +4,9 @@ case-study damping fit through the drill-string model, and the ``drillrsm sweep`
 import numpy as np
 import pandas as pd
 import pytest
+from sweep_physics import eq6_refits
 
-import rsm
 from drillstring import presets, simulate
-from drillstring.casestudy.design import CASE_FACTORS, case_study_design
-from drillstring.casestudy.published import zeta_eq6_mm
 from drillstring.config import apply_overrides
 from drillstring.sweep import sweep
 from drillstring.sweep.uncertainty import propagate
@@ -31,14 +29,7 @@ def test_points_on_a_local_cluster_equal_direct_simulations(tmp_path):
 
 @pytest.fixture(scope="module")
 def zeta_fits():
-    runs = case_study_design().to_frame()
-    truth = zeta_eq6_mm()
-    rng = np.random.default_rng(11)
-    return {
-        sigma: rsm.fit(runs.assign(zeta=truth.predict(runs) + rng.normal(0.0, sigma, len(runs))),
-                       "zeta", CASE_FACTORS, model=list(truth.terms), response_unit="%")
-        for sigma in (0.5, 0.05)
-    }
+    return eq6_refits((0.5, 0.05), seed=11)
 
 
 def test_case_study_uncertainty_through_the_simulator_shrinks_with_the_noise(zeta_fits,
@@ -73,3 +64,25 @@ def test_drillrsm_sweep_command_runs_resumes_and_reports(tmp_path, capsys):
     assert main(["sweep", "--grid", "rmp=30", "-o", str(tmp_path / "x"),
                  "--scheduler", "serial"]) == 2
     assert "'rmp'" in capsys.readouterr().err
+
+
+def test_drillrsm_sweep_spec_file_with_uncertainty(zeta_fits, tmp_path, capsys):
+    model = zeta_fits[0.5].save(tmp_path / "zeta_fit.json")
+    spec = tmp_path / "sweep.toml"
+    spec.write_text(
+        f'preset = "corrected"\nt_end = {T_END}\n'
+        "[base]\nrho = 1200\n"
+        "[grid]\nrpm = [60]\n"
+        f"[uncertainty]\nn = 3\nseed = 4\ndamping = '{model.name}'\n"
+        '[run]\nscheduler = "serial"\n', encoding="utf-8")
+    assert main(["sweep", str(spec), "-o", str(tmp_path / "store"), "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "3 points: 3 succeeded, 0 failed, 0 skipped" in out
+    assert "bending_moment_j11_std" in out and "width" in out
+    frame = pd.read_parquet(tmp_path / "store" / "index.parquet")
+    assert sorted(frame["params"]) == sorted(
+        f'{{"rpm":60,"sample":{i}}}' for i in range(3))
+    # Without a model to sample there is nothing to propagate: a one-line error.
+    assert main(["sweep", "--uncertainty", "3", "--grid", "rpm=60", "-o",
+                 str(tmp_path / "other"), "--scheduler", "serial"]) == 2
+    assert "--uncertainty needs a fitted model" in capsys.readouterr().err

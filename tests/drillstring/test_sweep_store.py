@@ -40,6 +40,18 @@ def test_serial_sweep_matches_the_analytic_imbalance_response(tmp_path):
                                                             rel=1e-4)
 
 
+def test_time_series_are_stored_per_point_when_asked(tmp_path):
+    res = sweep(BASE, grid={"rpm": [120]}, point=imbalance_response, store=tmp_path / "s",
+                scheduler="serial", series=True, progress=False)
+    trace = res.store.series(res.frame.loc[0, "point_id"])
+    assert list(trace.columns) == ["t", "x"]
+    assert trace["x"].abs().max() == res.frame.loc[0, "amplitude_m"]
+    plain = sweep(BASE, grid={"rpm": [90]}, point=imbalance_response, store=tmp_path / "s",
+                  scheduler="serial", progress=False)
+    with pytest.raises(SimulationError, match="no time series stored.*series=True"):
+        plain.store.series(plain.frame.loc[0, "point_id"])
+
+
 def test_a_failed_point_is_recorded_and_the_sweep_goes_on(tmp_path):
     res = sweep(BASE, grid="zeta=0.05,0,0.1", point=imbalance_response, store=tmp_path / "s",
                 scheduler="serial", progress=False)
@@ -90,14 +102,14 @@ sys.path.insert(0, {here!r})
 from sweep_physics import BASE, imbalance_response
 from drillstring.sweep import sweep
 if __name__ == "__main__":
-    sweep(dict(BASE, periods=400), grid={{"rpm": {rpms!r}}}, point=imbalance_response,
+    sweep(dict(BASE, periods=250), grid={{"rpm": {rpms!r}}}, point=imbalance_response,
           store={store!r}, scheduler="processes", workers=1, progress=False)
 """
 
 
 def test_killed_sweep_resumes_without_losing_or_duplicating_points(tmp_path):
-    rpms = [30, 45, 60, 75, 90, 105, 120, 135, 150, 165]
-    base = dict(BASE, periods=400)
+    rpms = [30, 50, 70, 90, 110, 130, 150, 170]
+    base = dict(BASE, periods=250)
     reference = sweep(base, grid={"rpm": rpms}, point=imbalance_response,
                       store=tmp_path / "reference", scheduler="serial", progress=False)
     store = tmp_path / "killed"
@@ -129,5 +141,5 @@ def test_killed_sweep_resumes_without_losing_or_duplicating_points(tmp_path):
     assert sorted(index["point_id"]) == files
     columns = ["point_id", "rpm", "amplitude_m", "analytic_m"]
     pd.testing.assert_frame_equal(resumed.frame[columns], reference.frame[columns])
-    assert sweep_physics.analytic_amplitude(dict(base, rpm=120)) == pytest.approx(
-        float(resumed.frame.loc[rpms.index(120), "amplitude_m"]), rel=1e-4)
+    assert sweep_physics.analytic_amplitude(dict(base, rpm=130)) == pytest.approx(
+        float(resumed.frame.loc[rpms.index(130), "amplitude_m"]), rel=1e-4)

@@ -5,10 +5,8 @@ import numpy as np
 import pandas as pd
 import pytest
 from scipy import stats
-from sweep_physics import BASE, FLUID, fluid_damped_rotor
+from sweep_physics import BASE, FLUID, eq6_refits, fluid_damped_rotor
 
-import rsm
-from drillstring.casestudy.design import CASE_FACTORS, case_study_design
 from drillstring.casestudy.published import zeta_eq6_mm
 from drillstring.errors import SimulationError
 from drillstring.sweep.uncertainty import bootstrap_samples, coefficient_samples, propagate
@@ -21,14 +19,7 @@ ROTOR = dict(BASE, **FLUID, rpm=120.0, periods=40)
 @pytest.fixture(scope="module")
 def fits():
     """Eq. 6's 24 terms refitted to Eq. 6 + white noise of σ = 0.5 and 0.05 percentage points."""
-    runs = case_study_design().to_frame()
-    truth = zeta_eq6_mm()
-    rng = np.random.default_rng(2022)
-    return {
-        sigma: rsm.fit(runs.assign(zeta=truth.predict(runs) + rng.normal(0.0, sigma, len(runs))),
-                       "zeta", CASE_FACTORS, model=list(truth.terms), response_unit="%")
-        for sigma in (0.5, 0.05)
-    }
+    return eq6_refits((0.5, 0.05), seed=2022)
 
 
 def _run(fit, store):
