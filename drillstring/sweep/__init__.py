@@ -16,6 +16,12 @@ import importlib
 from drillstring.sweep.runner import SweepResult, SweepSummary, sweep
 
 _LAZY = {
+    "propagate": "drillstring.sweep.uncertainty",
+    "UncertaintyResult": "drillstring.sweep.uncertainty",
+    "write_report": "drillstring.sweep.report",
+    "parse_grid": "drillstring.sweep.grid",
+    "load_spec": "drillstring.sweep.grid",
+    "sample_points": "drillstring.sweep.grid",
     "PointResult": "drillstring.sweep.points",
     "simulate_point": "drillstring.sweep.points",
     "SweepStore": "drillstring.sweep.store",

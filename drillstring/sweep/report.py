@@ -1,6 +1,7 @@
 """Sweep reports: metric-vs-parameter plots (with intervals for uncertainty runs) and tables.
 
-:func:`write_report` writes one HTML page with PNG figures beside it
+:func:`write_report` writes one standalone HTML page (built from :mod:`rsm.report`'s
+blocks, figures embedded) and saves every figure as a PNG beside it
 (``<stem>_<metric>_vs_<parameter>.png``): for a plain sweep, each metric
 against each numeric swept parameter, one line per combination of the other
 parameters; for an uncertainty run, the median over coefficient samples with
@@ -11,7 +12,6 @@ failed points with their errors.
 
 from __future__ import annotations
 
-import html
 import io
 import os
 from pathlib import Path
@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 from drillstring.errors import SimulationError
-from rsm.fileio import write_bytes_atomic, write_text_atomic
+from rsm.fileio import write_bytes_atomic
 
 #: Above this many combinations of the other parameters a plot shows their median.
 MAX_LINES = 8
@@ -121,18 +121,15 @@ def plot_distribution(frame: pd.DataFrame, metric: str, interval: pd.Series, lev
     return fig
 
 
-def _table(frame: pd.DataFrame) -> str:
-    return frame.to_html(index=False, float_format=lambda v: f"{v:.6g}", border=0,
-                         classes="table", na_rep="")
-
-
 def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> Path:
     """Write the HTML report of a :class:`SweepResult` or :class:`UncertaintyResult` to ``path``.
 
-    Figures go beside it as PNG files. Returns the HTML path; refuses to
+    A standalone page (figures embedded, built from :mod:`rsm.report`'s blocks) with
+    each figure also saved as a PNG beside it. Returns the HTML path; refuses to
     overwrite an existing report unless ``force``.
     """
     from drillstring.sweep.uncertainty import UncertaintyResult
+    from rsm.report import page, section, table_html, write_page
 
     out = Path(path)
     if out.exists() and not force:
@@ -142,7 +139,7 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
     frame = sweep_result.frame
     params = list(result.parameters)
     metrics = sweep_result.metrics
-    figures: list[tuple[str, str]] = []
+    figures: list[str] = []
     if uncertain:
         level = result.level
         intervals = result.intervals()
@@ -150,43 +147,36 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
         for metric in metrics:
             for x in xs:
                 fig = plot_intervals(intervals, x, metric, params, level)
-                figures.append((f"{metric} vs {x}", _figure(fig, out, f"{metric}_vs_{x}")))
+                figures.append(_figure(fig, out, f"{metric} vs {x}", f"{metric}_vs_{x}"))
             if not xs:
                 fig = plot_distribution(frame, metric,
                                         intervals[intervals["metric"] == metric].iloc[0], level)
-                figures.append((f"{metric} distribution", _figure(fig, out, metric)))
+                figures.append(_figure(fig, out, f"{metric} distribution", metric))
         table_title, table = f"{level:.0%} intervals over coefficient samples", intervals
     else:
         ok = frame[frame["status"] == "ok"]
         for metric in metrics:
             for x in _numeric(ok, params) if len(ok) else []:
                 fig = plot_sweep(frame, x, metric, params)
-                figures.append((f"{metric} vs {x}", _figure(fig, out, f"{metric}_vs_{x}")))
+                figures.append(_figure(fig, out, f"{metric} vs {x}", f"{metric}_vs_{x}"))
         table_title, table = "Points", frame[["status", *params, *metrics]]
     failed = frame.loc[frame["status"] == "failed", [*params, "error"]]
-    parts = [
-        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>drillrsm sweep report</title>",
-        "<style>body{font-family:sans-serif;max-width:70em;margin:auto}"
-        "table{border-collapse:collapse}td,th{padding:2px 8px;border-bottom:1px solid #ddd}"
-        "</style></head><body>",
-        "<h1>Sweep report</h1>",
-        f"<p>Store <code>{html.escape(str(sweep_result.store.path))}</code>: "
-        f"{html.escape(str(sweep_result.summary))}.</p>",
-    ]
-    for title, name in figures:
-        parts.append(f"<h2>{html.escape(title)}</h2><img src='{html.escape(name)}' "
-                     f"alt='{html.escape(title)}'>")
-    parts += [f"<h2>{html.escape(table_title)}</h2>", _table(table)]
+    sections = [section("Figures", "\n".join(figures))] if figures else []
+    sections.append(section(table_title, table_html(table, index=False)))
     if len(failed):
-        parts += ["<h2>Failed points</h2>", _table(failed)]
-    parts.append("</body></html>\n")
-    return write_text_atomic(out, "\n".join(parts), force=True)
+        sections.append(section("Failed points", table_html(failed, index=False)))
+    subtitle = f"Store {sweep_result.store.path}: {sweep_result.summary}."
+    return write_page(out, page("Sweep report", sections, subtitle=subtitle), force=True)
 
 
-def _figure(fig, out: Path, name: str) -> str:
+def _figure(fig, out: Path, title: str, name: str) -> str:
+    """Save ``fig`` as ``<stem>_<name>.png`` beside the report; return it as embedded HTML."""
     import matplotlib.pyplot as plt
+
+    from rsm.report import figure_html
 
     png = out.with_name(f"{out.stem}_{name}.png")
     _save_png(fig, png)
+    embedded = figure_html(fig, caption=f"{title} ({png.name})")
     plt.close(fig)
-    return png.name
+    return embedded

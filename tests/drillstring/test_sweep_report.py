@@ -23,7 +23,9 @@ def test_report_of_a_two_parameter_sweep(tmp_path):
     assert pngs == ["report_amplitude_m_vs_rpm.png", "report_amplitude_m_vs_zeta.png",
                     "report_analytic_m_vs_rpm.png", "report_analytic_m_vs_zeta.png"]
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in tmp_path.glob("*.png"))
-    assert set(re.findall(r"src='([^']+)'", text)) == set(pngs)
+    # Each figure is embedded in the page (rsm.report blocks) and named by its PNG.
+    assert text.count("data:image/png;base64,") == len(pngs)
+    assert set(re.findall(r"\((report_[a-z_]+\.png)\)", text)) == set(pngs)
     assert "Failed points" in text and "undamped rotor has no steady state" in text
     # Resonance row of the table: e / (2 zeta) = 10 mm at zeta 0.05 (simulation-notes.md §5.7).
     assert "<td>0.01</td>" in text
