@@ -232,11 +232,11 @@ def _result(trace, t, x, ref, est, method, refine) -> DecayResult:
     if n_cycles < fl.MIN_CYCLES:
         flag("too-few-cycles")
     se = main.zeta_stderr
-    if not main.sigma > 0 or (math.isfinite(se) and main.zeta < 2 * se):
+    if not main.zeta > max(fl.MIN_ZETA, 2 * se if math.isfinite(se) else 0.0):
         flag("not-decaying")
     if fl.is_clipped(x):
         flag("clipped")
-    if tp.size > 2 and np.max(ap[1:]) > 1.2 * amp0 + floor:
+    if _grows(t, y, ref_main.f_d):
         flag("excitation-in-window")
 
     zeta_ld = _beside_logdec(t, y, ref_main.f_d, refine, floor)
@@ -298,6 +298,16 @@ def _halves(t, x, ref, noise) -> tuple[Mode, Mode] | None:
         modes = nls.fit(t[keep], x[keep], start).modes
         fits.append(min(modes, key=lambda m: abs(m.f_d - main.f_d)))
     return fits[0], fits[1]
+
+
+def _grows(t: np.ndarray, y: np.ndarray, f_d: float) -> bool:
+    """The largest excursion comes > 1.5 periods into the window and beats the first
+    period's by 20 %: the response is still being driven. Model-free on purpose (a
+    decay model fits a driven record badly, so its noise estimate would be wrong)."""
+    mag = np.abs(y)
+    k = int(np.argmax(mag))
+    first = mag[t <= t[0] + 1.0 / f_d]
+    return bool(t[k] - t[0] > 1.5 / f_d and mag[k] > 1.2 * first.max())
 
 
 def _finite(v: float) -> float:

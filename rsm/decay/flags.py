@@ -22,7 +22,8 @@ FLAGS = {
     "amplitude-dependent": "ζ from the first and second half of the peaks differ by more "
     "than 10 % (nonlinear damping or drift)",
     "too-few-cycles": "fewer than 3 cycles above the noise floor",
-    "not-decaying": "the amplitude does not decrease (ζ ≤ 0 or not significant)",
+    "not-decaying": "the amplitude does not decrease (ζ below 1e-5, or below twice its "
+    "standard error)",
     "clipped": "the signal sits at its extreme value for several samples at several peaks",
     "excitation-in-window": "the amplitude grows inside the analysis window: excitation "
     "is still acting",
@@ -32,6 +33,7 @@ FLAGS = {
 MIN_SAMPLES_PER_CYCLE = 20.0
 MIN_SNR_DB = 20.0
 MIN_CYCLES = 3.0
+MIN_ZETA = 1e-5
 BEAT_BAND = 0.3
 BEAT_SHARE = 0.1
 

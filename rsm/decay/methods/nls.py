@@ -61,7 +61,8 @@ def fit(
         e, c, s = [], [], []
         for k in range(m):
             sig, w = p[4 * k], p[4 * k + 1]
-            e.append(np.exp(-sig * tau))
+            with np.errstate(over="ignore"):  # a trial step may explode; LM then backs off
+                e.append(np.exp(-sig * tau))
             c.append(np.cos(w * tau))
             s.append(np.sin(w * tau))
         return e, c, s
