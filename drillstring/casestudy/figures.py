@@ -1,6 +1,8 @@
 """Figures of the case-study report (matplotlib, Agg backend, saved as PNG).
 
-Each function takes the stage files' contents and returns the saved path.
+Each function takes the stage files' contents, writes the PNG and returns the
+(still open) matplotlib Figure, which the HTML report embeds; the report
+closes it.
 Figs. 19 and 20 of the paper compare the joint bending moment and the
 apparent weight of the string, fixed damping vs the damping model; the
 functions here draw the same comparison for every simulated speed.
@@ -29,15 +31,15 @@ def _plt():
     return plt
 
 
-def _save(fig, path: Path) -> Path:
-    """PNG written atomically; the report stage checks for existing output before it starts."""
+def save_png(fig, path: Path):
+    """PNG written atomically (the report stage checks for existing output before it starts)."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
-    _plt().close(fig)
-    return write_bytes_atomic(path, buf.getvalue(), force=True)
+    write_bytes_atomic(path, buf.getvalue(), force=True)
+    return fig
 
 
-def design_figure(design: pd.DataFrame, path: Path) -> Path:
+def design_figure(design: pd.DataFrame, path: Path):
     """Two projections of the design, CCD block vs optimal augmentation."""
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
@@ -54,11 +56,11 @@ def design_figure(design: pd.DataFrame, path: Path) -> Path:
     axes[0].legend(fontsize=7)
     fig.suptitle("Design points (two projections of five factors)")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def zeta_fit_figure(responses: pd.DataFrame, predicted: np.ndarray, truth: pd.DataFrame | None,
-                    path: Path) -> Path:
+                    path: Path):
     """Refitted ζ vs the decay estimates (and the estimates vs the lab's truth when known)."""
     plt = _plt()
     panels = 2 if truth is not None else 1
@@ -83,11 +85,11 @@ def zeta_fit_figure(responses: pd.DataFrame, predicted: np.ndarray, truth: pd.Da
     for a in axes[0]:
         a.grid(alpha=0.3)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def comparison_figure(runs: dict[tuple[str, float], pd.DataFrame], signal: str, ylabel: str,
-                      title: str, path: Path) -> Path:
+                      title: str, path: Path):
     """One panel per speed: ``signal`` over time, fixed damping vs the model (Fig. 19/20 style)."""
     plt = _plt()
     speeds = sorted({rpm for _, rpm in runs})
@@ -105,10 +107,10 @@ def comparison_figure(runs: dict[tuple[str, float], pd.DataFrame], signal: str, 
     axes[-1, 0].set_xlabel("t [s]")
     fig.suptitle(title)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
-def metrics_figure(metrics: pd.DataFrame, fluctuation: str, interaction: str, path: Path) -> Path:
+def metrics_figure(metrics: pd.DataFrame, fluctuation: str, interaction: str, path: Path):
     """Bending-moment fluctuation, contact onsets and WOB against rotary speed."""
     plt = _plt()
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
@@ -125,4 +127,4 @@ def metrics_figure(metrics: pd.DataFrame, fluctuation: str, interaction: str, pa
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)

@@ -14,7 +14,6 @@ Examples
 
 from __future__ import annotations
 
-import html
 import json
 import math
 from pathlib import Path
@@ -63,30 +62,31 @@ def to_markdown(blocks: list[Block]) -> str:
     return "\n\n".join(out) + "\n"
 
 
-def to_html(blocks: list[Block], title: str) -> str:
-    """A standalone HTML page of the blocks."""
-    body = []
+def to_html(blocks: list[Block]) -> str:
+    """A standalone HTML page of the blocks (rsm.report's building blocks, figures embedded).
+
+    The ``h1`` block is the page title; each ``h2`` opens a section.
+    """
+    from rsm import report
+
+    title, sections, body, heading = "", [], [], None
     for kind, *rest in blocks:
-        if kind in ("h1", "h2", "h3"):
-            body.append(f"<{kind}>{html.escape(rest[0])}</{kind}>")
+        if kind == "h1":
+            title = rest[0]
+        elif kind == "h2":
+            if heading is not None or body:
+                sections.append(report.section(heading or "", "\n".join(body)))
+            heading, body = rest[0], []
+        elif kind == "h3":
+            body.append(f"<h3>{report.esc(rest[0])}</h3>")
         elif kind == "p":
-            body.append(f"<p>{html.escape(rest[0])}</p>")
+            body.append(f"<p>{report.esc(rest[0])}</p>")
         elif kind == "table":
-            frame = rest[0]
-            head = "".join(f"<th>{html.escape(str(c))}</th>" for c in frame.columns)
-            rows = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in row)
-                           + "</tr>" for row in frame.itertuples(index=False))
-            body.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
+            body.append(report.table_html(rest[0], index=False))
         elif kind == "figure":
-            body.append(f'<figure><img src="{html.escape(rest[0])}" alt="{html.escape(rest[1])}">'
-                        f"<figcaption>{html.escape(rest[1])}</figcaption></figure>")
-    style = ("body{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.4}"
-             "table{border-collapse:collapse;font-size:0.85em;margin:1em 0}"
-             "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
-             "img{max-width:100%}figcaption{font-style:italic;font-size:0.9em}")
-    return (f"<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>{html.escape(title)}"
-            f"</title><style>{style}</style></head><body>\n" + "\n".join(body)
-            + "\n</body></html>\n")
+            body.append(report.figure_html(rest[2], rest[1]))
+    sections.append(report.section(heading or "", "\n".join(body)))
+    return report.page(title, sections)
 
 
 def _read_optional(path: Path) -> pd.DataFrame | None:
@@ -97,10 +97,6 @@ def _decay_examples(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[B
     """Decay plots (trace + fitted envelope) of the runs with the lowest, median and highest ζ."""
     import rsm.decay
 
-    # The function, not the package attribute: once rsm.decay.plot (the module) has been
-    # imported, the package attribute names the module.
-    from rsm.decay.plot import plot
-
     good = responses[np.isfinite(responses["zeta_percent"])].sort_values("zeta_percent")
     if good.empty:
         return [("p", "No trace gave a damping ratio; see the flags in responses.csv.")]
@@ -108,11 +104,11 @@ def _decay_examples(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[B
     blocks: list[Block] = []
     for _, row in picks.iterrows():
         result = rsm.decay.analyze(rsm.decay.read(out / "traces" / row["trace"]))
-        fig = plot(result)
-        path = figures._save(fig, fig_dir / f"decay_run{int(row['run']):03d}.png")
-        blocks.append(("figure", f"figures/{path.name}",
+        name = f"decay_run{int(row['run']):03d}.png"
+        fig = figures.save_png(rsm.decay.plot(result), fig_dir / name)
+        blocks.append(("figure", f"figures/{name}",
                        f"Run {int(row['run'])}: ζ = {row['zeta_percent']:.3g} %, "
-                       f"f_n = {row['f_n']:.3g} Hz ({result.method})"))
+                       f"f_n = {row['f_n']:.3g} Hz ({result.method})", fig))
     return blocks
 
 
@@ -131,8 +127,8 @@ def _design_blocks(out: Path, fig_dir: Path) -> list[Block]:
                        "for the reduced cubic in block 2" if design["block"].max() > 1 else "")
                     + f". Design kind: {meta.get('kind')}."),
               ("table", factors)]
-    path = figures.design_figure(design, fig_dir / "design.png")
-    blocks.append(("figure", f"figures/{path.name}", "Design points"))
+    fig = figures.design_figure(design, fig_dir / "design.png")
+    blocks.append(("figure", "figures/design.png", "Design points", fig))
     return blocks
 
 
@@ -146,7 +142,7 @@ def _fit_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block
                                                              errors="ignore")
     truth = _read_optional(out / "traces" / "truth.csv")
     good = responses[np.isfinite(responses["zeta_percent"])]
-    path = figures.zeta_fit_figure(good, result.predict(good), truth, fig_dir / "zeta_fit.png")
+    fig = figures.zeta_fit_figure(good, result.predict(good), truth, fig_dir / "zeta_fit.png")
     blocks: list[Block] = [
         ("h2", "4. Refit of ζ: reduced cubic, backward elimination"),
         ("p", f"rsm.fit(model='reduced-cubic', select='backward', alpha_out=0.1, "
@@ -154,7 +150,7 @@ def _fit_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block
               f"runs; {len(summary['terms'])} terms kept (intercept included)."),
         ("h3", "ANOVA (Type III)"), ("table", anova),
         ("h3", "Fit statistics"), ("table", stats),
-        ("figure", f"figures/{path.name}", "Refitted ζ against the decay estimates"),
+        ("figure", "figures/zeta_fit.png", "Refitted ζ against the decay estimates", fig),
     ]
     if truth is not None:
         merged = responses.merge(truth, on="run", suffixes=("", "_truth"))
@@ -223,9 +219,11 @@ def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[
               f"ζ model (zeta_model.json), published drag Eq. 7 and buoyancy, inputs converted "
               f"to the units the models declare (d_min in mm). Fluid held constant at the box "
               f"centre ({fluid}; SI units). Metrics use t ≥ {TRANSIENT_S:g} s."),
-        ("figure", f"figures/{fig19.name}", "Joint bending moment, fixed vs model"),
-        ("figure", f"figures/{fig20.name}", "Apparent weight (hook load), fixed vs model"),
-        ("figure", f"figures/{vs_rpm.name}", "Metrics against rotary speed"),
+        ("figure", "figures/fig19_bending_moment.png", "Joint bending moment, fixed vs model",
+         fig19),
+        ("figure", "figures/fig20_apparent_weight.png",
+         "Apparent weight (hook load), fixed vs model", fig20),
+        ("figure", "figures/metrics_vs_rpm.png", "Metrics against rotary speed", vs_rpm),
         ("h3", "Bending moment, wellbore contact and WOB statistics"), ("table", shown),
     ]
 
@@ -278,7 +276,13 @@ def write_report(out: str | Path, force: bool = False) -> Path:
                 if p.exists()]
     if existing and not force:
         raise RsmError(f"{existing[0]} exists; pass --force to overwrite the report")
+    import matplotlib.pyplot as plt
+
     blocks = build_blocks(out)
-    title = "drillrsm case study"
-    write_text_atomic(out / "report.md", to_markdown(blocks), force=force)
-    return write_text_atomic(out / "report.html", to_html(blocks, title), force=force)
+    try:
+        write_text_atomic(out / "report.md", to_markdown(blocks), force=force)
+        return write_text_atomic(out / "report.html", to_html(blocks), force=force)
+    finally:
+        for block in blocks:
+            if block[0] == "figure":
+                plt.close(block[3])

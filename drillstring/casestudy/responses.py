@@ -19,9 +19,7 @@ from rsm.errors import RsmError
 
 def responses_table(runs_csv: str | Path, progress: bool = False) -> pd.DataFrame:
     """The run table joined with ζ (fraction and percent), f_n (Hz), flags and errors."""
-    # The function itself: once the module rsm.decay.batch is imported, the package attribute
-    # of that name is the module, not the function.
-    from rsm.decay.batch import batch
+    import rsm.decay
 
     runs_csv = Path(runs_csv)
     runs = pd.read_csv(runs_csv)
@@ -31,7 +29,7 @@ def responses_table(runs_csv: str | Path, progress: bool = False) -> pd.DataFram
         raise RsmError(f"{runs_csv}: missing column(s) {missing}; a trace set's runs.csv needs "
                        f"run, trace and {names}")
     traces = {run: runs_csv.parent / name for run, name in zip(runs["run"], runs["trace"])}
-    table = batch(traces, runs=runs, run_column="run", progress=progress)
+    table = rsm.decay.batch(traces, runs=runs, run_column="run", progress=progress)
     table["run"] = pd.to_numeric(table["run"])
     table = table.sort_values("run", kind="stable").reset_index(drop=True)
     table.insert(table.columns.get_loc("zeta") + 1, "zeta_percent", 100.0 * table["zeta"])
