@@ -321,4 +321,4 @@ def _beside_logdec(t, y, f_d, refine, floor) -> float:
         return math.nan
 
 
-__all__ = ["analyze", "METHODS", "Mode"]
+__all__ = ["analyze", "METHODS"]
