@@ -14,6 +14,8 @@ Examples
 ...                   "contact_count": [5, 5, 9, 3]})
 >>> [f.agrees for f in check_findings(m)]
 [True, True]
+>>> check_findings(m.assign(contact_count=0))[1].verdict
+'not tested'
 """
 
 from __future__ import annotations
@@ -64,12 +66,16 @@ def check_findings(metrics: pd.DataFrame) -> list[Finding]:
     )
     near = min(speeds, key=lambda r: abs(r - INTERACTION_RPM))
     fixed, model = _pair(metrics, near, INTERACTION)
-    tested = abs(near - INTERACTION_RPM) <= 10.0
+    if abs(near - INTERACTION_RPM) > 10.0:
+        caveat = f" ({near:g} rpm is not near 50 rpm, so this is not a test)"
+    elif fixed == model == 0:
+        caveat = " (the string never touches the wellbore in either case, so this is not a test)"
+    else:
+        caveat = ""
     second = Finding(
         claim="Around 50 rpm, fixed damping shows more wellbore interaction than the model.",
         evidence=f"at {near:g} rpm there are {fixed:.0f} wellbore contact events with fixed "
-        f"damping and {model:.0f} with the fitted damping model"
-        + ("" if tested else f" ({near:g} rpm is not near 50 rpm, so this is not a test)"),
-        agrees=(fixed > model) if tested else None,
+        f"damping and {model:.0f} with the fitted damping model" + caveat,
+        agrees=None if caveat else fixed > model,
     )
     return [first, second]

@@ -185,4 +185,7 @@ def test_findings_statement_is_plain_either_way():
                             "contact_count": [1.0, 4.0, 1.0, 4.0]})
     first, second = check_findings(metrics)
     assert not first.agrees and "does NOT agree" in first.verdict
-    assert not second.agrees
+    assert second.agrees is False and "does NOT agree" in second.verdict
+    # No contact in either case is not evidence either way.
+    _, untested = check_findings(metrics.assign(contact_count=0.0))
+    assert untested.agrees is None and "not a test" in untested.evidence
