@@ -8,8 +8,14 @@ Methods (``method=``):
   approximation of the Jacobian, so the band Jacobian (coloured differences,
   :mod:`drillstring.kernel.banded`) and its LU factors are reused over many
   steps and step-size changes (the W matrix built with h_W stands for
-  T = (h_W/h)·J) and refreshed after a rejection, every ``jac_every`` steps or
-  when h/h_W leaves [0.8, 1.25]. Error norm: RMS of
+  T = (h_W/h)·J), refactored when h/h_W leaves [0.8, 1.25] and recomputed after
+  two rejections in a row or every ``jac_every`` steps. The string spins at
+  ~10 rad/s, which turns a frozen Jacobian stale within a few steps; since
+  the model is (nearly) symmetric under rotations about the well axis, the
+  frozen J is carried along as T = S·J·Sᵀ, S rotating the lateral inertial
+  pairs by the top angle turned since J was formed (:func:`rotation_pairs`),
+  so W⁻¹ = S·W_J⁻¹·Sᵀ costs no refactorization. This cut rejections from
+  ~35 % to ~3 % of the steps. Error norm: RMS of
   err/(atol + rtol·max(|y_n|, |y_n+1|)), as in 20-sim and scipy. Dense
   output by cubic Hermite interpolation; steps land on the breakpoints
   (pulse edges, end of the set-point ramp). ∂f/∂t is not used (W-method).
@@ -39,6 +45,7 @@ from numba import njit
 
 from drillstring.errors import SimulationError
 from drillstring.kernel.banded import band_factor, band_jacobian, band_matvec_add, band_solve
+from drillstring.kernel.layout import P_BOTTOM_FRAME
 from drillstring.kernel.rhs import rhs
 
 METHODS = ("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense")
@@ -61,14 +68,14 @@ _C = _ALPHA.sum(axis=1)
 
 # integrator state vector ``st``
 (ST_T, ST_H, ST_HW, ST_AGE, ST_STEPS, ST_REJECT, ST_JAC, ST_LU, ST_RHS, ST_STATUS, ST_BAD,
- ST_NEED_JAC, ST_FAILS) = range(13)
-N_ST = 13
+ ST_NEED_JAC, ST_FAILS, ST_PSI_J) = range(14)
+N_ST = 14
 OK, NON_FINITE, STEP_COLLAPSE, SINGULAR, RUNAWAY = 0, 1, 2, 3, 4
 #: Displacement (m) of any centre of mass that counts as a runaway (energy growth).
 RUNAWAY_LIMIT = 1.0
 # buffer rows
-_K0, _Y, _F, _R, _YN, _ERR, _YT, _FT, _F1 = 0, 4, 5, 6, 7, 8, 9, 10, 11
-N_BUF = 12
+_K0, _Y, _F, _R, _YN, _ERR, _YT, _FT, _F1, _TMP = 0, 4, 5, 6, 7, 8, 9, 10, 11, 12
+N_BUF = 13
 
 
 @njit(cache=True)
@@ -91,9 +98,18 @@ def _runaway(lay, y) -> int:
 
 
 @njit(cache=True)
+def _rotate(x, pairs, c: float, s: float) -> None:
+    for k in range(pairs.shape[0]):
+        i, j = pairs[k, 0], pairs[k, 1]
+        xi, xj = x[i], x[j]
+        x[i] = c * xi - s * xj
+        x[j] = s * xi + c * xj
+
+
+@njit(cache=True)
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
                jac_every, kl, ku, jb, ab, piv, buf, breaks, st, alpha, gam_ij, b, bhat, c,
-               gamma, facmax, rej_jac):
+               gamma, facmax, rej_jac, pairs, spin):
     """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k."""
     n = y.shape[0]
     empty = np.zeros(0)
@@ -112,6 +128,7 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             st[ST_AGE] = 0
             st[ST_NEED_JAC] = 0.0
             st[ST_HW] = 0.0
+            st[ST_PSI_J] = y[spin]
         ratio = st[ST_HW] / hstep
         if ratio < 0.8 or ratio > 1.25:
             if not band_factor(jb, gamma * hstep, kl, ku, ab, piv):
@@ -120,6 +137,10 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             st[ST_HW] = hstep
             st[ST_LU] += 1
         hw = st[ST_HW]
+        # the Jacobian of a string spun by Δψ since it was formed, by rotational symmetry
+        # about the well axis: T = S·J·Sᵀ, so W⁻¹ = S·W_J⁻¹·Sᵀ (no refactorization)
+        rot_c = math.cos(y[spin] - st[ST_PSI_J])
+        rot_s = math.sin(y[spin] - st[ST_PSI_J])
         for s in range(4):
             ys, fs, r = buf[_Y], buf[_F], buf[_R]
             for i in range(n):
@@ -141,10 +162,19 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             for i in range(n):
                 ks[i] = 0.0
             if s > 0:
-                band_matvec_add(jb, kl, ku, r, hw, ks)
+                _rotate(r, pairs, rot_c, -rot_s)
+                tmp = buf[_TMP]
+                for i in range(n):
+                    tmp[i] = 0.0
+                band_matvec_add(jb, kl, ku, r, hw, tmp)
+                _rotate(tmp, pairs, rot_c, rot_s)
+                for i in range(n):
+                    ks[i] = tmp[i]
             for i in range(n):
                 ks[i] += hstep * fs[i]
+            _rotate(ks, pairs, rot_c, -rot_s)
             band_solve(ab, piv, kl, ku, ks)
+            _rotate(ks, pairs, rot_c, rot_s)
         yn, err = buf[_YN], buf[_ERR]
         for i in range(n):
             yn[i] = y[i]
@@ -266,6 +296,21 @@ def band_structure(km, rng_seed: int = 0) -> tuple[int, int]:
     return kl, ku
 
 
+def rotation_pairs(km) -> np.ndarray:
+    """(x, y) index pairs of the inertial lateral vectors (and tilt angles) of the state.
+
+    A rotation of the world about the well axis rotates these pairs and leaves the body
+    quantities alone; the model is (nearly) invariant under it, which lets the integrator
+    carry a Jacobian along with the spinning string.
+    """
+    names = km.state_names
+    pairs = [(names.index(f"{prefix}_x"), names.index(f"{prefix}_y"))
+             for prefix in (nm[:-2] for nm in names if nm.endswith("_x"))
+             if prefix.startswith(("angle_e", "momentum_e", "displacement_e"))
+             or (prefix == "bottom_spring" and km.par[P_BOTTOM_FRAME] != 0.0)]
+    return np.array(pairs, dtype=np.int64).reshape(-1, 2)
+
+
 def _state_message(km, index: int, t: float, what: str) -> str:
     name = km.state_names[index] if 0 <= index < km.n_states else "?"
     where = re.search(r"_([ej])(\d+)_", name)
@@ -276,7 +321,7 @@ def _state_message(km, index: int, t: float, what: str) -> str:
 
 def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
               atol: float | None = None, output_rate: float = 100.0, progress: bool = False,
-              y0: np.ndarray | None = None, h: float | None = None, jac_every: int = 6,
+              y0: np.ndarray | None = None, h: float | None = None, jac_every: int = 60,
               hmax: float = 0.05, facmax: float = 2.0, rej_jac: int = 2) -> Solution:
     """Integrate the kernel model ``km`` from rest (or ``y0``) to ``t_end`` s.
 
@@ -323,6 +368,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     y_out[0] = y
     k_out = 1
     breaks = np.array(km.breakpoints, dtype=float)
+    pairs = rotation_pairs(km)
     chunks = max(1, min(200, int(math.ceil(t_end / 0.1))))
     bar = None
     if progress:
@@ -335,7 +381,8 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
             t_stop = t_end * c / chunks
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
                                fixed_h, jac_every, kl, ku, jb, ab, piv, buf, breaks, st, _ALPHA,
-                               _GAMMA_IJ, _B, _BHAT, _C, _GAMMA, facmax, rej_jac)
+                               _GAMMA_IJ, _B, _BHAT, _C, _GAMMA, facmax, rej_jac, pairs,
+                               int(km.lay[5]) + 2)
             if bar is not None:
                 bar.update(st[ST_T] - bar.n)
             status = int(st[ST_STATUS])

@@ -1,0 +1,93 @@
+"""Benchmark: 30 s of the reference DampingModel case with constant fluid inputs.
+
+Prints wall time and real-time factor (simulated s per wall s, JIT compile
+excluded by a warm-up run) of
+
+* the error-controlled reference (compiled ROS34PW2 Rosenbrock-W, band
+  Jacobian, rtol = atol = 1e-5 as in 20-sim),
+* the baseline ``scipy.integrate.solve_ivp(method="BDF")`` with the same
+  compiled right-hand side and scipy's dense finite-difference Jacobian,
+  measured in the same run (``--baseline-t-end`` shortens it; both are then
+  compared over that span, which starts with the same start-up transient),
+* the fast scheme (the same stepper at fixed steps), with the largest
+  relative difference of the case-study metrics against the reference.
+
+Usage: ``python bench/simulate.py [--t-end 30] [--baseline-t-end 30] [--steps 2e-3,4e-3]``.
+Timings depend on the machine's load; best of ``--repeat`` runs is reported.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from drillstring import presets, simulate
+
+#: Case-study metrics compared between the fast scheme and the reference (SimulationResult.metrics).
+METRICS = ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std", "bending_moment_j10_std",
+           "bending_moment_j10_p2p", "bending_moment_j13_std", "bending_moment_j13_p2p",
+           "contact_count", "contact_impulse")
+
+
+def timed(config, t_end, repeat, **kw):
+    best, result = float("inf"), None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = simulate(config, t_end=t_end, **kw)
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def worst_difference(ref: dict, other: dict, after_keys=METRICS) -> tuple[str, float]:
+    worst, name = 0.0, ""
+    for key in after_keys:
+        a, b = ref[key], other[key]
+        diff = abs(b - a) / abs(a) if a != 0 else abs(b)
+        if diff > worst:
+            worst, name = diff, key
+    return name, worst
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--t-end", type=float, default=30.0)
+    ap.add_argument("--baseline-t-end", type=float, default=None,
+                    help="simulated span of the scipy baseline (default: --t-end)")
+    ap.add_argument("--steps", default="2e-3,4e-3,5e-3",
+                    help="fixed steps (s) of the fast scheme, comma separated")
+    ap.add_argument("--after", type=float, default=5.0, help="metrics from this time on (s)")
+    ap.add_argument("--repeat", type=int, default=1)
+    args = ap.parse_args()
+    cfg = presets.reference_2022(fluid="constant")
+    simulate(cfg, t_end=0.05)
+    simulate(cfg, t_end=0.05, method="rosw-fixed", h=1e-3)
+    wall, ref = timed(cfg, args.t_end, args.repeat)
+    m_ref = ref.metrics(after=args.after)
+    print(f"case: reference-2022 DampingModel, constant fluid (tau=5 Pa, kappa=1, rho=1000, "
+          f"v=0.75), {args.t_end:g} s")
+    print(f"reference rosw rtol=1e-5: wall {wall:.2f} s, real-time factor {args.t_end / wall:.1f}"
+          f", {ref.stats['steps']} steps, {ref.stats['rejected']} rejected, "
+          f"{ref.stats['jacobians']} Jacobians")
+    span = args.baseline_t_end or args.t_end
+    if span < args.t_end:
+        wall_short, _ = timed(cfg, span, args.repeat)
+    else:
+        wall_short = wall
+    start = time.perf_counter()
+    base = simulate(cfg, t_end=span, method="bdf-dense")
+    wall_base = time.perf_counter() - start
+    print(f"baseline scipy BDF dense-FD Jacobian over {span:g} s: wall {wall_base:.2f} s, "
+          f"real-time factor {span / wall_base:.2f}, {base.stats['rhs_evaluations']} rhs calls;"
+          f" reference over the same span {wall_short:.2f} s -> speed-up "
+          f"{wall_base / wall_short:.1f}x")
+    for h in (float(x) for x in args.steps.split(",")):
+        wall_fast, fast = timed(cfg, args.t_end, args.repeat, method="rosw-fixed", h=h)
+        name, diff = worst_difference(m_ref, fast.metrics(after=args.after))
+        print(f"fast rosw-fixed h={h:g} s: wall {wall_fast:.2f} s, real-time factor "
+              f"{args.t_end / wall_fast:.1f}, {wall / wall_fast:.1f}x the reference; worst "
+              f"metric difference {100 * diff:.2f} % ({name})")
+    print("reference metrics:", {k: round(m_ref[k], 3) for k in METRICS})
+
+
+if __name__ == "__main__":
+    main()
