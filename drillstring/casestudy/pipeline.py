@@ -131,7 +131,7 @@ def stage_fit(s: Settings) -> Path:
     write_text_atomic(s.out / "refit_vs_published.csv", comparison.to_csv(index=False),
                       force=s.force)
     summary = {
-        "fit_statistics": {k: v for k, v in result.stats.items()},
+        "fit_statistics": dict(result.stats),
         "n_runs_used": int(result.model.provenance.get("n_runs", len(responses))),
         "n_runs_total": len(responses),
         "terms": result.terms,
