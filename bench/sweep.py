@@ -6,7 +6,7 @@ serial baseline runs the same point function through the same store in this
 process, after one warm-up simulation so that neither side pays numba
 compilation (the kernels are ``cache=True``; workers load them from the cache).
 
-Run:  .venv/bin/python bench/sweep.py [--points 16] [--workers 2] [--t-end 3]
+Run:  .venv/bin/python bench/sweep.py [--points 16] [--workers 2] [--t-end 2] [--repeat 1]
 Target (issue 8): ratio ≥ 1.7.
 """
 
@@ -25,8 +25,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=16, help="sweep points (default 16)")
     parser.add_argument("--workers", type=int, default=2, help="Dask workers (default 2)")
-    parser.add_argument("--t-end", type=float, default=3.0,
-                        help="simulated seconds per point (default 3: a few s of wall time)")
+    parser.add_argument("--t-end", type=float, default=2.0,
+                        help="simulated seconds per point (default 2: a few s of wall time)")
+    parser.add_argument("--repeat", type=int, default=1,
+                        help="measure each side this many times, alternating, and keep the best "
+                        "(default 1); helps on a machine shared with other work")
     args = parser.parse_args()
 
     base = presets.corrected(t_end=args.t_end, fluid="constant")
@@ -36,15 +39,17 @@ def main() -> None:
     simulate(base)
     print(f"warm-up simulation ({args.t_end:g} s simulated): {time.perf_counter() - start:.2f} s")
 
+    t_serial = t_dask = float("inf")
     with tempfile.TemporaryDirectory() as tmp:
-        start = time.perf_counter()
-        serial = sweep(base, grid=grid, store=Path(tmp) / "serial", scheduler="serial",
-                       progress=False)
-        t_serial = time.perf_counter() - start
-        start = time.perf_counter()
-        parallel = sweep(base, grid=grid, store=Path(tmp) / "dask", workers=args.workers,
-                         progress=False)
-        t_dask = time.perf_counter() - start
+        for i in range(args.repeat):
+            start = time.perf_counter()
+            serial = sweep(base, grid=grid, store=Path(tmp) / f"serial{i}", scheduler="serial",
+                           progress=False)
+            t_serial = min(t_serial, time.perf_counter() - start)
+            start = time.perf_counter()
+            parallel = sweep(base, grid=grid, store=Path(tmp) / f"dask{i}", workers=args.workers,
+                             progress=False)
+            t_dask = min(t_dask, time.perf_counter() - start)
     for name, res in (("serial", serial), ("dask", parallel)):
         if res.summary.failed:
             raise SystemExit(f"{name}: {res.summary}; first error: "
