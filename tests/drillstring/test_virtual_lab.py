@@ -1,6 +1,7 @@
 """The virtual FSI lab: beam physics, exact decay traces, Fluent report files, reproducibility."""
 
 import dataclasses
+import json
 import math
 from pathlib import Path
 
@@ -127,7 +128,17 @@ def test_bundled_virtual_fsi_set_regenerates_byte_for_byte(tmp_path):
     made = sorted(p.name for p in tmp_path.iterdir())
     assert made == sorted(p.name for p in bundled.iterdir())
     for name in made:
+        if name == "design.design.json":
+            continue
         assert (tmp_path / name).read_bytes() == (bundled / name).read_bytes(), name
+    # The design file also records the design library's search statistics ("info": efficiencies)
+    # and version; those may be refined without changing a run, so they are compared apart.
+    new, old = (json.loads((d / "design.design.json").read_text(encoding="utf-8"))
+                for d in (tmp_path, bundled))
+    for d in (new, old):
+        d.pop("info", None)
+        d.pop("version", None)
+    assert new == old
     runs = rsm.datasets.load("virtual_fsi")
     assert len(runs) == 78 and all(Path(p).is_file() for p in runs["trace_path"])
     assert "SYNTHETIC" in (bundled / "README.md").read_text(encoding="utf-8")
