@@ -27,10 +27,12 @@ from functools import cached_property
 import numpy as np
 
 from rsm.errors import RsmError
-from rsm.estimability import alias_check
+from rsm.estimability import RELATIVE_TOL, alias_check
 from rsm.terms import Term, model_matrix, model_terms, term_label
 
 NAMED = ("mean", "linear", "2fi", "quadratic", "cubic", "reduced-cubic")
+#: Margin over alias_check's threshold within which :func:`clearly_full_rank` defers to it.
+FULL_RANK_MARGIN = 1e3
 
 
 @dataclass(frozen=True)
@@ -101,6 +103,8 @@ def build(
     term_x = model_matrix(coded, terms)
     X = np.column_stack([term_x[:, :1], blocks, term_x[:, 1:]])
     space = ModelSpace(X=X, terms=terms, names=names, n_block=n_block)
+    if clearly_full_rank(X):
+        return space
     report = alias_check(X, space.labels)
     bad_blocks = [lbl for lbl in report.aliased if lbl.startswith("Block[") or lbl == "Intercept"]
     if bad_blocks:
@@ -124,3 +128,26 @@ def build(
         X=reduced.X, terms=reduced.terms, names=names, n_block=n_block,
         aliased=dict(report.aliased),
     )
+
+
+def clearly_full_rank(X: np.ndarray) -> bool:
+    """True when :func:`rsm.estimability.alias_check` would keep every column of ``X``.
+
+    ``alias_check`` keeps column ``j`` when its component orthogonal to the
+    kept columns before it is above ``RELATIVE_TOL`` times its norm. While
+    nothing has been dropped that component's norm is ``|R_jj|`` of the
+    unpivoted QR of ``X``, so one LAPACK QR settles the common full-rank case;
+    a column within ``FULL_RANK_MARGIN`` of the threshold (or a zero column)
+    leaves the decision to ``alias_check`` itself.
+
+    >>> x = np.array([-1.0, 1.0, -1.0, 1.0])
+    >>> clearly_full_rank(np.column_stack([np.ones(4), x])), clearly_full_rank(
+    ...     np.column_stack([np.ones(4), x, x**2]))
+    (True, False)
+    """
+    n, p = X.shape
+    if n < p:
+        return False
+    r = np.linalg.qr(X, mode="r")
+    norms = np.linalg.norm(X, axis=0)
+    return bool(np.all(np.abs(np.diag(r)) > FULL_RANK_MARGIN * RELATIVE_TOL * norms))
