@@ -206,9 +206,9 @@ def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[
                                       fig_dir / "fig20_apparent_weight.png")
     vs_rpm = figures.metrics_figure(metrics, FLUCTUATION, INTERACTION,
                                     fig_dir / "metrics_vs_rpm.png")
-    shown = metrics[["case", "rpm", FLUCTUATION, "bending_moment_j10_p2p", INTERACTION,
-                     "contact_duration", "hook_load_mean", "hook_load_std", "wob_mean",
-                     "wob_std"]]
+    shown = metrics[["case", "rpm", "lateral_damping_mean", "dmin_mean_mm", FLUCTUATION,
+                     "bending_moment_j10_p2p", INTERACTION, "contact_duration",
+                     "hook_load_mean", "hook_load_std", "wob_mean", "wob_std"]]
     fluid = ", ".join(f"{k} = {v:g}" for k, v in FLUID.items())
     return [
         ("h2", "7. Simulations of the reference string"),
@@ -224,7 +224,12 @@ def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[
         ("figure", "figures/fig20_apparent_weight.png",
          "Apparent weight (hook load), fixed vs model", fig20),
         ("figure", "figures/metrics_vs_rpm.png", "Metrics against rotary speed", vs_rpm),
-        ("h3", "Bending moment, wellbore contact and WOB statistics"), ("table", shown),
+        ("h3", "Lateral damping, bending moment, wellbore contact and WOB statistics"),
+        ("p", "lateral_damping_mean: mean lateral damper R in N·s/m; dmin_mean_mm: mean gap "
+              "d_min; bending moments in N·m; contact_duration in s summed over the 44 end "
+              "points; hook load and WOB in N. Note that, as in the paper's two 20-sim files, "
+              "the cases differ in buoyancy and drag as well as in damping."),
+        ("table", shown),
     ]
 
 

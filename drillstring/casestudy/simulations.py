@@ -20,7 +20,8 @@ Eq. 7 has a pole (spec §8.4); its force is capped at one element's weight.
 Metrics (per run, after the start-up :data:`TRANSIENT_S`) are those of
 :meth:`drillstring.SimulationResult.metrics`: bending-moment std and
 peak-to-peak per joint, wellbore contact onsets/duration/impulse, hook load
-(apparent weight, Fig. 20) and WOB mean and std.
+(apparent weight, Fig. 20) and WOB mean and std, plus the mean lateral damper
+R and gap d_min the run saw (:func:`fluid_model_means`).
 
 Examples
 --------
@@ -77,6 +78,18 @@ def result_path(folder: str | Path, case: str, rpm: float) -> Path:
     return Path(folder) / f"{case}_rpm{rpm:g}.parquet"
 
 
+def fluid_model_means(result) -> dict[str, float]:
+    """Mean lateral damper R (N·s/m) and gap d_min (mm) over elements and time after start-up.
+
+    They show what the damping model actually did in the run (fixed: R = 10,000 N·s/m).
+    """
+    late = result.signals[result.t >= TRANSIENT_S]
+    damping = [c for c in late.columns if c.startswith("damping_e")]
+    gaps = [c for c in late.columns if c.startswith("dmin_e")]
+    return {"lateral_damping_mean": float(late[damping].to_numpy().mean()),
+            "dmin_mean_mm": 1e3 * float(late[gaps].to_numpy().mean())}
+
+
 def _simulate_with_fallback(config):
     """Simulate at :data:`RTOLS` in turn: a step-size collapse is retried at a tighter rtol."""
     from drillstring import simulate
@@ -114,5 +127,6 @@ def run_simulations(
             rows.append({**row, "error": str(exc)})
             continue
         result.save(out, force=force)
-        rows.append({**row, "error": "", **result.metrics(after=TRANSIENT_S)})
+        rows.append({**row, "error": "", **result.metrics(after=TRANSIENT_S),
+                     **fluid_model_means(result)})
     return pd.DataFrame(rows)
