@@ -110,33 +110,49 @@ class Elimination:
     ``SSE += β_k²/V_kk``, ``β -= V[:, k] β_k/V_kk``, ``V -= V[:, k] V[k, :]/V_kk`` — so a
     backward elimination costs one QR plus O(p²) per step. Removing columns only
     improves the conditioning; the final model is refitted from scratch by QR.
+    Columns keep their positions in the starting fit: a removed one is zeroed
+    in place (``active`` marks the rest), which spares reallocating V each step.
     """
 
     def __init__(self, ls: LeastSquares):
         self.v = ls.cov_unscaled()
-        self.beta = ls.beta.copy()
+        self._beta = ls.beta.copy()
         self.sse = ls.sse
         self.n = ls.n
-        self.columns = list(ls.columns)
+        self.start_columns = ls.columns
+        self.active = np.ones(ls.p, bool)
+        self._p = ls.p
 
     @property
     def p(self) -> int:
-        return len(self.columns)
+        return self._p
 
     @property
     def df_resid(self) -> int:
-        return self.n - self.p
+        return self.n - self._p
 
-    def partial_ss(self) -> np.ndarray:
-        """Type III SS of every column (the SSE increase if it were removed)."""
-        return self.beta**2 / np.diag(self.v)
+    @property
+    def columns(self) -> list[int]:
+        """Model-matrix columns still in the fit, in order."""
+        return [c for c, a in zip(self.start_columns, self.active, strict=True) if a]
+
+    @property
+    def beta(self) -> np.ndarray:
+        return self._beta[self.active]
+
+    def partial_ss(self, positions: np.ndarray) -> np.ndarray:
+        """Type III SS (the SSE increase on removal) of the columns at these starting positions."""
+        return self._beta[positions] ** 2 / self.v[positions, positions]
 
     def drop(self, k: int) -> None:
-        """Remove the column at position ``k``."""
+        """Remove the column at position ``k`` of the starting fit."""
         vk = self.v[:, k].copy()
-        bk, d = self.beta[k], vk[k]
+        bk, d = self._beta[k], vk[k]
         self.sse += bk * bk / d
-        self.beta = np.delete(self.beta - vk * (bk / d), k)
-        v = self.v - np.outer(vk, vk / d)
-        self.v = np.delete(np.delete(v, k, axis=0), k, axis=1)
-        del self.columns[k]
+        self._beta -= vk * (bk / d)
+        self.v -= vk[:, None] * (vk / d)
+        self._beta[k] = 0.0
+        self.v[k, :] = 0.0
+        self.v[:, k] = 0.0
+        self.active[k] = False
+        self._p -= 1

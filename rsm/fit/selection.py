@@ -84,7 +84,7 @@ class _Selector:
         ok = active.copy()
         ok[0] = False
         if self.hierarchy == "enforce":
-            ok &= ~(self.contains[:, active].any(axis=1))
+            ok &= ~(self.contains @ active)  # boolean product: contains an active term
         return ok
 
     def eligible_for_entry(self, active: np.ndarray) -> np.ndarray:
@@ -119,7 +119,7 @@ class _Selector:
             ok = np.flatnonzero(self.eligible_for_removal(active))
             if not ok.size:
                 break
-            f = el.partial_ss()[pos[ok]] / (el.sse / el.df_resid)
+            f = el.partial_ss(pos[ok]) / (el.sse / el.df_resid)
             worst = int(np.argmin(f))
             p = float(scipy.special.fdtrc(1, el.df_resid, f[worst]))
             if p <= alpha_out:
@@ -135,7 +135,7 @@ class _Selector:
             ok = np.flatnonzero(self.eligible_for_removal(active))
             if not ok.size:
                 return active
-            sse_after = el.sse + el.partial_ss()[pos[ok]]
+            sse_after = el.sse + el.partial_ss(pos[ok])
             values = [information_criterion(s, el.n, el.p - 1, kind) for s in sse_after]
             best = int(np.argmin(values))
             if values[best] >= current:
@@ -147,16 +147,13 @@ class _Selector:
     def elimination(self, active: np.ndarray) -> tuple[Elimination, np.ndarray]:
         """A downdatable fit of the active terms and each term's position in it (−1: out)."""
         el = Elimination(self.fit(active))
-        where = {c: k for k, c in enumerate(el.columns)}
+        where = {c: k for k, c in enumerate(el.start_columns)}
         cols = [self.space.term_column(i) for i in range(len(self.space.terms))]
         return el, np.array([where.get(c, -1) for c in cols])
 
     @staticmethod
     def remove(el: Elimination, pos: np.ndarray, active: np.ndarray, i: int) -> None:
-        k = int(pos[i])
-        el.drop(k)
-        pos[pos > k] -= 1
-        pos[i] = -1
+        el.drop(int(pos[i]))
         active[i] = False
 
     def forward_step(self, active: np.ndarray, alpha_in: float) -> bool:
