@@ -44,7 +44,7 @@ import numpy as np
 from numba import njit
 
 from drillstring.errors import SimulationError
-from drillstring.kernel.banded import band_factor, band_jacobian, band_matvec_add, band_solve
+from drillstring.kernel.banded import band_factor, band_jacobian, band_solve
 from drillstring.kernel.layout import P_BOTTOM_FRAME
 from drillstring.kernel.rhs import rhs
 
@@ -65,6 +65,14 @@ _GAMMA_IJ = np.array([
 _B = np.array([0.24212380706095346, -1.2232505839045147, 1.5452602553351020, _GAMMA])
 _BHAT = np.array([0.37810903145819369, -0.096042292212423178, 0.5, 0.2179332607542295])
 _C = _ALPHA.sum(axis=1)
+# transformed coefficients for u = Γ·k (Γ = γ_ij with γ on the diagonal): stage inputs
+# y + Σ (αΓ⁻¹)_ij u_j, right-hand sides γ·(h f − Σ (Γ⁻¹)_ij u_j) for j < i, solution
+# y + Σ (bΓ⁻¹)_i u_i, error estimate Σ ((b − b̂)Γ⁻¹)_i u_i
+_GINV = np.linalg.inv(_GAMMA_IJ + _GAMMA * np.eye(4))
+_A_T = _ALPHA @ _GINV
+_C_T = np.tril(_GINV, -1)
+_M_T = _B @ _GINV
+_E_T = (_B - _BHAT) @ _GINV
 
 # integrator state vector ``st``
 (ST_T, ST_H, ST_HW, ST_AGE, ST_STEPS, ST_REJECT, ST_JAC, ST_LU, ST_RHS, ST_STATUS, ST_BAD,
@@ -74,8 +82,8 @@ OK, NON_FINITE, STEP_COLLAPSE, SINGULAR, RUNAWAY = 0, 1, 2, 3, 4
 #: Displacement (m) of any centre of mass that counts as a runaway (energy growth).
 RUNAWAY_LIMIT = 1.0
 # buffer rows
-_K0, _Y, _F, _R, _YN, _ERR, _YT, _FT, _F1, _TMP = 0, 4, 5, 6, 7, 8, 9, 10, 11, 12
-N_BUF = 13
+_K0, _Y, _F, _YN, _ERR, _YT, _FT, _F1 = 0, 4, 5, 6, 7, 8, 9, 10
+N_BUF = 11
 
 
 @njit(cache=True)
@@ -108,7 +116,7 @@ def _rotate(x, pairs, c: float, s: float) -> None:
 
 @njit(cache=True)
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
-               jac_every, kl, ku, jb, ab, piv, buf, breaks, st, alpha, gam_ij, b, bhat, c,
+               jac_every, kl, ku, jb, ab, piv, buf, breaks, st, a_t, c_t, m_t, e_t, c,
                gamma, facmax, rej_jac, pairs, spin):
     """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k."""
     n = y.shape[0]
@@ -136,54 +144,42 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
                 break
             st[ST_HW] = hstep
             st[ST_LU] += 1
-        hw = st[ST_HW]
         # the Jacobian of a string spun by Δψ since it was formed, by rotational symmetry
         # about the well axis: T = S·J·Sᵀ, so W⁻¹ = S·W_J⁻¹·Sᵀ (no refactorization)
         rot_c = math.cos(y[spin] - st[ST_PSI_J])
         rot_s = math.sin(y[spin] - st[ST_PSI_J])
+        # transformed stages u = Γ·k (Hairer & Wanner IV.7): no products with T needed
         for s in range(4):
-            ys, fs, r = buf[_Y], buf[_F], buf[_R]
+            ys, fs, us = buf[_Y], buf[_F], buf[_K0 + s]
             for i in range(n):
                 ys[i] = y[i]
-                r[i] = 0.0
+                us[i] = 0.0
             for j in range(s):
-                a, g = alpha[s, j], gam_ij[s, j]
-                kj = buf[_K0 + j]
+                a, g = a_t[s, j], c_t[s, j]
+                uj = buf[_K0 + j]
                 for i in range(n):
-                    ys[i] += a * kj[i]
-                    r[i] += g * kj[i]
+                    ys[i] += a * uj[i]
+                    us[i] -= g * uj[i]
             if s == 0:
                 for i in range(n):
                     fs[i] = f0[i]
             else:
                 rhs(t + c[s] * hstep, ys, fs, model, empty)
                 st[ST_RHS] += 1
-            ks = buf[_K0 + s]
             for i in range(n):
-                ks[i] = 0.0
-            if s > 0:
-                _rotate(r, pairs, rot_c, -rot_s)
-                tmp = buf[_TMP]
-                for i in range(n):
-                    tmp[i] = 0.0
-                band_matvec_add(jb, kl, ku, r, hw, tmp)
-                _rotate(tmp, pairs, rot_c, rot_s)
-                for i in range(n):
-                    ks[i] = tmp[i]
-            for i in range(n):
-                ks[i] += hstep * fs[i]
-            _rotate(ks, pairs, rot_c, -rot_s)
-            band_solve(ab, piv, kl, ku, ks)
-            _rotate(ks, pairs, rot_c, rot_s)
+                us[i] = gamma * (hstep * fs[i] + us[i])
+            _rotate(us, pairs, rot_c, -rot_s)
+            band_solve(ab, piv, kl, ku, us)
+            _rotate(us, pairs, rot_c, rot_s)
         yn, err = buf[_YN], buf[_ERR]
         for i in range(n):
             yn[i] = y[i]
             err[i] = 0.0
         for s in range(4):
-            ks = buf[_K0 + s]
+            us = buf[_K0 + s]
             for i in range(n):
-                yn[i] += b[s] * ks[i]
-                err[i] += (b[s] - bhat[s]) * ks[i]
+                yn[i] += m_t[s] * us[i]
+                err[i] += e_t[s] * us[i]
         en = 0.0
         for i in range(n):
             sc = atol + rtol * max(abs(y[i]), abs(yn[i]))
@@ -380,8 +376,8 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
         for c in range(1, chunks + 1):
             t_stop = t_end * c / chunks
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
-                               fixed_h, jac_every, kl, ku, jb, ab, piv, buf, breaks, st, _ALPHA,
-                               _GAMMA_IJ, _B, _BHAT, _C, _GAMMA, facmax, rej_jac, pairs,
+                               fixed_h, jac_every, kl, ku, jb, ab, piv, buf, breaks, st, _A_T,
+                               _C_T, _M_T, _E_T, _C, _GAMMA, facmax, rej_jac, pairs,
                                int(km.lay[5]) + 2)
             if bar is not None:
                 bar.update(st[ST_T] - bar.n)

@@ -1,4 +1,4 @@
-"""Band Jacobian by coloured finite differences, band LU with partial pivoting, band mat-vec.
+"""Band Jacobian by coloured finite differences and band LU with partial pivoting.
 
 The element-major state order (:mod:`drillstring.kernel.layout`) makes the
 Jacobian banded with ``kl`` sub- and ``ku`` super-diagonals; columns
@@ -96,14 +96,3 @@ def band_solve(ab, piv, kl: int, ku: int, b) -> None:
         for col in range(k + 1, min(n, k + kl + ku + 1)):
             s -= ab[k, col - k + kl] * b[col]
         b[k] = s / ab[k, kl]
-
-
-@njit(cache=True)
-def band_matvec_add(jb, kl: int, ku: int, x, scale: float, out) -> None:
-    """``out += scale · J @ x``."""
-    n = x.shape[0]
-    for i in range(n):
-        s = 0.0
-        for j in range(max(0, i - kl), min(n, i + ku + 1)):
-            s += jb[i, j - i + kl] * x[j]
-        out[i] += scale * s
