@@ -69,6 +69,8 @@ def analyze(
         raise RsmError(f"method {method!r} is unknown; choose one of {', '.join(METHODS)}")
     trace = trace_or_t if isinstance(trace_or_t, Trace) else Trace(trace_or_t, x)
     t, xs = _window(trace, start, end)
+    if np.ptp(xs) <= 1e-12 * max(1.0, float(np.max(np.abs(xs)))):
+        raise RsmError(f"{_where(trace)}the signal is constant in the window: nothing decays")
     f0 = dominant_frequency(t, xs)
     if not f0 > 0:
         raise RsmError(f"{_where(trace)}no oscillation found (flat or monotonic signal)")
@@ -124,7 +126,11 @@ def _reference(t: np.ndarray, x: np.ndarray, f0: float) -> Estimate:
     if est.extras["converged"] and math.isfinite(main.sigma) and 0 < main.f_d < nyquist:
         return est
     fallback = pencil.fit(td, xd - trend)
+    if not fallback.modes:
+        raise RsmError("no decaying oscillation found: neither a least-squares fit nor the "
+                       "pencil poles describe this record")
     fallback.baseline = (float(trend[0]), float((trend[-1] - trend[0]) / (td[-1] - td[0])))
+    fallback.fitted = np.interp(t, td, fallback.fitted + trend)
     return fallback
 
 

@@ -18,6 +18,8 @@ def uniform(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     >>> np.round(tu, 3).tolist()
     [0.0, 0.1, 0.2, 0.3]
     """
+    if t.size < 2:
+        return t, x
     steps = np.diff(t)
     dt = float(np.median(steps))
     if np.max(np.abs(steps - dt)) <= 1e-6 * dt:
@@ -67,7 +69,7 @@ def decimated(
     """
     tu, xu = uniform(t, x)
     fs = 1.0 / float(tu[1] - tu[0])
-    q = int(fs // (per_cycle * f0))
+    q = min(int(fs // (per_cycle * f0)), xu.size // 32)  # keep ≥ 32 samples
     if q < 2:
         return tu, xu
     sos = butter(4, 4 * f0 / (0.5 * fs), output="sos")

@@ -21,6 +21,7 @@ import numpy as np
 from rsm.decay.methods import Estimate
 from rsm.decay.modal import Mode
 from rsm.decay.spectrum import uniform
+from rsm.errors import RsmError
 
 #: singular values looked at when choosing the order (≤ 8 modes + baseline)
 MAX_ORDER = 20
@@ -42,6 +43,8 @@ def fit(t: np.ndarray, x: np.ndarray, min_share: float = 0.05) -> Estimate:
     tu, xu = uniform(t, x)
     dt = float(tu[1] - tu[0])
     n = xu.size
+    if n < 8:
+        raise RsmError(f"pencil: {n} samples after resampling; need at least 8")
     L = max(2, n // 3)
     hankel = np.lib.stride_tricks.sliding_window_view(xu, L + 1)
     _, s, vh = np.linalg.svd(hankel, full_matrices=False)

@@ -32,7 +32,7 @@ def line(u: np.ndarray, y: np.ndarray, w: np.ndarray | None = None) -> tuple[flo
         return float(coef[0]), float(coef[1]), math.nan
     res = (y - coef[0] - coef[1] * u) * w
     s2 = float(res @ res) / (u.size - 2)
-    cov = s2 * np.linalg.inv(X.T @ X)
+    cov = s2 * np.linalg.pinv(X.T @ X)
     return float(coef[0]), float(coef[1]), float(math.sqrt(max(cov[1, 1], 0.0)))
 
 

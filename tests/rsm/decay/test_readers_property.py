@@ -15,7 +15,7 @@ from rsm.decay.readers import FORMATS
 FIX = Path(__file__).parent / "fixtures"
 SEEDS = sorted(p.name for p in FIX.iterdir())
 # Bounded examples; the deadline catches a hang without tripping on a loaded 2-core box.
-SETTINGS = settings(max_examples=40, deadline=timedelta(seconds=10),
+SETTINGS = settings(max_examples=100, deadline=timedelta(seconds=10),
                     suppress_health_check=[HealthCheck.function_scoped_fixture,
                                            HealthCheck.too_slow])
 
@@ -48,29 +48,14 @@ def mutated(draw):
     return bytes(data)
 
 
+NUMERIC_LOOKING = st.text(alphabet=st.sampled_from(list("0123456789.,;-+eE \t\n\"()[]#Time")),
+                          max_size=800).map(str.encode)
+
+
 @pytest.mark.parametrize("fmt", ["auto", *FORMATS])
 @SETTINGS
-@given(blob=st.binary(max_size=3000))
-def test_random_bytes(tmp_path, fmt, blob):
-    p = tmp_path / "random.dat"
+@given(blob=st.one_of(st.binary(max_size=3000), mutated(), NUMERIC_LOOKING))
+def test_random_and_mutated_files(tmp_path, fmt, blob):
+    p = tmp_path / "trace.dat"
     p.write_bytes(blob)
-    _only_rsm_error(p, fmt)
-
-
-@pytest.mark.parametrize("fmt", ["auto", *FORMATS])
-@SETTINGS
-@given(blob=mutated())
-def test_mutated_fixtures(tmp_path, fmt, blob):
-    p = tmp_path / "mutated.dat"
-    p.write_bytes(blob)
-    _only_rsm_error(p, fmt)
-
-
-@pytest.mark.parametrize("fmt", ["auto", *FORMATS])
-@SETTINGS
-@given(text=st.text(alphabet=st.sampled_from(list("0123456789.,;-+eE \t\n\"()[]#Time")),
-                    max_size=800))
-def test_random_numeric_looking_text(tmp_path, fmt, text):
-    p = tmp_path / "text.dat"
-    p.write_text(text)
     _only_rsm_error(p, fmt)
