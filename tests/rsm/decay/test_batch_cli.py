@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rsm import RsmError
+from rsm import RsmError, datasets
 from rsm.cli.main import main
 from rsm.decay import batch, synthetic
 
@@ -103,3 +103,18 @@ def test_parallel_jobs_match_serial(runs):
     serial = batch(files, match=r"run_(\d+)")
     parallel = batch(files, match=r"run_(\d+)", jobs=2)
     assert parallel["zeta"].tolist() == pytest.approx(serial["zeta"].tolist(), rel=1e-12)
+
+
+def test_bundled_virtual_fsi_set_recovers_generator_truth():
+    # The case study's own traces: Fluent report files at the paper's 0.03 s step, 3 s,
+    # ζ 2–28 % from the published Eq. 6 (datasets/virtual_fsi/README.md, truth.csv).
+    folder = datasets.path("virtual_fsi")
+    table = batch(sorted(folder.glob("run*-rfile.out")), runs=folder / "runs.csv",
+                  match=r"run(\d+)-rfile")
+    truth = pd.read_csv(folder / "truth.csv")
+    assert table["run"].tolist() == truth["run"].astype(str).tolist()  # run-sheet order
+    assert (table["error"] == "").all()
+    assert table["zeta"].to_numpy() == pytest.approx(truth["zeta_percent"] / 100, rel=0.02)
+    assert table["f_n"].to_numpy() == pytest.approx(truth["f_n_hz"], rel=0.005)
+    assert list(table.columns[:9]) == ["run", "std_order", "block", "dmin", "tau", "kappa",
+                                       "rho", "v", "trace"]
