@@ -80,10 +80,12 @@ def analyze(
     if t.size < 16:
         raise RsmError(f"{_where(trace)}only {t.size} samples in the decay window; need ≥ 16")
     ref = _reference(t, xs, f0)
-    if ref.modes:
-        f0 = ref.primary.f_d  # the fitted frequency beats the spectral start value
-    est = ref if method in ("auto", "nls") and ref.method == "nls" else _ESTIMATORS.get(
-        method, _ESTIMATORS["nls"])(t, xs, f0, ref, n_peaks, refine)
+    if method == "auto":
+        est = ref
+    else:
+        # Peak methods space their peaks by the fitted frequency; "nls" starts from the spectrum.
+        f_start = f0 if method == "nls" or not ref.modes else ref.primary.f_d
+        est = _ESTIMATORS[method](t, xs, f_start, ref, n_peaks, refine)
     return _result(trace, t, xs, ref, est, method, refine)
 
 

@@ -39,6 +39,7 @@ class Table:
     preamble: list[str]
     delimiter: str
     decimal: str
+    lines: np.ndarray
 
 
 def _split(line: str, delim: str) -> list[str]:
@@ -101,7 +102,8 @@ def read_table(path: str, lines: list[str]) -> Table:
     data = numeric_rows(path, body, names, None if delim == " " else delim, decimal)
     preamble = [ln for _, ln in content[: max(0, first_data - 1)]]
     comments = [ln.strip() for ln in lines[: body[0][0]] if ln.lstrip().startswith(_COMMENT)]
-    return Table(names, units, data, comments + preamble, delim, decimal)
+    lineno = np.array([k for k, _ in body])[: data.shape[0]]
+    return Table(names, units, data, comments + preamble, delim, decimal, lineno)
 
 
 def _header_by_width(header: str, width: int, delim: str) -> list[str]:
@@ -137,8 +139,10 @@ def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Tra
 def trace_from_table(path, tab: Table, ti: int, xi: int, unit, fmt: str, meta: dict,
                      keep: np.ndarray | None = None, x: np.ndarray | None = None) -> Trace:
     """Build the SI trace from table columns ``ti`` (time) and ``xi`` (signal)."""
-    t = tab.data[:, ti] if keep is None else tab.data[keep, ti]
-    x = (tab.data[:, xi] if keep is None else tab.data[keep, xi]) if x is None else x
+    keep = np.ones(tab.data.shape[0], dtype=bool) if keep is None else keep
+    t = tab.data[keep, ti]
+    x = tab.data[keep, xi] if x is None else x
     meta = {"channel": tab.names[xi], "channels": tab.names, "delimiter": tab.delimiter,
             "decimal": tab.decimal, "preamble": tab.preamble[:20], **meta}
-    return build_trace(path, t, x, tab.units[ti], tab.units[xi], unit, fmt, meta)
+    return build_trace(path, t, x, tab.units[ti], tab.units[xi], unit, fmt, meta,
+                       tab.lines[keep], ti)

@@ -77,8 +77,6 @@ def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Tra
     meta = {"report": _QUOTED.findall(lines[0])[:1], "channel": names[xi], "channels": names,
             "duplicates_removed": dropped, "rows_read": int(data.shape[0])}
     meta["report"] = meta["report"][0] if meta["report"] else ""
-    if np.any(np.diff(data[idx, ti]) <= 0):
-        k = int(np.argmax(np.diff(data[idx, ti]) <= 0))
-        raise RsmError(f"{path}: flow-time does not increase with the time step after step "
-                       f"{data[idx[k], index_col or ti]:g}; the file mixes runs")
-    return build_trace(path, data[idx, ti], data[idx, xi], "s", "", unit, "fluent", meta)
+    lineno = np.array([k for k, _ in body])[: data.shape[0]]
+    return build_trace(path, data[idx, ti], data[idx, xi], "s", "", unit, "fluent", meta,
+                       lineno[idx], ti)

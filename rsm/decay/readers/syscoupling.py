@@ -10,6 +10,8 @@ chart (``Iteration,Step,<series...>``) is refused. Series are chosen by name
 
 from __future__ import annotations
 
+import numpy as np
+
 from rsm.decay.readers.text import (
     build_trace,
     keep_last_per_key,
@@ -48,4 +50,6 @@ def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Tra
     idx, dropped = keep_last_per_key(data[:, 1])
     meta = {"channel": names[xi], "channels": names, "iterations_dropped": dropped,
             "steps": int(idx.size)}
-    return build_trace(path, data[idx, ti], data[idx, xi], "s", "", unit, "syscoupling", meta)
+    lineno = np.array([k for k, _ in body])[: data.shape[0]]
+    return build_trace(path, data[idx, ti], data[idx, xi], "s", "", unit, "syscoupling", meta,
+                       lineno[idx], ti)

@@ -187,8 +187,14 @@ def build_trace(
     unit: str | None,
     fmt: str,
     meta: dict,
+    lines: np.ndarray,
+    time_column: int,
 ) -> Trace:
-    """Scale to SI (``unit`` overrides the file's signal unit) and validate."""
+    """Scale to SI (``unit`` overrides the file's signal unit) and validate.
+
+    ``lines`` holds each row's line number in the file and ``time_column`` the
+    0-based time column, so a time going backwards is reported where it is.
+    """
     src_unit = unit if unit is not None else signal_unit
     si_unit, factor = to_si(src_unit) if src_unit else ("", 1.0)
     t_factor = time_factor(time_unit, path)
@@ -203,8 +209,9 @@ def build_trace(
         steps = np.diff(t)
         if np.any(steps <= 0):
             k = int(np.argmax(steps <= 0))
-            raise RsmError(f"{path}: time does not increase after t={t[k]:.9g} s (data row "
-                           f"{k + 2}); sort the file or remove the repeated block")
+            raise located(path, int(lines[k + 1]), time_column + 1,
+                          f"time {t[k + 1]:.9g} s does not increase (line {int(lines[k])} has "
+                          f"{t[k]:.9g} s); sort the file or remove the repeated block")
         meta.setdefault("solver_step", float(np.median(steps)))
     if t.size < 3:
         raise RsmError(f"{path}: only {t.size} data rows; a decay trace needs many cycles")

@@ -105,7 +105,7 @@ def _write(tmp_path, name, text):
      "tuple is not closed"),
     ("t,x\n0,1\n0.1,nan\n0.2,3\n0.3,4\n", r"line 3, column 2: 'nan'"),
     ("Iteration,Step\n1,1\n", r"line 1, column 3: steady System Coupling"),
-    ("t,x\n0,1\n0,2\n0.2,3\n", r"time does not increase"),
+    ("t,x\n0,1\n0,2\n0.2,3\n", r"line 3, column 1: time 0 s does not increase"),
 ])
 def test_malformed_files_name_file_line_column(tmp_path, text, where):
     p = _write(tmp_path, "bad.txt", text)
