@@ -171,12 +171,21 @@ def run_points(
                 bar.update()
             return counts["ok"], counts["failed"]
         with connect(scheduler, workers) as client:
-            _announce(client, bar)
+            if progress:
+                _announce(client, bar)
             run_token = secrets.token_hex(4)
             futures = {}
             for key, params, config in todo:
-                future = client.submit(execute_point, point, config, series, pure=False,
-                                       key=f"drillrsm-point-{key[:16]}-{run_token}")
+                try:
+                    future = client.submit(execute_point, point, config, series, pure=False,
+                                           key=f"drillrsm-point-{key[:16]}-{run_token}")
+                except Exception as exc:  # cannot be shipped (e.g. a closure in the config)
+                    out = {"status": "failed", "metrics": {}, "series": None, "elapsed_s": None,
+                           "worker": None, "error": f"not sent to Dask: {type(exc).__name__}: "
+                           f"{exc}; give models as rsm.ResponseModel or JSON paths"}
+                    counts[_save(store, _record(key, params, config, out))] += 1
+                    bar.update()
+                    continue
                 futures[future] = (key, params, config)
             from distributed import as_completed
 

@@ -88,12 +88,25 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path):
               scheduler="tcp://127.0.0.1:9", progress=False)
 
 
+class Unshippable:
+    """A configuration value that hashes (to_dict) but cannot be pickled to a worker."""
+
+    def to_dict(self):
+        return {"kind": "unshippable"}
+
+    def __reduce__(self):
+        raise TypeError("this object stays in its process")
+
+
 def test_local_cluster_gives_the_serial_results(tmp_path):
     grid = {"rpm": [45, 90, 135]}
     local = sweep(BASE, grid=grid, point=imbalance_response, store=tmp_path / "a", workers=2,
-                  progress=False)
+                  points=[{}, {"e": Unshippable()}], progress=False)
     serial = sweep(BASE, grid=grid, point=imbalance_response, store=tmp_path / "b",
                    scheduler="serial", progress=False)
-    assert local.summary.succeeded == 3
-    assert list(local.frame["amplitude_m"]) == list(serial.frame["amplitude_m"])
-    assert local.frame["worker"].nunique() >= 1
+    assert (local.summary.succeeded, local.summary.failed) == (3, 3)
+    ok = local.frame[local.frame["status"] == "ok"]
+    assert list(ok["amplitude_m"]) == list(serial.frame["amplitude_m"])
+    bad = local.frame[local.frame["status"] == "failed"]
+    assert bad["error"].str.startswith("not sent to Dask: TypeError").all()
+    assert bad["error"].str.contains("ResponseModel or JSON paths").all()
