@@ -14,6 +14,11 @@ excluded by a warm-up run) of
 
 Usage: ``python bench/simulate.py [--t-end 30] [--baseline-t-end 30] [--steps 2e-3,4e-3]``.
 Timings depend on the machine's load; best of ``--repeat`` runs is reported.
+
+``--cases DIR`` instead runs the four reference cases of the 20-sim files
+(DampingModel and FixedDamping, 30 s with constant fluid and 100 s with the
+seeded random inputs), saving each result as Parquet and the file's plots
+(joint-13 bending moment, hook load, element-11 contact) as PNG in DIR.
 """
 
 from __future__ import annotations
@@ -48,6 +53,32 @@ def worst_difference(ref: dict, other: dict, after_keys=METRICS) -> tuple[str, f
     return name, worst
 
 
+PLOTS = ("bending_moment_j13_x", "hook_load", "contact_force_e11_a_x")
+
+
+def reference_cases(folder) -> None:
+    from pathlib import Path
+
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    for case, damping, drag, buoyancy in (("dm", "eq6", "eq7", True),
+                                          ("fd", 10000.0, None, False)):
+        for fluid, t_end in (("constant", 30.0), ("noise", 100.0)):
+            cfg = presets.reference_2022(damping=damping, drag=drag, buoyancy=buoyancy,
+                                         fluid=fluid)
+            start = time.perf_counter()
+            res = simulate(cfg, t_end=t_end, progress=True)
+            wall = time.perf_counter() - start
+            stem = f"{case}_{fluid}_{t_end:g}s"
+            res.save(out / f"{stem}.parquet", force=True)
+            res.plot(PLOTS, path=out / f"{stem}.png")
+            m = res.metrics(after=5.0)
+            print(f"{stem}: wall {wall:.1f} s (real-time factor {t_end / wall:.1f}); hook load "
+                  f"mean {m['hook_load_mean']:.0f} N, std {m['hook_load_std']:.0f} N; joint-13 "
+                  f"bending std {m['bending_moment_j13_std']:.1f} N*m; contacts "
+                  f"{m['contact_count']:g}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--t-end", type=float, default=30.0)
@@ -57,7 +88,12 @@ def main() -> None:
                     help="fixed steps (s) of the fast scheme, comma separated")
     ap.add_argument("--after", type=float, default=5.0, help="metrics from this time on (s)")
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--cases", metavar="DIR",
+                    help="run the four reference cases into DIR instead of the benchmark")
     args = ap.parse_args()
+    if args.cases:
+        reference_cases(args.cases)
+        return
     cfg = presets.reference_2022(fluid="constant")
     simulate(cfg, t_end=0.05)
     simulate(cfg, t_end=0.05, method="rosw-fixed", h=1e-3)

@@ -5,8 +5,10 @@ Examples
 >>> from drillstring import presets
 >>> cfg = presets.reference_2022(damping=10000.0, drag=None, buoyancy=False)
 >>> res = simulate(cfg, t_end=0.05, output_rate=200)
->>> round(float(res["top_speed"][1]), 3)   # spec §13.2-2: ω₁ starts at 10.02 rad/s
-10.019
+>>> round(float(res["top_speed"][0]), 4)   # spec §13.2-2: ω₁(0⁺) = 5000/499 rad/s
+10.02
+>>> res.frame(["hook_load"]).shape
+(11, 2)
 """
 
 from __future__ import annotations

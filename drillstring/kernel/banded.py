@@ -38,8 +38,12 @@ def band_jacobian(t: float, y, f0, model, kl: int, ku: int, jb, ytmp, ftmp, empt
 
 
 @njit(cache=True)
-def band_factor(jb, scale: float, kl: int, ku: int, ab, piv) -> bool:
-    """LU-factor W = I − scale·J in place into ``ab``/``piv``; False if W is singular."""
+def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm) -> bool:
+    """LU-factor W = I − scale·J into ``ab``/``piv``; False if W is singular.
+
+    The multipliers of column k are also kept contiguously in ``lm[k]`` (n × kl) for a
+    cache-friendly forward substitution.
+    """
     n = jb.shape[0]
     wide = 2 * kl + ku + 1
     for i in range(n):
@@ -71,6 +75,7 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv) -> bool:
         for i in range(k + 1, last + 1):
             m = ab[i, k - i + kl] / pivot
             ab[i, k - i + kl] = m
+            lm[k, i - k - 1] = m
             if m != 0.0:
                 for col in range(k + 1, hi + 1):
                     ab[i, col - i + kl] -= m * ab[k, col - k + kl]
@@ -78,7 +83,7 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv) -> bool:
 
 
 @njit(cache=True)
-def band_solve(ab, piv, kl: int, ku: int, b) -> None:
+def band_solve(ab, piv, lm, kl: int, ku: int, b) -> None:
     """Solve W·x = b in place with the factors of :func:`band_factor`."""
     n = b.shape[0]
     for k in range(n):
@@ -90,7 +95,7 @@ def band_solve(ab, piv, kl: int, ku: int, b) -> None:
         bk = b[k]
         if bk != 0.0:
             for i in range(k + 1, min(n, k + kl + 1)):
-                b[i] -= ab[i, k - i + kl] * bk
+                b[i] -= lm[k, i - k - 1] * bk
     for k in range(n - 1, -1, -1):
         s = b[k]
         for col in range(k + 1, min(n, k + kl + ku + 1)):
