@@ -107,6 +107,22 @@ def batch(
     DataFrame: run id, run-sheet columns, ``zeta`` (fraction), ``f_n`` (Hz), the
     other :class:`DecayResult` columns, ``flags``, ``warnings``, ``error``, ``path``.
     Rows with a non-empty ``error`` failed.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from rsm.decay import synthetic
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> tr = synthetic(zeta=0.04, f_n=4.5, dt=0.03, duration=6.0)
+    >>> rows = "\\n".join(f"{a},{b}" for a, b in zip(tr.t, 1e3 * tr.x))
+    >>> _ = (folder / "007.csv").write_text("t [s],x [mm]\\n" + rows)
+    >>> _ = (folder / "009.csv").write_text("t,x\\n0,1\\n")
+    >>> runs = pd.DataFrame({"run": [7, 8, 9], "tau": [2.0, 4.0, 6.0]})
+    >>> table = batch(sorted(folder.glob("*.csv")), runs=runs)
+    >>> table[["run", "tau", "zeta"]].round(4).values.tolist()
+    [['7', 2.0, 0.04], ['8', 4.0, nan], ['9', 6.0, nan]]
+    >>> table["error"].str.split(":").str[-1].tolist()
+    ['', 'no trace file for this run', ' only 1 data rows; a decay trace needs many cycles']
     """
     items = _items(traces, match)
     sheet, id_col = _run_sheet(runs, run_column)

@@ -87,3 +87,21 @@ def test_plot_writes_png_and_respects_existing_files(tmp_path):
     coulomb = analyze(synthetic(zeta=0.0, coulomb=0.04))
     assert math.isnan(coulomb.zeta)
     plot(coulomb, save=tmp_path / "coulomb.png")
+
+
+def test_hilbert_zeta_of_amplitude():
+    # Same envelope as above: ζ(A) = ζ0 + ζ1·A exactly, so the Hilbert backbone must
+    # return ζ0 = 0.005 and ζ1 = 0.04 (notes §1.5 #7; band-pass costs ~1 %).
+    t = np.arange(0, 20, 0.005)
+    w, z0, z1 = 2 * np.pi * 5.0, 0.005, 0.04
+    decay = np.exp(-z0 * w * t)
+    amp = z0 * decay / (z0 + z1 * (1 - decay))
+    res = analyze(t, amp * np.cos(w * t), method="hilbert")
+    assert res.extras["zeta0"] == pytest.approx(z0, rel=0.05)
+    assert res.extras["zeta_per_amplitude"] == pytest.approx(z1, rel=0.05)
+
+
+def test_quantised_trace():
+    # Quantisation at 1 % of A0 (a coarse ADC or 3-decimal export) plus 1 % noise.
+    res = analyze(synthetic(zeta=0.02, quantisation=0.01, noise=0.01, seed=1))
+    assert res.zeta == pytest.approx(0.02, rel=0.02) and "clipped" not in res.flags
