@@ -36,12 +36,18 @@ def pure_error(
     coded: np.ndarray, block_labels: np.ndarray | None, z: np.ndarray
 ) -> tuple[float, int]:
     """Pure-error SS and df: residual of blocks + one mean per distinct factor setting."""
-    settings = pd.factorize(pd.Series([tuple(r) for r in np.round(coded, 9)]))[0]
-    cols = [np.eye(settings.max() + 1)[settings]]
-    if block_labels is not None:
-        blocks = pd.factorize(pd.Series(block_labels))[0]
-        cols.append(np.eye(blocks.max() + 1)[blocks][:, 1:])
-    M = np.column_stack(cols)
+    # + 0.0 makes -0.0 and 0.0 one setting
+    keys = np.round(coded, 9) + 0.0
+    settings = np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
+    if block_labels is None:
+        # the least-squares fit of one mean per setting, in closed form
+        counts = np.bincount(settings)
+        means = np.bincount(settings, weights=z) / counts
+        resid = z - means[settings]
+        return float(resid @ resid), len(z) - len(counts)
+    blocks = pd.factorize(pd.Series(block_labels))[0]
+    M = np.column_stack([np.eye(settings.max() + 1)[settings],
+                         np.eye(blocks.max() + 1)[blocks][:, 1:]])
     rank = int(np.linalg.matrix_rank(M))
     coef = np.linalg.lstsq(M, z, rcond=None)[0]
     resid = z - M @ coef
@@ -60,39 +66,44 @@ def anova_table(
     base_sse = LeastSquares.fit(space.X[:, :n_base], z).sse if space.n_block else sst
     sse, df_res = ls.sse, ls.df_resid
     ms_res = sse / df_res
+    nan = math.nan
     rows: dict[str, list] = {}
-
-    def f_test(ss: float, df: int) -> list:
-        if df <= 0:
-            return [ss, df, math.nan, math.nan, math.nan, ""]
-        ms = ss / df
-        f = ms / ms_res if ms_res > 0 else math.inf
-        return [ss, df, ms, f, float(scipy.special.fdtrc(df, df_res, f)), ""]
-
     if space.n_block:
         ss_b = ls.group_ss(space.block_columns)
-        rows["Block"] = [ss_b, space.n_block, ss_b / space.n_block, math.nan, math.nan, ""]
-    df_model = len(space.terms) - 1
-    rows["Model"] = f_test(base_sse - sse, df_model)
-    partial = ls.partial_ss()
-    for i, label in enumerate(space.term_labels[1:], start=1):
-        rows[label] = f_test(float(partial[space.term_column(i)]), 1)
-        rows[label][5] = notes.get(label, "")
-    rows["Residual"] = [sse, df_res, ms_res, math.nan, math.nan, ""]
+        rows["Block"] = [ss_b, space.n_block, ss_b / space.n_block, nan, nan, ""]
+    # Model and every term get an F test against the residual (vectorised over the rows).
+    labels = space.term_labels[1:]
+    partial = ls.partial_ss()[[space.term_column(i) for i in range(1, len(space.terms))]]
+    ss = np.concatenate([[base_sse - sse], partial])
+    df = np.array([len(space.terms) - 1] + [1] * len(labels))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ms = ss / df
+    f = ms / ms_res if ms_res > 0 else np.full(len(ss), math.inf)
+    p = scipy.special.fdtrc(df, df_res, f)
+    for k, label in enumerate(["Model", *labels]):
+        tested = df[k] > 0
+        rows[label] = [float(ss[k]), int(df[k]), float(ms[k]) if tested else nan,
+                       float(f[k]) if tested else nan, float(p[k]) if tested else nan,
+                       notes.get(label, "") if k else ""]
+    rows["Residual"] = [sse, df_res, ms_res, nan, nan, ""]
     ss_pe, df_pe = pure_error(data.coded, data.block_labels, z)
     df_lof = df_res - df_pe
     if df_pe > 0 and df_lof > 0:
         ss_lof = max(sse - ss_pe, 0.0)
         ms_pe = ss_pe / df_pe
-        f = (ss_lof / df_lof) / ms_pe if ms_pe > 0 else math.inf
-        p = float(scipy.special.fdtrc(df_lof, df_pe, f))
-        rows["Lack of Fit"] = [ss_lof, df_lof, ss_lof / df_lof, f, p,
-                               "significant" if p < 0.10 else "not significant"]
-        rows["Pure Error"] = [ss_pe, df_pe, ms_pe, math.nan, math.nan, ""]
-    rows["Cor Total"] = [sst, len(z) - 1, math.nan, math.nan, math.nan, ""]
-    table = pd.DataFrame.from_dict(rows, orient="index", columns=COLUMNS)
-    table["df"] = table["df"].astype(int)
-    return table
+        f_lof = (ss_lof / df_lof) / ms_pe if ms_pe > 0 else math.inf
+        p_lof = float(scipy.special.fdtrc(df_lof, df_pe, f_lof))
+        rows["Lack of Fit"] = [ss_lof, df_lof, ss_lof / df_lof, f_lof, p_lof,
+                               "significant" if p_lof < 0.10 else "not significant"]
+        rows["Pure Error"] = [ss_pe, df_pe, ms_pe, nan, nan, ""]
+    rows["Cor Total"] = [sst, len(z) - 1, nan, nan, nan, ""]
+    columns = list(zip(*rows.values(), strict=True))
+    return pd.DataFrame(
+        {"SS": np.array(columns[0], dtype=float), "df": np.array(columns[1], dtype=np.int64),
+         **{c: np.array(v, dtype=float) for c, v in zip(COLUMNS[2:5], columns[2:5], strict=True)},
+         "note": list(columns[5])},
+        index=list(rows),
+    )
 
 
 def fit_statistics(

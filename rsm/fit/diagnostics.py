@@ -24,14 +24,28 @@ import scipy.linalg
 import scipy.linalg.lapack
 
 
+def fitted_and_leverage(X: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Fitted values and leverages ``h_ii`` (what the fit statistics need), by QR.
+
+    >>> X = np.column_stack([np.ones(4), [-1.0, -1, 1, 1]])
+    >>> [a.round(12).tolist() for a in fitted_and_leverage(X, np.array([1.0, 2.0, 3.0, 5.0]))]
+    [[1.5, 1.5, 4.0, 4.0], [0.5, 0.5, 0.5, 0.5]]
+    """
+    return _qr_fit(X, z)[1:]
+
+
+def _qr_fit(X: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``R``, fitted values and leverages of the least-squares fit of ``z`` on ``X``."""
+    q, r = np.linalg.qr(X, mode="reduced")
+    beta = scipy.linalg.solve_triangular(r, q.T @ z)
+    return r, X @ beta, np.einsum("ij,ij->i", q, q)
+
+
 def run_diagnostics(X: np.ndarray, z: np.ndarray, labels: Sequence[str]) -> pd.DataFrame:
     """Diagnostics table, one row per run (index 1..n in data order)."""
     n, p = X.shape
-    q, r = np.linalg.qr(X, mode="reduced")
-    beta = scipy.linalg.solve_triangular(r, q.T @ z)
-    fitted = X @ beta
+    r, fitted, h = _qr_fit(X, z)
     e = z - fitted
-    h = np.einsum("ij,ij->i", q, q)
     df = n - p
     s2 = float(e @ e) / df if df > 0 else np.nan
     r_inv = scipy.linalg.lapack.dtrtri(r, lower=0)[0]

@@ -12,7 +12,7 @@ import scipy.special
 
 from rsm.errors import RsmError
 from rsm.fit.anova import anova_table, fit_statistics
-from rsm.fit.diagnostics import run_diagnostics
+from rsm.fit.diagnostics import fitted_and_leverage
 from rsm.fit.inputs import FitData, check_runs, prepare
 from rsm.fit.modelspace import ModelSpace, build, candidate_terms
 from rsm.fit.ols import LeastSquares
@@ -96,9 +96,9 @@ def fit(
     ls = LeastSquares.fit(final.X, fd.z)
     hier = [space.term_labels[i] for i in sel.hierarchy]
     table = anova_table(final, ls, fd, {t: "hierarchy" for t in hier})
-    diag = run_diagnostics(final.X, fd.z, final.labels)
-    stats = fit_statistics(table, fd.z, diag["predicted"].to_numpy(), diag["leverage"].to_numpy(),
-                           ls.p, pred_r2_base)
+    # the per-run diagnostics table is built on first use of FitResult.diagnostics
+    fitted, leverage = fitted_and_leverage(final.X, fd.z)
+    stats = fit_statistics(table, fd.z, fitted, leverage, ls.p, pred_r2_base)
     sigma2 = ls.sse / ls.df_resid
     cov = ls.cov_unscaled() * sigma2
     coef_table = _coefficient_table(final, ls, cov, fd)
@@ -134,7 +134,7 @@ def fit(
         statistics=statistics, provenance=_provenance(fd),
     )
     return FitResult(model=rm, anova=table, stats=stats, coef_table=coef_table, steps=steps,
-                     aliased=space.aliased, data=fd, space=final, diagnostics=diag)
+                     aliased=space.aliased, data=fd, space=final)
 
 
 def _coefficient_table(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,

@@ -39,13 +39,14 @@ STAT_LABELS = (
 
 def records(frame: pd.DataFrame, index_name: str) -> list[dict]:
     """A DataFrame as JSON-ready records with its index under ``index_name``."""
-    out = []
-    for idx, row in frame.iterrows():
-        rec = {index_name: idx}
-        for col, v in row.items():
-            rec[str(col)] = v.item() if isinstance(v, np.generic) else v
-        out.append(rec)
-    return out
+    # The rows of frame.to_numpy(), as iterrows() would give them (numeric columns upcast
+    # together), without building one Series per row.
+    names = [str(c) for c in frame.columns]
+    return [
+        {index_name: idx, **{c: v.item() if isinstance(v, np.generic) else v
+                             for c, v in zip(names, row, strict=True)}}
+        for idx, row in zip(frame.index, frame.to_numpy().tolist(), strict=True)
+    ]
 
 
 def from_records(rows: Sequence[Mapping], index_name: str,
