@@ -6,9 +6,17 @@ matrix over the simulator quantities d_min, τ, κ, ρ, v; actual-unit
 coefficients; transform code; per-input SI → model-unit scale factors), so the
 kernel stays ``cache=True`` whatever the model.
 
-Accepted model sources: an ``rsm.ResponseModel``, anything with a ``.model``
-attribute holding one (an ``rsm.FitResult``, a generated module exposing
-``model``/``MODEL``), or a path to a model JSON file. Factors are matched to
+Accepted model sources: an ``rsm.ResponseModel`` or its JSON dict, anything
+with a ``.model`` attribute holding one (an ``rsm.FitResult``), a generated
+module (``rsm.codegen.write_module``; it carries the model file as ``MODEL``),
+a compiled closure from ``rsm.codegen.compile`` (a numba dispatcher; its
+generated module's ``MODEL`` is used), or a path to a model JSON file.
+
+Why closures are not called inside the kernel: a cached kernel that takes a
+dispatcher argument is recompiled for every distinct closure (tens of
+seconds for the integrator loop) and its cache entries pile up per model.
+Evaluating the closure's own model data as arrays gives the same numbers
+(tested against the closure) and keeps one cached kernel for every model. Factors are matched to
 simulator quantities by name (:data:`FACTOR_ALIASES`) and their declared units
 converted by :data:`UNIT_SCALES`; an unknown name or unit raises
 :class:`~drillstring.SimulationError` naming it.
@@ -28,6 +36,8 @@ Examples
 from __future__ import annotations
 
 import os
+import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -87,10 +97,21 @@ def resolve_model(source: Any):
 
     if isinstance(source, ResponseModel):
         return source
+    if isinstance(source, Mapping):
+        return _from_dict(source, "model dict")
     for attr in ("model", "MODEL"):
         inner = getattr(source, attr, None)
         if isinstance(inner, ResponseModel):
             return inner
+        if isinstance(inner, Mapping):
+            return _from_dict(inner, f"{getattr(source, '__name__', source)!r}.{attr}")
+    if callable(source) and not isinstance(source, str | os.PathLike):
+        owner = sys.modules.get(getattr(getattr(source, "py_func", source), "__module__", ""))
+        if isinstance(getattr(owner, "MODEL", None), Mapping):
+            return _from_dict(owner.MODEL, f"module {owner.__name__!r}")
+        raise SimulationError(
+            f"compiled closure {source!r}: its module carries no MODEL; pass a closure from "
+            "rsm.codegen.compile, the generated module, or the model itself")
     if isinstance(source, str) and source in PUBLISHED:
         from rsm import datasets
 
@@ -108,8 +129,19 @@ def resolve_model(source: Any):
             raise SimulationError(f"cannot load the fluid model: {exc}") from exc
     raise SimulationError(
         f"unsupported fluid model {source!r}: give an rsm.ResponseModel, a FitResult, a "
-        "generated module exposing `model`, a model JSON path, or 'eq6'/'eq7'"
+        "generated module, a closure from rsm.codegen.compile, a model JSON path, or "
+        "'eq6'/'eq7'"
     )
+
+
+def _from_dict(data: Mapping, source: str):
+    from rsm.errors import RsmError
+    from rsm.model import ResponseModel
+
+    try:
+        return ResponseModel.from_dict(data, source=source)
+    except RsmError as exc:
+        raise SimulationError(f"cannot read the fluid model: {exc}") from exc
 
 
 def _quantity(name: str) -> str:

@@ -169,3 +169,20 @@ def test_units_and_names_are_checked():
         model_arrays(ZETA, "declared", "drag")
     with pytest.raises(SimulationError, match="not available|cannot load"):
         resolve_model("/nonexistent/model.json")
+
+
+def test_generated_module_and_compiled_closure_are_accepted(tmp_path):
+    # the codegen stage's outputs plug in; the kernel evaluates the same model data
+    from rsm import codegen
+    from rsm.codegen.compile import compiled_module
+
+    closure = codegen.compile(ZETA, folder=tmp_path)
+    module = compiled_module(DRAG, folder=tmp_path)
+    cfg = presets.corrected(damping=closure, drag=module, drag_guard=False)
+    for d_m, tau, kappa, rho, v in ((0.01, 5.0, 1.0, 1000.0, 0.75), (0.03, 2.0, 0.5, 1200, 1.0)):
+        r, fa = kernel_eval(cfg, d_m, tau, kappa, rho, v)
+        assert r == pytest.approx(closure(d_m * 1e3, tau, kappa, rho, v) / 100 * CC, rel=1e-12)
+        assert fa == pytest.approx(module.predict_scalar(d_m * 1e3, tau, kappa, rho, v),
+                                   rel=1e-9)
+    with pytest.raises(SimulationError, match="closure"):
+        resolve_model(lambda x: x)
