@@ -117,9 +117,9 @@ def _reference(t: np.ndarray, x: np.ndarray, f0: float) -> Estimate:
     td, xd = td[:PENCIL_SAMPLES], xd[:PENCIL_SAMPLES]
     trend = np.polyval(np.polyfit(td - td[0], xd, 1), td - td[0])
     nyquist = 0.5 / float(np.median(np.diff(t)))
+    poles = pencil.fit(td, xd - trend)
     start = [
-        (m.sigma, m.f_d) for m in pencil.fit(td, xd - trend).modes
-        if 0 < m.f_d < nyquist and -0.05 < m.zeta < 0.9
+        (m.sigma, m.f_d) for m in poles.modes if 0 < m.f_d < nyquist and -0.05 < m.zeta < 0.9
     ][:MAX_MODES]
     if not start:
         start = [(2 * math.pi * f0 * 0.02, f0)]
@@ -127,13 +127,12 @@ def _reference(t: np.ndarray, x: np.ndarray, f0: float) -> Estimate:
     main = est.primary
     if est.extras["converged"] and math.isfinite(main.sigma) and 0 < main.f_d < nyquist:
         return est
-    fallback = pencil.fit(td, xd - trend)
-    if not fallback.modes:
+    if not poles.modes:
         raise RsmError("no decaying oscillation found: neither a least-squares fit nor the "
                        "pencil poles describe this record")
-    fallback.baseline = (float(trend[0]), float((trend[-1] - trend[0]) / (td[-1] - td[0])))
-    fallback.fitted = np.interp(t, td, fallback.fitted + trend)
-    return fallback
+    poles.baseline = (float(trend[0]), float((trend[-1] - trend[0]) / (td[-1] - td[0])))
+    poles.fitted = np.interp(t, td, poles.fitted + trend)
+    return poles
 
 
 def _main_mode_signal(t: np.ndarray, x: np.ndarray, ref: Estimate) -> np.ndarray:
