@@ -30,7 +30,21 @@ class DecayResult:
     in the trace's SI ``unit``, ``drift`` in unit/s; ``start``/``end`` in s.
     ``zeta`` is NaN when the viscous ratio is not meaningful (``linear-decay``).
     ``flags`` name warnings (see :data:`rsm.decay.flags.FLAGS`); ``notes``
-    explain them in words.
+    explain them in words. ``zeta_logdec`` is the paper's Eq. 1–2 on refined
+    peaks of the offset/drift-free main mode, reported beside the primary
+    estimate. ``modes`` lists every mode found (largest first; ``zeta``/``f_n``
+    are the first one's); ``trace`` is the analysed window, ``fitted`` the model
+    on it, ``peaks`` the (time, amplitude) pairs used; ``extras`` holds
+    method-specific output, e.g. ``"zeta_of_amplitude"``, ``"zeta0"`` and
+    ``"zeta_per_amplitude"`` (ζ = ζ0 + ζ1·A) for ``method="hilbert"``.
+
+    Examples
+    --------
+    >>> from rsm.decay import analyze, synthetic
+    >>> res = analyze(synthetic(zeta=0.02, f_n=5.0))
+    >>> row = res.to_dict()
+    >>> round(row["zeta"], 6), round(row["f_n"], 6), row["flags"], len(row) == len(COLUMNS)
+    (0.02, 5.0, '', True)
     """
 
     zeta: float
