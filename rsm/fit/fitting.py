@@ -14,12 +14,11 @@ from rsm.errors import RsmError
 from rsm.fit.anova import anova_table, fit_statistics
 from rsm.fit.diagnostics import fitted_and_leverage
 from rsm.fit.inputs import FitData, check_runs, prepare
-from rsm.fit.modelspace import ModelSpace, build, candidate_terms
+from rsm.fit.modelspace import ModelSpace, build, cached_label, candidate_terms
 from rsm.fit.ols import LeastSquares
-from rsm.fit.result import FitResult, records
+from rsm.fit.result import STEP_COLUMNS, FitResult, records
 from rsm.fit.selection import select_terms
 from rsm.model import ResponseModel
-from rsm.terms import term_label
 from rsm.transform import Transform
 
 
@@ -87,7 +86,7 @@ def fit(
     blocks = fd.block_matrix()
     if not (isinstance(model, str) and model.lower() == "reduced-cubic"):
         wanted = candidate_terms(model, fd.names)
-        check_runs(fd.n, len(wanted) + blocks.shape[1], [term_label(t, fd.names) for t in wanted])
+        check_runs(fd.n, len(wanted) + blocks.shape[1], [cached_label(t, fd.names) for t in wanted])
     space = build(fd.coded, blocks, fd.names, model)
     check_runs(fd.n, space.X.shape[1], space.labels)
     sel = select_terms(space, fd.z, select, alpha_in=alpha_in, alpha_out=alpha_out,
@@ -104,8 +103,7 @@ def fit(
     coef_table = _coefficient_table(final, ls, cov, fd)
     poly = [0, *range(1 + final.n_block, ls.p)]
     beta = ls.beta
-    steps = pd.DataFrame(sel.steps, columns=["step", "action", "term", "p", "criterion"])
-    steps = steps.set_index("step")
+    steps = _steps_frame(sel.steps)
     statistics = {
         "residual_df": ls.df_resid,
         "sigma": float(np.sqrt(sigma2)),
@@ -130,7 +128,7 @@ def fit(
             t: float(beta[j]) for t, j in zip(final.term_labels, poly, strict=True)
         },
         transform=fd.transform, response_unit=response_unit,
-        covariance_coded=tuple(tuple(float(v) for v in row) for row in cov[np.ix_(poly, poly)]),
+        covariance_coded=tuple(map(tuple, cov[np.ix_(poly, poly)].tolist())),
         statistics=statistics, provenance=_provenance(fd),
     )
     return FitResult(model=rm, anova=table, stats=stats, coef_table=coef_table, steps=steps,
@@ -142,36 +140,43 @@ def _coefficient_table(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,
     beta = ls.beta
     se = np.sqrt(np.diag(cov))
     t_crit = scipy.special.stdtrit(ls.df_resid, 0.975)
-    labels = space.term_labels
     X = space.X
     unscaled = ls.cov_unscaled()
-    rows: dict[str, list] = {}
-
-    def row(b: float, s: float, vif: float) -> list:
-        t = b / s if s > 0 else np.nan
-        p = float(2 * scipy.special.stdtr(ls.df_resid, -abs(t))) if s > 0 else np.nan
-        return [b, s, 1, t, p, b - t_crit * s, b + t_crit * s, vif]
-
-    rows["Intercept"] = row(beta[0], se[0], np.nan)
+    cols = [0, *(space.term_column(k) for k in range(1, len(space.terms)))]
+    b, s = beta[cols], se[cols]
+    vif = [np.nan]
+    for j in cols[1:]:
+        centred = X[:, j] - X[:, j].mean()
+        vif.append(float(unscaled[j, j] * (centred @ centred)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(s > 0, b / s, np.nan)
+    p = np.where(s > 0, 2 * scipy.special.stdtr(ls.df_resid, -np.abs(t)), np.nan)
+    table = {"coef": b, "std_error": s, "df": np.ones(len(cols), dtype=np.int64), "t": t,
+             "p": p, "ci_low": b - t_crit * s, "ci_high": b + t_crit * s,
+             "vif": np.array(vif)}
+    labels = space.term_labels
     if space.n_block:
+        # the block effects (sum to zero over blocks) go right after the intercept
         nb = space.n_block
         idx = list(range(1, 1 + nb))
-        for j, level in enumerate(fd.block_levels):
-            c = np.zeros(ls.p)
-            if j < nb:
-                c[idx[j]] = 1.0
-            else:
-                c[idx] = -1.0
-            se_b = float(np.sqrt(c @ cov @ c))
-            rows[f"Block {level}"] = [float(c @ beta), se_b, 1] + [np.nan] * 5
-    for k, label in enumerate(labels[1:], start=1):
-        j = space.term_column(k)
-        centred = X[:, j] - X[:, j].mean()
-        rows[label] = row(beta[j], se[j], float(unscaled[j, j] * (centred @ centred)))
-    return pd.DataFrame.from_dict(
-        rows, orient="index",
-        columns=["coef", "std_error", "df", "t", "p", "ci_low", "ci_high", "vif"],
-    )
+        C = np.zeros((len(fd.block_levels), ls.p))
+        C[np.arange(nb), idx] = 1.0
+        C[nb, idx] = -1.0
+        effect = np.array([float(c @ beta) for c in C])
+        se_b = np.array([float(np.sqrt(c @ cov @ c)) for c in C])
+        block = {"coef": effect, "std_error": se_b, "df": np.ones(len(C), dtype=np.int64)}
+        table = {k: np.concatenate([v[:1], block.get(k, np.full(len(C), np.nan)), v[1:]])
+                 for k, v in table.items()}
+        labels = labels[:1] + [f"Block {level}" for level in fd.block_levels] + labels[1:]
+    return pd.DataFrame(table, index=labels)
+
+
+def _steps_frame(steps: list[dict]) -> pd.DataFrame:
+    """The selection history indexed by ``step`` (built column-wise: one pass, no set_index)."""
+    if not steps:
+        return pd.DataFrame(columns=["step", *STEP_COLUMNS]).set_index("step")
+    return pd.DataFrame({c: [s[c] for s in steps] for c in STEP_COLUMNS},
+                        index=pd.Index([s["step"] for s in steps], name="step"))
 
 
 def _provenance(fd: FitData) -> dict:

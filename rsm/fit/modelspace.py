@@ -19,6 +19,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -52,7 +53,7 @@ class ModelSpace:
 
     @cached_property
     def term_labels(self) -> list[str]:
-        return [term_label(t, self.names) for t in self.terms]
+        return [cached_label(t, self.names) for t in self.terms]
 
     @cached_property
     def labels(self) -> list[str]:
@@ -80,13 +81,24 @@ class ModelSpace:
 
 def candidate_terms(model: str | Sequence[str], names: Sequence[str]) -> list[Term]:
     """Terms of a model space before the estimability check."""
-    if isinstance(model, str) and model.lower() == "reduced-cubic":
-        return model_terms("cubic", names)
-    if isinstance(model, str) and model.lower() not in NAMED:
+    if not isinstance(model, str):
+        return model_terms(model, names)
+    key = model.lower()
+    if key not in NAMED:
         raise RsmError(
             f"unknown model {model!r}; use one of {list(NAMED)} or a list of term labels"
         )
-    return model_terms(model, names)
+    return list(_named_terms("cubic" if key == "reduced-cubic" else key, tuple(names)))
+
+
+@functools.lru_cache(maxsize=64)
+def _named_terms(key: str, names: tuple[str, ...]) -> tuple[Term, ...]:
+    # enumerating and sorting every monomial is a noticeable part of a small fit
+    return tuple(model_terms(key, names))
+
+
+#: :func:`rsm.terms.term_label`, memoised (labels are rebuilt for every subset of a space).
+cached_label = functools.lru_cache(maxsize=4096)(term_label)
 
 
 def build(
