@@ -196,18 +196,44 @@ def _pencil(t, x, f0):
 
 
 def _result(trace, t, x, ref, est, method, refine) -> DecayResult:
-    main = est.primary
+    main, ref_main = est.primary, ref.primary
     noise = _noise(x, ref)
     y = _main_mode_signal(t, x, ref)
-    ref_main = ref.primary
     amp0 = ref_main.amplitude if math.isfinite(ref_main.amplitude) else float(np.max(np.abs(y)))
     # Diagnostic peaks go down to 5× the noise (estimation peaks stop at 10×).
     floor = max(5 * noise, PEAK_FLOOR * amp0) if math.isfinite(noise) else PEAK_FLOOR * amp0
     tp, ap = peaks(t, y, ref_main.f_d, refine=refine, floor=floor)
-    dt = float(np.median(np.diff(t)))
-    spc = 1.0 / (main.f_d * dt) if main.f_d > 0 else math.nan
-    n_cycles = _cycles_above_noise(t, ref_main, noise)
+    spc = 1.0 / (main.f_d * float(np.median(np.diff(t)))) if main.f_d > 0 else math.nan
     snr = 20 * math.log10(amp0 / math.sqrt(2) / max(noise, 1e-12 * amp0)) if amp0 > 0 else 0.0
+    n_cycles = _cycles_above_noise(t, ref_main, noise)
+    flags, notes, decrement = _diagnose(trace.unit, t, x, y, ref, main, noise, amp0, (tp, ap),
+                                        spc, snr, n_cycles)
+    zeta_ld = _beside_logdec(t, y, ref_main.f_d, refine, floor)
+    zeta, zeta_se, delta = main.zeta, main.zeta_stderr, main.delta
+    if "linear-decay" in flags:
+        zeta = zeta_se = delta = zeta_ld = math.nan
+    elif method == "auto" and math.isfinite(zeta_ld) and abs(zeta_ld / zeta - 1) > 0.1:
+        notes.append(f"log decrement gives ζ={zeta_ld:.4g}, {100 * (zeta_ld / zeta - 1):+.0f} % "
+                     f"from the model fit" + (f" (see flags: {', '.join(flags)})" if flags else ""))
+    windowed = Trace(t, x, unit=trace.unit, source_format=trace.source_format,
+                     meta=trace.meta, path=trace.path)
+    return DecayResult(
+        zeta=zeta, zeta_stderr=zeta_se, delta=delta, f_d=main.f_d, f_n=main.f_n,
+        omega_n=main.omega_n, n_cycles=n_cycles, samples_per_cycle=spc, snr_db=snr,
+        method=f"auto ({est.method})" if method == "auto" else est.method,
+        flags=flags, notes=notes, zeta_logdec=zeta_ld, amplitude=amp0,
+        offset=ref.baseline[0], drift=ref.baseline[1], start=float(t[0]), end=float(t[-1]),
+        modes=list(est.modes), coulomb_decrement=decrement, unit=trace.unit, trace=windowed,
+        fitted=est.fitted if est.fitted is not None else ref.fitted,
+        peaks=est.peaks or (tp, ap), extras=est.extras,
+    )
+
+
+def _diagnose(unit, t, x, y, ref, main, noise, amp0, peak_pairs, spc, snr, n_cycles):
+    """Flags (see :data:`rsm.decay.flags.FLAGS`), notes, and the linear amplitude loss
+    per cycle (NaN unless ``linear-decay``)."""
+    ref_main = ref.primary
+    tp, ap = peak_pairs
     c0, c1 = ref.baseline
     se0, se1 = ref.baseline_stderr
     span = float(t[-1] - t[0])
@@ -223,17 +249,16 @@ def _result(trace, t, x, ref, est, method, refine) -> DecayResult:
     if snr < fl.MIN_SNR_DB:
         flag("low-snr")
     if abs(c0) > max(3 * _finite(se0), 0.01 * amp0):
-        flag("offset-removed", f"offset {c0:.4g} {trace.unit} removed")
+        flag("offset-removed", f"offset {c0:.4g} {unit} removed")
     if abs(c1) * span > max(3 * _finite(se1) * span, 0.01 * amp0):
-        flag("drift", f"drift {c1:.4g} {trace.unit}/s removed")
-    close = [m for m in ref.modes[1:] if abs(m.f_d / ref_main.f_d - 1) < fl.BEAT_BAND
-             and m.amplitude >= fl.BEAT_SHARE * ref_main.amplitude]
-    if close:
+        flag("drift", f"drift {c1:.4g} {unit}/s removed")
+    if any(abs(m.f_d / ref_main.f_d - 1) < fl.BEAT_BAND
+           and m.amplitude >= fl.BEAT_SHARE * ref_main.amplitude for m in ref.modes[1:]):
         flag("beating", "modes: " + ", ".join(f"{m.f_n:.4g} Hz (ζ={m.zeta:.4g})"
                                               for m in ref.modes))
     linear, loss_rate = fl.is_linear_decay(tp, ap)
-    halves = _halves(t, x, ref, noise)
-    if halves and fl.halves_disagree(*halves) and not linear:
+    halves = None if linear else _halves(t, x, ref, noise)
+    if halves and fl.halves_disagree(*halves):
         flag("amplitude-dependent", f"ζ = {halves[0].zeta:.4g} in the first half, "
              f"{halves[1].zeta:.4g} in the second")
     if n_cycles < fl.MIN_CYCLES:
@@ -245,30 +270,12 @@ def _result(trace, t, x, ref, est, method, refine) -> DecayResult:
         flag("clipped")
     if _grows(t, y, ref_main.f_d):
         flag("excitation-in-window")
-
-    zeta_ld = _beside_logdec(t, y, ref_main.f_d, refine, floor)
-    zeta, zeta_se, delta = main.zeta, main.zeta_stderr, main.delta
     decrement = math.nan
     if linear:
         decrement = loss_rate / ref_main.f_d
-        flag("linear-decay", f"amplitude falls by {decrement:.4g} {trace.unit} per cycle "
-             f"(dry friction F/k ≈ {decrement / 4:.4g} {trace.unit}); viscous ζ not reported")
-        zeta = zeta_se = delta = zeta_ld = math.nan
-    elif method == "auto" and math.isfinite(zeta_ld) and abs(zeta_ld / zeta - 1) > 0.1:
-        notes.append(f"log decrement gives ζ={zeta_ld:.4g}, {100 * (zeta_ld / zeta - 1):+.0f} % "
-                     f"from the model fit" + (f" (see flags: {', '.join(flags)})" if flags else ""))
-    windowed = Trace(t, x, unit=trace.unit, source_format=trace.source_format,
-                     meta=trace.meta, path=trace.path)
-    return DecayResult(
-        zeta=zeta, zeta_stderr=zeta_se, delta=delta, f_d=main.f_d, f_n=main.f_n,
-        omega_n=main.omega_n, n_cycles=n_cycles, samples_per_cycle=spc, snr_db=snr,
-        method=f"auto ({est.method})" if method == "auto" else est.method,
-        flags=flags, notes=notes, zeta_logdec=zeta_ld, amplitude=amp0,
-        offset=c0, drift=c1, start=float(t[0]), end=float(t[-1]), modes=list(est.modes),
-        coulomb_decrement=decrement, unit=trace.unit, trace=windowed,
-        fitted=est.fitted if est.fitted is not None else ref.fitted,
-        peaks=est.peaks or (tp, ap), extras=est.extras,
-    )
+        flag("linear-decay", f"amplitude falls by {decrement:.4g} {unit} per cycle "
+             f"(dry friction F/k ≈ {decrement / 4:.4g} {unit}); viscous ζ not reported")
+    return flags, notes, decrement
 
 
 def _decay_end(t: np.ndarray, main: Mode, noise: float, level: float) -> float:
