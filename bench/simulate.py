@@ -84,7 +84,7 @@ def main() -> None:
     ap.add_argument("--t-end", type=float, default=30.0)
     ap.add_argument("--baseline-t-end", type=float, default=None,
                     help="simulated span of the scipy baseline (default: --t-end)")
-    ap.add_argument("--steps", default="2e-3,4e-3,5e-3",
+    ap.add_argument("--steps", default="2e-3,4e-3,8e-3",
                     help="fixed steps (s) of the fast scheme, comma separated")
     ap.add_argument("--after", type=float, default=5.0, help="metrics from this time on (s)")
     ap.add_argument("--repeat", type=int, default=1)

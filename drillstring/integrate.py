@@ -19,8 +19,10 @@ Methods (``method=``):
   err/(atol + rtol·max(|y_n|, |y_n+1|)), as in 20-sim and scipy. Dense
   output by cubic Hermite interpolation; steps land on the breakpoints
   (pulse edges, end of the set-point ramp). ∂f/∂t is not used (W-method).
-* ``"rosw-fixed"``: the same stepper at a fixed step ``h`` (default 1 ms)
-  without error control, the fast scheme.
+* ``"rosw-fixed"``: the same stepper at a fixed step ``h`` (default 4 ms)
+  without error control, the fast scheme: on 30 s of the DampingModel case
+  its case-study metrics stay within 2 % of the reference (bench/simulate.py,
+  tests/drillstring/test_cases.py) at 3–5× the speed.
 * ``"bdf"``: ``scipy.integrate.solve_ivp(method="BDF")`` with the compiled
   right-hand side and the compiled band Jacobian as a sparse matrix (an
   independent cross-check).
@@ -49,6 +51,8 @@ from drillstring.kernel.layout import P_BOTTOM_FRAME
 from drillstring.kernel.rhs import rhs
 
 METHODS = ("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense")
+#: Default step (s) of the fixed-step fast scheme.
+FAST_STEP = 4.0e-3
 
 # ROS34PW2 (Rang & Angermann, BIT 45 (2005) 761–787): α_ij, γ_ij, b, b̂.
 _GAMMA = 0.435866521508459
@@ -339,7 +343,7 @@ def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
     if method in ("bdf", "bdf-dense"):
         sol = _scipy_bdf(km, y, t_out, t_end, rtol, atol, method == "bdf")
     else:
-        fixed = 0.0 if method in ("auto", "rosw") else (1e-3 if h is None else float(h))
+        fixed = 0.0 if method in ("auto", "rosw") else (FAST_STEP if h is None else float(h))
         sol = _rosw(km, y, t_out, t_end, rtol, atol, fixed, jac_every, hmax, progress, facmax,
                     rej_jac)
     sol.stats["wall_time"] = time.perf_counter() - start

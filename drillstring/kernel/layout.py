@@ -2,8 +2,9 @@
 
 Parameter vector ``par`` (float64): the indices ``P_*`` below. State vector
 (402 scalars for 22 elements, spec §11 without the algebraic contact
-displacements): PID states first, then per element ``Θ (3), p (3), X_G (3)``
-and ``h (3)`` (not for element 1, whose rotation is imposed), the unbalance
+displacements): per element ``Θ (3), p (3), X_G (3)`` and ``h (3)`` (for
+element 1, whose rotation is imposed, the PID states ``x_pd (3), x_pi (3)``
+instead), the unbalance
 ``δ (3), p_m (3)`` after its element, joint ``q (3), β (3)`` after each
 element but the last, and the bottom spring ``s_bot (3)`` at the end. This
 element-major order keeps the Jacobian banded. Integer layout vector ``lay``:
@@ -89,7 +90,7 @@ def build_layout(n: int, unbalance_element: int) -> tuple[np.ndarray, list[str]]
     >>> lay, names = build_layout(22, 10)
     >>> len(names)
     402
-    >>> names[:2]
+    >>> names[9:11]
     ['pid_pd_x', 'pid_pd_y']
     """
     names: list[str] = []
@@ -102,9 +103,7 @@ def build_layout(n: int, unbalance_element: int) -> tuple[np.ndarray, list[str]]
         names.extend(f"{prefix}_{c}" for c in comps)
         return start
 
-    pid = add("pid_pd")
-    add("pid_pi")
-    unb = -1
+    unb = pid = -1
     for i in range(n):
         e = i + 1
         eo[i] = add(f"angle_e{e}")
@@ -112,6 +111,10 @@ def build_layout(n: int, unbalance_element: int) -> tuple[np.ndarray, list[str]]
         add(f"displacement_e{e}")
         if i > 0:
             ho[i] = add(f"angular_momentum_e{e}")
+        else:
+            # the PID states set element 1's spin: keep them inside its block (narrow band)
+            pid = add("pid_pd")
+            add("pid_pi")
         if i == unbalance_element:
             unb = add("unbalance_deflection")
             add("unbalance_momentum")

@@ -81,6 +81,18 @@ def test_cases_differ_in_the_fluid_forces_only(dm30, fd30):
     assert drop == pytest.approx(HOOK_SHARE * 22 * (V * 1000 * G + drag), rel=0.02)
 
 
+def test_fast_scheme_reproduces_the_case_study_metrics(dm30):
+    # the fixed-step fast scheme (4 ms) against the error-controlled reference, 30 s DM case:
+    # every case-study metric within 2 % (the acceptance bound)
+    fast = simulate(presets.reference_2022(fluid="constant"), t_end=30.0, method="rosw-fixed")
+    ref_m, fast_m = dm30.metrics(after=5.0), fast.metrics(after=5.0)
+    for key in ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std",
+                "bending_moment_j10_std", "bending_moment_j10_p2p", "bending_moment_j13_std",
+                "bending_moment_j13_p2p"):
+        assert fast_m[key] == pytest.approx(ref_m[key], rel=0.02), key
+    assert fast_m["contact_count"] == ref_m["contact_count"]
+
+
 @pytest.mark.slow
 def test_damping_model_100s_with_the_reference_random_inputs(tmp_path):
     # spec §10.1: 0–100 s; spec §8.1: |interpolated uniform noise| inputs (seeded here)

@@ -158,3 +158,22 @@ def test_bad_configuration_is_reported():
         drillstring.simulate(FD, t_end=0.1, method="euler")
     with pytest.raises(SimulationError, match="unknown field"):
         apply_overrides(FD, {"contact.stifness": 1.0})
+
+
+def test_cli_simulate_writes_signals_and_plots(tmp_path, capsys):
+    from rsm.cli.main import main
+
+    out = tmp_path / "fd.csv"
+    args = ["simulate", "--damping", "fixed:10000", "--drag", "none", "--no-buoyancy",
+            "--fluid", "tau=5,kappa=1,rho=1000,v=0.75", "--t-end", "0.2", "-o", str(out),
+            "--plot", str(tmp_path / "figs"), "--no-progress"]
+    assert main(args) == 0
+    assert "real time" in capsys.readouterr().out
+    back = load_result(out)
+    # spec §13.2-2: the top drive starts at 10.02 rad/s
+    assert back["top_speed"][0] == pytest.approx(5000 / 499)
+    assert (tmp_path / "figs" / "fd.png").exists()
+    assert main(args) == 2  # no silent overwrite
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "--fluid", "rho=abc", "-o", str(out)])
+    assert exc.value.code == 2
