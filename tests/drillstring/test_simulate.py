@@ -37,6 +37,16 @@ def test_top_drive_is_the_reference_speed_source(fd_run):
     assert fd_run["top_angle"][-1] - 10.0 * t[-1] == pytest.approx(0.2, abs=1e-4)
 
 
+def test_twist_decays_once_the_top_speed_is_steady(fd_run):
+    # spec §13.2-4: torsion is overdamped (−k_t/R_CON = −8.33 s⁻¹, τ ≈ 0.12 s); with no bit
+    # torque the steady twist is about 0 (DM snapshot: ~0.004 rad)
+    twist = fd_run["angle_e22_z"] - fd_run["top_angle"]
+    t = fd_run.t
+    assert np.max(np.abs(twist[t > 1.5])) < 0.01
+    joint = fd_run.state("joint_rotation_j21_z")
+    assert np.max(np.abs(joint[t > 1.5])) < 1e-3
+
+
 def ringing_frequency(t, x, t0, t1):
     """Mean frequency (Hz) from the zero crossings of x minus a quadratic trend on [t0, t1]."""
     m = (t >= t0) & (t <= t1)
