@@ -279,9 +279,13 @@ def _join(results: pd.DataFrame, sheet: pd.DataFrame | None, id_col: str) -> pd.
     orphan = ~results[id_col].isin(known) & (results["error"] == "")
     results.loc[orphan, "error"] = [f"run id {r!r} is not in the run sheet column {id_col!r}"
                                     for r in results.loc[orphan, id_col]]
-    # Run-sheet order first (a left join keeps it), traces without a run after.
-    merged = pd.concat([sheet.merge(results, on=id_col, how="left"),
-                        results[~results[id_col].isin(known)]], ignore_index=True)
+    # Run-sheet order first (a left join keeps it), traces without a run after; integer
+    # factor columns stay integers (nullable) when such extra rows leave them empty.
+    merged = sheet.merge(results, on=id_col, how="left")
+    extra = results[~results[id_col].isin(known)]
+    if len(extra):
+        ints = {c: "Int64" for c in sheet.columns if pd.api.types.is_integer_dtype(sheet[c])}
+        merged = pd.concat([merged.astype(ints), extra], ignore_index=True)
     missing = merged["path"].isna()
     merged.loc[missing, "error"] = "no trace file for this run"
     merged[["flags", "warnings"]] = merged[["flags", "warnings"]].fillna("")

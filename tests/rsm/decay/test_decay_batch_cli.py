@@ -118,3 +118,12 @@ def test_bundled_virtual_fsi_set_recovers_generator_truth():
     assert table["f_n"].to_numpy() == pytest.approx(truth["f_n_hz"], rel=0.005)
     assert list(table.columns[:9]) == ["run", "std_order", "block", "dmin", "tau", "kappa",
                                        "rho", "v", "trace"]
+
+
+def test_integer_run_sheet_columns_stay_integers(runs):
+    _fluent(runs / "run_009-rfile.out", 0.03)  # a trace without a run adds an empty row
+    for files in (sorted(runs.glob("run_00[1-4]*.out")), sorted(runs.glob("run_*.out"))):
+        table = batch(files, runs=runs / "runs.csv", match=r"run_(\d+)", run_column="std_order")
+        assert table["run_order"].head(4).tolist() == [3, 1, 2, 4]
+        first = table.to_csv(index=False).splitlines()[1].split(",")
+        assert first[:5] == ["1", "3", "1", "1.0", "1000"]  # std, run, block, tau, rho
