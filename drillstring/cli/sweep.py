@@ -83,9 +83,9 @@ def register(subparsers) -> argparse.ArgumentParser:
                    metavar="NAME=LOW:HIGH", help="range of a sampled parameter; repeatable")
     p.add_argument("--sample-method", choices=("lhs", "random"), default="lhs",
                    help="Latin hypercube (default) or independent uniform samples")
-    p.add_argument("--seed", type=int, default=0,
-                   help="seed of the samples and the uncertainty draws (default 0); the same "
-                   "seed gives the same points, so a run resumes")
+    p.add_argument("--seed", type=int, default=None,
+                   help="seed of the samples and the uncertainty draws (default: the spec's, "
+                   "else 0); the same seed gives the same points, so a run resumes")
     p.add_argument("--scheduler", metavar="ADDR",
                    help="tcp://host:8786 to use an existing Dask cluster (connecting to another "
                    "machine happens only with this option), 'processes' for a local cluster "
@@ -101,10 +101,12 @@ def register(subparsers) -> argparse.ArgumentParser:
                    "written by drillrsm fit); used as the damping model of every point")
     p.add_argument("--drag-model", type=Path, metavar="JSON",
                    help="fitted axial-drag model (as --damping-model) for every point")
-    p.add_argument("--level", type=float, default=0.95,
-                   help="central interval level of --uncertainty (default 0.95)")
+    p.add_argument("--level", type=float, default=None,
+                   help="central interval level of --uncertainty (default: the spec's, else "
+                   "0.95)")
     p.add_argument("--series", action="store_true",
-                   help="also store every point's time series (series/<point_id>.parquet)")
+                   help="also store every point's time series (series/<point_id>.parquet); "
+                   "plain sweeps only")
     p.add_argument("--resume", action=argparse.BooleanOptionalAction, default=True,
                    help="skip points already stored (default); --no-resume recomputes them "
                    "and needs --force when some are stored")
@@ -156,7 +158,7 @@ def run(args: argparse.Namespace) -> int:
         if not args.sample_range:
             raise SimulationError("--samples needs at least one --sample-range NAME=LOW:HIGH")
         points = combine(points, sample_points(dict(args.sample_range), args.samples,
-                                               args.sample_method, args.seed))
+                                               args.sample_method, args.seed or 0))
     run_opts = spec["run"]
     common = dict(store=args.store, points=points,
                   scheduler=args.scheduler or run_opts.get("scheduler"),
@@ -169,10 +171,13 @@ def run(args: argparse.Namespace) -> int:
                 "--uncertainty needs a fitted model to sample: --damping-model and/or "
                 "--drag-model JSON (or damping/drag in the spec's [uncertainty] table)"
             )
+        if args.series:
+            raise SimulationError("--series applies to plain sweeps, not to --uncertainty runs")
         from drillstring.sweep.uncertainty import propagate
 
-        result = propagate(config, models, int(n_unc), seed=int(unc.get("seed", args.seed)),
-                           level=float(unc.get("level", args.level)), **common)
+        seed = args.seed if args.seed is not None else int(unc.get("seed", 0))
+        level = args.level if args.level is not None else float(unc.get("level", 0.95))
+        result = propagate(config, models, int(n_unc), seed=seed, level=level, **common)
         summary = result.sweep.summary
         intervals = result.intervals()
         print(intervals.to_string(index=False, float_format=lambda v: f"{v:.6g}"))
