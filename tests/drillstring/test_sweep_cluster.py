@@ -25,14 +25,17 @@ def _start(args, env):
                             stderr=subprocess.PIPE)
 
 
-def _stop(proc):
+def _stop(proc) -> bool:
+    """SIGTERM, then SIGKILL after 20 s; True when the process shut down on SIGTERM."""
     if proc.poll() is None:
         os.killpg(proc.pid, signal.SIGTERM)
     try:
         proc.wait(timeout=20)
+        return True
     except subprocess.TimeoutExpired:
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait(timeout=10)
+        return False
 
 
 @pytest.fixture
@@ -58,8 +61,8 @@ def external_scheduler(tmp_path):
                              "1", "--no-dashboard", "--no-nanny"], env))
         yield address
     finally:
-        for proc in reversed(procs):
-            _stop(proc)
+        clean = [_stop(proc) for proc in reversed(procs)]
+    assert all(clean), "the dask worker/scheduler did not shut down on SIGTERM within 20 s"
 
 
 def test_sweep_on_a_separately_started_scheduler(tmp_path, external_scheduler):
