@@ -28,7 +28,6 @@ from rsm.decay.readers.text import (
     pick_column,
 )
 from rsm.decay.trace import Trace
-from rsm.errors import RsmError
 
 _QUOTED = re.compile(r'"([^"]*)"')
 
@@ -62,15 +61,16 @@ def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Tra
     if "flow-time" in names:
         default_time = names.index("flow-time")
     elif time is None:
-        raise RsmError(f"{path}: no 'flow-time' column in {names}; add flow-time to the report "
-                       "file or pass time=COLUMN (and the step size via that column)")
+        raise located(path, 3, None, f"no 'flow-time' column in {names}; add flow-time to the "
+                      "report file or pass time=COLUMN")
     else:
         default_time = None
     ti = pick_column(path, names, time, "time", default_time)
     index_col = 0 if names[0].lower() in ("time step", "time-step", "iteration") else None
     values = [i for i in range(len(names)) if i not in (ti, index_col)]
     if not values and signal is None:
-        raise RsmError(f"{path}: degenerate report file: columns {names} hold no value column")
+        raise located(path, 3, None, f"degenerate report file: columns {names} hold no value "
+                      "column")
     xi = pick_column(path, names, signal, "signal", values[0] if values else None)
     key = data[:, index_col] if index_col is not None else data[:, ti]
     idx, dropped = keep_last_per_key(key)

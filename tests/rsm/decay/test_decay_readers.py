@@ -140,3 +140,14 @@ def test_unit_override_and_unknown_units(tmp_path):
     p = _write(tmp_path, "h.csv", "t [mm],x [m]\n0,1\n0.1,2\n0.2,3\n")
     with pytest.raises(RsmError, match="not a time unit"):
         read(p)
+
+
+def test_fluent_header_problems_point_at_line_3(tmp_path):
+    # Notes §2.1 (c): degenerate headers ("Time Step" "flow-time") with no value column exist.
+    p = _write(tmp_path, "deg.out", '"r"\n"Time Step" etc..\n("Time Step" "flow-time")\n'
+               "1 0.01\n2 0.02\n3 0.03\n")
+    with pytest.raises(RsmError, match=r"deg.out, line 3: degenerate report file"):
+        read(p)
+    p = _write(tmp_path, "nt.out", '"r"\n"Time Step" etc..\n("Time Step" "r")\n1 0.1\n2 0.2\n')
+    with pytest.raises(RsmError, match=r"nt.out, line 3: no 'flow-time' column"):
+        read(p)
