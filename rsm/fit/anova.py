@@ -116,8 +116,8 @@ def fit_statistics(
     Design-Expert); ``"total"`` by the corrected total (older versions).
     PRESS and Pred R² are None when a run has leverage 1.
     """
-    ss_model, df_model = table.loc["Model", "SS"], int(table.loc["Model", "df"])
-    ss_res, df_res = table.loc["Residual", "SS"], int(table.loc["Residual", "df"])
+    ss_model, df_model = table.at["Model", "SS"], int(table.at["Model", "df"])
+    ss_res, df_res = table.at["Residual", "SS"], int(table.at["Residual", "df"])
     ms_res = ss_res / df_res
     std_dev = math.sqrt(ms_res)
     mean = float(np.mean(z))
@@ -129,7 +129,7 @@ def fit_statistics(
     note = ""
     if np.all(leverage < 1 - LEVERAGE_ONE):
         press = float(np.sum((resid / (1 - leverage)) ** 2))
-        base = denom if pred_r2_base == "model" else table.loc["Cor Total", "SS"]
+        base = denom if pred_r2_base == "model" else table.at["Cor Total", "SS"]
         pred = 1 - press / base if base > 0 else math.nan
     else:
         runs = (np.flatnonzero(leverage >= 1 - LEVERAGE_ONE) + 1).tolist()

@@ -89,7 +89,10 @@ def numeric_column(frame: pd.DataFrame, name: str, role: str) -> np.ndarray:
             "(check the spelling or rename the column)"
         )
     raw = frame[name]
-    values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
+    # to_numeric returns a numeric column unchanged: only convert the others
+    numeric = raw if pd.api.types.is_numeric_dtype(raw.dtype) else pd.to_numeric(
+        raw, errors="coerce")
+    values = numeric.to_numpy(dtype=float)
     bad = np.flatnonzero(~np.isfinite(values))
     if bad.size:
         i = int(bad[0])
@@ -142,7 +145,7 @@ def prepare(
         raise RsmError(f"response column {response!r}: {exc}") from exc
     labels, levels = _blocks(data, block)
     used = [f.name for f in factors] + [response] + ([block] if block else [])
-    digest = hashlib.sha256(data[used].to_csv(index=False).encode()).hexdigest()
+    digest = hashlib.sha256(data.to_csv(index=False, columns=used).encode()).hexdigest()
     return FitData(
         factors=factors, response=response, actual=actual, coded=coded, y=y,
         z=np.asarray(transform.forward(y), dtype=float), transform=transform, block=block,

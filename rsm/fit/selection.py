@@ -116,11 +116,12 @@ class _Selector:
     def backward_p(self, active: np.ndarray, alpha_out: float) -> np.ndarray:
         el, pos = self.elimination(active)
         while el.df_resid > 0:
-            ok = np.flatnonzero(self.eligible_for_removal(active))
+            # this loop runs once per removal: ndarray methods spare numpy's wrapper overhead
+            ok = self.eligible_for_removal(active).nonzero()[0]
             if not ok.size:
                 break
             f = el.partial_ss(pos[ok]) / (el.sse / el.df_resid)
-            worst = int(np.argmin(f))
+            worst = int(f.argmin())
             p = float(scipy.special.fdtrc(1, el.df_resid, f[worst]))
             if p <= alpha_out:
                 break
@@ -239,9 +240,9 @@ def select_terms(
     elif hierarchy == "enforce" and method in ("backward", "forward", "stepwise"):
         ls = sel.fit(active)
         f = sel.term_f(ls)
+        needed = sel.contains @ active  # contained in a kept term
         for i, fi in f.items():
-            needed = sel.contains[i, active].any()
-            if needed and scipy.special.fdtrc(1, ls.df_resid, fi) > alpha_out:
+            if needed[i] and scipy.special.fdtrc(1, ls.df_resid, fi) > alpha_out:
                 hier.append(i)
     return Selection(keep=[int(i) for i in np.flatnonzero(active)], steps=sel.steps,
                      hierarchy=sorted(hier))
