@@ -12,7 +12,8 @@ Modules: ``layout`` (parameter indices, state and signal layout),
 ``element`` (per-element kinematics and field forces), ``contact``
 (wellbore contact), ``joints`` (element-to-element springs), ``topdrive``
 (PID speed source), ``rhs`` (the assembled right-hand side), ``banded``
-(band Jacobian by coloured differences and band LU).
+(band Jacobian by coloured differences and band LU); ``build`` is the
+Python side that flattens a config into the arrays.
 
 Note: numba's cache is keyed on each function's own source file; after
 editing a kernel module delete ``drillstring/kernel/__pycache__`` so callers
