@@ -22,7 +22,7 @@ Methods (``method=``):
 * ``"rosw-fixed"``: the same stepper at a fixed step ``h`` (default 4 ms)
   without error control, the fast scheme: on 30 s of the DampingModel case
   its case-study metrics stay within 2 % of the reference (bench/simulate.py,
-  tests/drillstring/test_cases.py) at 3–5× the speed.
+  tests/drillstring/test_simulator_cases.py).
 * ``"bdf"``: ``scipy.integrate.solve_ivp(method="BDF")`` with the compiled
   right-hand side and the compiled band Jacobian as a sparse matrix (an
   independent cross-check).

@@ -69,7 +69,7 @@ def test_hook_load_rings_at_the_axial_frequency():
 
 
 def test_hook_load_ringing_with_the_file_dampers(fd_run):
-    # With R1 = R2 = 1e6 the lowest axial eigenpair of the linearised model (test_kernel)
+    # With R1 = R2 = 1e6 the lowest axial eigenpair of the linearised model (test_simulator_kernel)
     # is −3.92 ± 2π·12.10j: the simulated hook load must ring at that damped frequency.
     f = ringing_frequency(fd_run.t, fd_run["hook_load"], 0.25, 1.0)
     assert f == pytest.approx(12.10, rel=0.03)
