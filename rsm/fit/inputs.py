@@ -19,6 +19,7 @@ from __future__ import annotations
 import hashlib
 import math
 import numbers
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -145,12 +146,39 @@ def prepare(
         raise RsmError(f"response column {response!r}: {exc}") from exc
     labels, levels = _blocks(data, block)
     used = [f.name for f in factors] + [response] + ([block] if block else [])
-    digest = hashlib.sha256(data.to_csv(index=False, columns=used).encode()).hexdigest()
+    digest = hashlib.sha256(csv_text(data, used).encode()).hexdigest()
     return FitData(
         factors=factors, response=response, actual=actual, coded=coded, y=y,
         z=np.asarray(transform.forward(y), dtype=float), transform=transform, block=block,
         block_labels=labels, block_levels=levels, data_hash=digest,
     )
+
+
+def csv_text(data: pd.DataFrame, columns: Sequence[str]) -> str:
+    """``data.to_csv(index=False, columns=columns)``, the text the data hash is taken of.
+
+    A table of float64/int64 columns without NaN and with plain names is joined here
+    directly, the way pandas writes it (each value as ``astype(str)``, commas,
+    ``os.linesep``), several times faster than ``to_csv``; anything else goes through
+    ``to_csv``.
+
+    >>> frame = pd.DataFrame({"x": [0.1, -2.0, 1e-300], "n": [1, 2, 3]})
+    >>> csv_text(frame, ["n", "x"]) == frame.to_csv(index=False, columns=["n", "x"])
+    True
+    """
+    columns = list(columns)
+    arrays = []
+    if data.columns.is_unique and len(set(columns)) == len(columns) and all(
+        isinstance(c, str) and c and not set(c) & set(',"\r\n') for c in columns
+    ):
+        arrays = [data[c].to_numpy() for c in columns]
+    if not arrays or not all(
+        a.dtype == np.int64 or (a.dtype == np.float64 and not np.isnan(a).any()) for a in arrays
+    ):
+        return data.to_csv(index=False, columns=columns)
+    cells = np.column_stack([a.astype(str) for a in arrays])
+    lines = [",".join(columns), *map(",".join, cells.tolist())]
+    return os.linesep.join(lines) + os.linesep
 
 
 def _blocks(data: pd.DataFrame, block: str | None) -> tuple[np.ndarray | None, tuple]:

@@ -1,9 +1,13 @@
 """The shortcuts that make rsm.fit fast give the answers of the general code they bypass."""
 
 import numpy as np
+import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rsm.estimability import alias_check
+from rsm.fit.inputs import csv_text
 from rsm.fit.modelspace import clearly_full_rank
 from rsm.terms import model_matrix, model_terms
 
@@ -32,3 +36,23 @@ def test_full_rank_shortcut_agrees_with_alias_check(X, full):
     assert (not report.aliased) == full
     # on these clear-cut cases the shortcut decides; near the threshold it defers (False)
     assert clearly_full_rank(X) == full
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.tuples(st.floats(allow_nan=False), st.integers(-2**63, 2**63 - 1),
+                       st.floats(allow_nan=True, allow_infinity=True)),
+             min_size=1, max_size=12),
+    st.sampled_from([["x", "n"], ["n", "x", "z"], ["z"], ["x y", "z"]]),
+)
+def test_csv_text_is_pandas_to_csv(rows, columns):
+    # the data hash in the model file (provenance.data_sha256) is taken of this text
+    names = ["x y" if "x y" in columns else "x", "n", "z"]
+    frame = pd.DataFrame(rows, columns=names).astype({"n": np.int64})
+    assert csv_text(frame, columns) == frame.to_csv(index=False, columns=columns)
+
+
+def test_csv_text_falls_back_for_other_columns():
+    frame = pd.DataFrame({"a": [1.5, 2.0], "b": ["p,q", 'r"s'], "c": [True, False]})
+    for cols in (["a", "b"], ["a", "c"], ["b"]):
+        assert csv_text(frame, cols) == frame.to_csv(index=False, columns=cols)
