@@ -1,15 +1,23 @@
 """Benchmark: backward elimination of the full cubic in 5 factors on a 70-run D-optimal design.
 
-Ours — the elimination (``rsm.fit.selection.select_terms``: one QR, Givens column
-downdating per step) and, for information, the complete ``rsm.fit(..., select="backward")``
-(validation, alias check, elimination, ANOVA, diagnostics, result) — against a naive loop
-that refits statsmodels OLS after every removal and applies the same rule (least
-significant eligible term with p > alpha_out, hierarchy enforced). All must end with the
-same terms; the ratios of the median wall times, measured in this run, are printed.
-BLAS threads are pinned to one (unless OMP_NUM_THREADS is set): with tiny matrices thread
-hand-offs dominate both sides.
+Ours — the elimination alone (``rsm.fit.selection.select_terms``: one QR, then an O(p²)
+downdate of (XᵀX)⁻¹ per step) and the complete public call ``rsm.fit(..., model="cubic",
+select="backward", alpha_out=0.1, hierarchy="enforce")`` (validation, data hash, alias
+check, elimination, final QR fit, ANOVA, fit statistics, coefficient table, model object
+with exact actual-unit coefficients, steps) — against a naive loop that refits statsmodels
+OLS after every removal and applies the same rule (least significant eligible term with
+p > alpha_out, hierarchy enforced). All must end with the same terms.
 
-Run: ``.venv/bin/python bench/fit.py [--repeat 5]``
+The per-run diagnostics table is built on first access of ``FitResult.diagnostics``; the
+line "complete rsm.fit + .diagnostics" times the call plus that access.
+
+The variants are run interleaved (one of each per repetition) so that load from other
+processes hits them alike; medians of wall time (and of process CPU time, which is less
+sensitive to a busy machine) are printed with the ratios naive/ours. BLAS threads are
+pinned to one (unless OMP_NUM_THREADS is set): with tiny matrices thread hand-offs would
+dominate both sides.
+
+Run: ``.venv/bin/python bench/fit.py [--repeat 15]``
 """
 
 from __future__ import annotations
@@ -51,6 +59,13 @@ def ours(factors, data):
                    hierarchy="enforce").terms
 
 
+def ours_with_diagnostics(factors, data):
+    res = rsm.fit(data, "zeta", factors, model="cubic", select="backward", alpha_out=0.1,
+                  hierarchy="enforce")
+    res.diagnostics  # noqa: B018 - built on first access
+    return res.terms
+
+
 def ours_elimination(space, y):
     sel = select_terms(space, y, "backward", alpha_out=0.1, hierarchy="enforce")
     return [space.term_labels[i] for i in sel.keep]
@@ -73,38 +88,54 @@ def naive_statsmodels(X, y, alpha_out=0.1):
         active.remove(best[1])
 
 
-def median_time(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times)), out
+def timed(fn):
+    wall, cpu = time.perf_counter(), time.process_time()
+    out = fn()
+    return time.perf_counter() - wall, time.process_time() - cpu, out
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=7, help="timed repetitions (median)")
+    parser.add_argument("--repeat", type=int, default=15, help="timed repetitions (median)")
     args = parser.parse_args()
     factors, data, x, y = make_problem()
+    # both eliminations start from the same model matrix, built once outside the timing
+    space = build(x, np.zeros((len(x), 0)), NAMES, "cubic")
+    X = model_matrix(x, model_terms("cubic", NAMES))
+    variants = {
+        "naive": lambda: naive_statsmodels(X, y),
+        "elimination": lambda: ours_elimination(space, y),
+        "fit": lambda: ours(factors, data),
+        "fit+diagnostics": lambda: ours_with_diagnostics(factors, data),
+    }
+    wall: dict[str, list[float]] = {k: [] for k in variants}
+    cpu: dict[str, list[float]] = {k: [] for k in variants}
+    terms = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        ours(factors, data)  # warm-up (imports, caches)
-        t_ours, terms_ours = median_time(lambda: ours(factors, data), args.repeat)
-        # both eliminations start from the same model matrix, built once outside the timing
-        space = build(x, np.zeros((len(x), 0)), NAMES, "cubic")
-        X = model_matrix(x, model_terms("cubic", NAMES))
-        t_elim, terms_elim = median_time(lambda: ours_elimination(space, y), args.repeat)
-        t_naive, terms_naive = median_time(lambda: naive_statsmodels(X, y), args.repeat)
-    assert terms_ours == terms_naive == terms_elim, (terms_ours, terms_elim, terms_naive)
-    steps = len(model_terms("cubic", NAMES)) - len(terms_ours)
+        for fn in variants.values():
+            fn()  # warm-up (imports, caches)
+        for _ in range(args.repeat):
+            for name, fn in variants.items():
+                w, c, terms[name] = timed(fn)
+                wall[name].append(w)
+                cpu[name].append(c)
+    assert len({tuple(t) for t in terms.values()}) == 1, terms
+    steps = len(model_terms("cubic", NAMES)) - len(terms["fit"])
+    med = {k: float(np.median(v)) for k, v in wall.items()}
+    med_cpu = {k: float(np.median(v)) for k, v in cpu.items()}
     print(f"backward elimination, full cubic in 5 factors (56 terms), 70-run D-optimal design: "
-          f"{steps} removals, {len(terms_ours)} terms kept")
-    print(f"naive statsmodels refit loop       : {t_naive * 1e3:8.2f} ms")
-    print(f"ours, elimination (select_terms)   : {t_elim * 1e3:8.2f} ms")
-    print(f"ours, complete rsm.fit             : {t_ours * 1e3:8.2f} ms")
-    print(f"speed-up, elimination (naive/ours) : {t_naive / t_elim:8.1f}x")
-    print(f"speed-up, complete fit (naive/ours): {t_naive / t_ours:8.1f}x")
+          f"{steps} removals, {len(terms['fit'])} terms kept; median of {args.repeat} "
+          "interleaved runs (wall | process CPU)")
+    rows = [("naive statsmodels refit loop", "naive"),
+            ("ours, elimination (select_terms)", "elimination"),
+            ("ours, complete rsm.fit", "fit"),
+            ("ours, complete rsm.fit + .diagnostics", "fit+diagnostics")]
+    for label, key in rows:
+        print(f"{label:38s}: {med[key] * 1e3:8.2f} ms | {med_cpu[key] * 1e3:8.2f} ms")
+    for label, key in rows[1:]:
+        print(f"speed-up, {label[6:]:28s} (naive/ours): {med['naive'] / med[key]:6.1f}x | "
+              f"{med_cpu['naive'] / med_cpu[key]:6.1f}x")
 
 
 if __name__ == "__main__":
