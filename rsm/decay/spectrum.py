@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import butter, sosfiltfilt
 
 
 def uniform(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -57,20 +56,28 @@ def dominant_frequency(t: np.ndarray, x: np.ndarray) -> float:
 def decimated(
     t: np.ndarray, x: np.ndarray, f0: float, per_cycle: float = 16.0
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Zero-phase low-pass at 4·f0 and keep every q-th sample (≥ ``per_cycle`` per cycle).
+    """Running mean, then means of consecutive blocks of q samples (≥ ``per_cycle``
+    blocks per cycle of f0).
 
-    Only used for start values (pencil poles); final fits use the raw samples.
+    Both are linear time-invariant filters, so a damped mode keeps its
+    pole (σ, ω_d) exactly — only its amplitude and phase change — while white
+    noise drops by √q. Only used for start values (pencil poles); final fits
+    use the raw samples.
 
     Examples
     --------
     >>> t = np.arange(0, 2, 0.001)
     >>> len(decimated(t, np.cos(2 * np.pi * 5 * t), 5.0)[0])
-    167
+    165
     """
     tu, xu = uniform(t, x)
     fs = 1.0 / float(tu[1] - tu[0])
     q = min(int(fs // (per_cycle * f0)), xu.size // 32)  # keep ≥ 32 samples
     if q < 2:
         return tu, xu
-    sos = butter(4, 4 * f0 / (0.5 * fs), output="sos")
-    return tu[::q], sosfiltfilt(sos, xu)[::q]
+    # A running mean before the block mean: sinc² response, sidelobes below −26 dB,
+    # so a higher mode does not alias into the band of the decimated record.
+    box = np.ones(q) / q
+    ts, xs = np.convolve(tu, box, mode="valid"), np.convolve(xu, box, mode="valid")
+    n = xs.size // q * q
+    return ts[:n].reshape(-1, q).mean(axis=1), xs[:n].reshape(-1, q).mean(axis=1)
