@@ -1,4 +1,4 @@
-"""``drillrsm design``: the README's main command, every kind, --help, errors, no overwrite."""
+"""``drillrsm design``: the README tour's command, every kind, --help, errors, no overwrite."""
 
 import re
 import shlex
@@ -15,25 +15,31 @@ FACTORS = ["--factor", "dmin:0:36.5:mm", "--factor", "tau:0:10:Pa", "--factor",
            "kappa:0:2:Pa.s^n", "--factor", "rho:800:1500:kg/m^3", "--factor", "v:0:1.5:m/s"]
 
 
-def readme_main_command() -> list[str]:
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    line = re.search(r"\.venv/bin/drillrsm (design .*)", text).group(1)
-    return shlex.split(line)
+def readme_tour_design_command(output: Path) -> list[str]:
+    """The README tour's ``drillrsm design ccd`` command (continuation lines joined), with its
+    ``-o`` pointed at ``output``."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8").replace("\\\n", " ")
+    line = re.search(r"^drillrsm (design ccd .*)$", text, flags=re.MULTILINE).group(1)
+    argv = shlex.split(line)
+    argv[argv.index("-o") + 1] = str(output)
+    return argv
 
 
-def test_readme_command_writes_the_48_run_face_centred_ccd(tmp_path, monkeypatch, capsys):
-    monkeypatch.chdir(tmp_path)
-    argv = readme_main_command()
+def test_readme_tour_design_writes_the_48_run_face_centred_ccd(tmp_path, capsys):
+    argv = readme_tour_design_command(tmp_path / "runs.csv")
     assert main(argv) == 0
     out = capsys.readouterr().out
+    # 5 factors, face-centred: 2^5 cube + 2*5 axial runs (Montgomery, Design and Analysis of
+    # Experiments, 8th ed., §11.4.2) + the 6 default centre points = 48, the paper's design.
     assert "kind: central-composite" in out and "runs: 48" in out and "alpha: 1" in out
-    assert "run sheet: design-output/runs.csv" in out
-    sheet = pd.read_csv(tmp_path / "design-output" / "runs.csv")
+    assert f"run sheet: {tmp_path / 'runs.csv'}" in out
+    sheet = pd.read_csv(tmp_path / "runs.csv")
     assert len(sheet) == 48 and list(sheet.columns[3:]) == ["dmin", "tau", "kappa", "rho", "v"]
-    d = rsm.Design.load(tmp_path / "design-output" / "runs.csv")
+    d = rsm.Design.load(tmp_path / "runs.csv")
     assert d.seed == 2022 and d.factors[3].unit == "kg/m^3"
-    # --force is in the README command, so running it again succeeds.
-    assert main(argv) == 0
+    # The tour command has no --force, so running it again refuses to overwrite.
+    assert main(argv) == 2
+    assert "exists" in capsys.readouterr().err
 
 
 def test_refuses_to_overwrite_without_force(tmp_path, capsys):
