@@ -1,11 +1,11 @@
-"""The published models (paper Eq. 6 and Eq. 7) as the case study uses them: d_min in mm.
+"""The published ζ model (paper Eq. 6) as the case study uses it: d_min in mm.
 
-Both come from the bundled ``datasets/models/*.json`` (coefficients from
+It comes from the bundled ``datasets/models/zeta_eq6.json`` (coefficients from
 Galagedarage Don & Rideout 2022, signs confirmed against the authors' 20-sim
-files; see datasets/README.md). Those files declare d_min in **mm**: with
+files; see datasets/README.md). That file declares d_min in **mm**: with
 metres the eccentricity terms would change ζ by only ~0.01 percentage points
 over the gap, contradicting the paper's emphasis on eccentricity. The
-loaders check that unit, so a file that says otherwise is refused rather
+loader checks that unit, so a file that says otherwise is refused rather
 than silently reinterpreted.
 
 Examples
@@ -42,8 +42,3 @@ def _load_mm(name: str) -> ResponseModel:
 def zeta_eq6_mm() -> ResponseModel:
     """Eq. 6: lateral damping ratio ζ in percent (24 terms), d_min in mm."""
     return _load_mm("models/zeta_eq6")
-
-
-def drag_eq7_mm() -> ResponseModel:
-    """Eq. 7: axial drag force per element in N (inverse square root, k = 6), d_min in mm."""
-    return _load_mm("models/drag_eq7")
