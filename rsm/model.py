@@ -197,6 +197,21 @@ class ResponseModel:
 
     @classmethod
     def from_dict(cls, d: Mapping, source: str = "<dict>") -> ResponseModel:
+        """Build a model from its JSON form, checking the shape of every field.
+
+        ``source`` (usually the file name) prefixes every error message.
+
+        >>> m = ResponseModel.from_dict({
+        ...     "schema": "drillrsm.model/1", "response": {"name": "y", "unit": "N"},
+        ...     "factors": [{"name": "x", "low": 0, "high": 1, "unit": "m"}],
+        ...     "coefficients": {"actual": {"Intercept": 1.0, "x": 2.0}}})
+        >>> m.terms
+        ('Intercept', 'x')
+        >>> ResponseModel.from_dict({"schema": "drillrsm.model/1", "response": "y"}, "m.json")
+        Traceback (most recent call last):
+        ...
+        rsm.errors.RsmError: m.json: field 'response' must be a JSON object ...
+        """
         if not isinstance(d, Mapping):
             raise RsmError(f"{source}: a model file must hold a JSON object")
         if d.get("schema") != SCHEMA_ID:
@@ -205,25 +220,44 @@ class ResponseModel:
                 "(see rsm/schemas/model.schema.json)"
             )
         try:
-            resp = d["response"]
-            coeffs = d["coefficients"]
-            cov = d.get("covariance_coded")
+            resp = _field(d, "response", Mapping, '{"name": "zeta", "unit": "%"}')
+            coeffs = _field(d, "coefficients", Mapping, '{"actual": {"Intercept": 1.0, ...}}')
+            factors = _field(d, "factors", list, '[{"name": "tau", "low": 0, "high": 10, ...}]')
+            for i, f in enumerate(factors):
+                if not isinstance(f, Mapping):
+                    raise RsmError(f"field 'factors[{i}]' must be a JSON object, got {f!r}")
+            name = _field(resp, "name", str, '"zeta"', where="response.")
+            unit = _field(resp, "unit", str, '"%"', where="response.", required=False) or ""
+            tr = _field(resp, "transform", Mapping, '{"kind": "inverse-sqrt", "k": 6}',
+                        where="response.", required=False)
+            coded = _field(coeffs, "coded", Mapping, "{term: value}", "coefficients.", False)
+            actual = _field(coeffs, "actual", Mapping, "{term: value}", "coefficients.", False)
+            terms = _field(d, "terms", list, '["Intercept", "tau", ...]', required=False)
+            cov = _field(d, "covariance_coded", list, "[[...], ...]", required=False)
+            try:
+                transform = Transform.from_dict(tr)
+            except (TypeError, ValueError) as exc:
+                if isinstance(exc, RsmError):
+                    raise
+                raise RsmError(f"field 'response.transform' is malformed: {exc}") from exc
+            try:
+                covariance = None if cov is None else tuple(tuple(map(float, r)) for r in cov)
+            except (TypeError, ValueError) as exc:
+                raise RsmError("field 'covariance_coded' must be a matrix of numbers") from exc
             return cls(
-                factors=tuple(Factor.from_dict(f) for f in d["factors"]),
-                response=resp["name"],
-                response_unit=resp.get("unit", ""),
-                transform=Transform.from_dict(resp.get("transform")),
-                terms=tuple(d.get("terms") or coeffs.get("coded") or coeffs["actual"]),
-                coefficients_coded=coeffs.get("coded"),
-                coefficients_actual=coeffs.get("actual"),
-                covariance_coded=None if cov is None else tuple(tuple(map(float, r)) for r in cov),
-                statistics=d.get("statistics") or {},
-                provenance=d.get("provenance") or {},
-                citation=d.get("citation"),
-                notes=d.get("notes"),
+                factors=tuple(Factor.from_dict(f) for f in factors),
+                response=name,
+                response_unit=unit,
+                transform=transform,
+                terms=tuple(terms or coded or actual or ()),
+                coefficients_coded=coded,
+                coefficients_actual=actual,
+                covariance_coded=covariance,
+                statistics=_field(d, "statistics", Mapping, "{...}", required=False) or {},
+                provenance=_field(d, "provenance", Mapping, "{...}", required=False) or {},
+                citation=_field(d, "citation", str, '"..."', required=False),
+                notes=_field(d, "notes", str, '"..."', required=False),
             )
-        except KeyError as exc:
-            raise RsmError(f"{source}: missing key {exc.args[0]!r} in the model file") from exc
         except RsmError as exc:
             raise RsmError(f"{source}: {exc}") from exc
 
@@ -247,6 +281,20 @@ class ResponseModel:
         """SHA-256 of the canonical JSON of this model (stable identity for caches)."""
         text = json.dumps(self.to_dict(), sort_keys=True, allow_nan=False)
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _field(d: Mapping, key: str, kind: type, example: str, where: str = "",
+           required: bool = True):
+    """``d[key]`` checked against ``kind``; None when optional and absent or null."""
+    value = d.get(key)
+    if value is None:
+        if required:
+            raise RsmError(f"missing key '{where}{key}' in the model file, e.g. {example}")
+        return None
+    if not isinstance(value, kind):
+        what = {Mapping: "a JSON object", list: "a JSON list", str: "a string"}[kind]
+        raise RsmError(f"field '{where}{key}' must be {what} like {example}, got {value!r}")
+    return value
 
 
 def _normalise(coeffs: Mapping[str, float], names: Sequence[str], which: str) -> dict[str, float]:

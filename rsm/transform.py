@@ -77,7 +77,15 @@ class Transform:
         return self.kind == "none" and self.k == 0.0
 
     def check_domain(self, y, name: str = "response") -> None:
-        """Raise :class:`RsmError` when the transform is undefined for some ``y``."""
+        """Raise :class:`RsmError` when the transform is undefined for some ``y``.
+
+        The message counts rows from 1 (the first data row is row 1).
+
+        >>> Transform("ln").check_domain([2.0, -1.0], name="F")
+        Traceback (most recent call last):
+        ...
+        rsm.errors.RsmError: transform 'ln' needs F + k > 0, but data row 2 has F + k = -1; ...
+        """
         if self.kind == "none":
             return
         y = np.asarray(y, dtype=float) + self.k
@@ -86,8 +94,8 @@ class Transform:
         if bad.size:
             need = "> 0" if strict else ">= 0"
             raise RsmError(
-                f"transform {self.kind!r} is undefined for {name} + k {need} fails at row "
-                f"{int(bad[0])} ({name} + k = {y[bad[0]]:g}); choose a constant k > "
+                f"transform {self.kind!r} needs {name} + k {need}, but data row {int(bad[0]) + 1} "
+                f"has {name} + k = {y[bad[0]]:g}; choose a constant k > "
                 f"{-float(np.min(y - self.k)):g} or another transform"
             )
 

@@ -70,15 +70,31 @@ def test_transformed_model_back_transforms():
     assert m.predict({"x": [1.0]})[0] == pytest.approx(1 / 0.4**2 - 6)
 
 
+GOOD = {"schema": "drillrsm.model/1", "response": {"name": "Yield", "unit": "%"},
+        "factors": [{"name": "x", "low": 0, "high": 1}],
+        "coefficients": {"actual": {"Intercept": 1.0, "x": 2.0}}}
+
+
 @pytest.mark.parametrize("bad, match", [
     ({"schema": "other"}, "schema"),
     ({"schema": "drillrsm.model/1"}, "missing key"),
+    ({**GOOD, "response": "Yield"}, "'response' must be a JSON object"),
+    ({**GOOD, "factors": {"x": 1}}, "'factors' must be a JSON list"),
+    ({**GOOD, "factors": [3]}, r"'factors\[0\]' must be a JSON object"),
+    ({**GOOD, "coefficients": [1, 2]}, "'coefficients' must be a JSON object"),
+    ({**GOOD, "coefficients": {"actual": {"Intercept": "one"}}}, "not a number"),
+    ({**GOOD, "response": {"name": "Yield", "transform": {"kind": "ln", "k": "six"}}},
+     "response.transform"),
+    ({**GOOD, "covariance_coded": [["a"]]}, "covariance_coded"),
+    ({**GOOD, "factors": [{"name": "x", "low": "a", "high": 1}]}, "must be numbers"),
 ])
 def test_bad_model_files_name_the_problem(tmp_path, bad, match):
     p = tmp_path / "bad.json"
     p.write_text(json.dumps(bad))
-    with pytest.raises(RsmError, match=match):
+    with pytest.raises(RsmError, match=match) as exc:
         ResponseModel.load(p)
+    assert str(exc.value).startswith(str(p))
+    assert ResponseModel.from_dict(GOOD).predict({"x": [1.0]})[0] == 3.0
 
 
 def test_coefficients_must_match_terms():

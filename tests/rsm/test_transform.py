@@ -31,7 +31,7 @@ def test_labels_match_design_expert_equations():
 
 
 def test_domain_errors_name_the_row_and_fix():
-    with pytest.raises(RsmError, match=r"row 2 .*k >"):
+    with pytest.raises(RsmError, match=r"data row 3 has .*k >"):
         Transform("ln").check_domain([1.0, 2.0, -0.5])
     Transform("ln", k=1).check_domain([1.0, 2.0, -0.5])
     with pytest.raises(RsmError, match="unknown transform"):
