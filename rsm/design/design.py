@@ -269,14 +269,29 @@ class Design:
 
         The JSON is the record; the run sheet beside it must still agree with it
         (same rows, same settings), so an edited sheet is caught, not trusted.
+        Every error names the file it is about.
         """
         csv_path, json_path = sheet_paths(path)
         if not json_path.exists():
             raise RsmError(f"{json_path} not found; a design is saved as a CSV plus this file")
         try:
-            design = cls.from_dict(json.loads(json_path.read_text(encoding="utf-8")))
+            d = json.loads(json_path.read_text(encoding="utf-8"))
         except json.JSONDecodeError as exc:
-            raise RsmError(f"{json_path}: not valid JSON ({exc})") from exc
+            raise RsmError(
+                f"{json_path}: not valid JSON (line {exc.lineno}, column {exc.colno})"
+            ) from exc
+        if not isinstance(d, dict):
+            raise RsmError(
+                f"{json_path}: a design file holds a JSON object, got {type(d).__name__}"
+            )
+        try:
+            design = cls.from_dict(d)
+        except RsmError as exc:
+            raise RsmError(f"{json_path}: {exc}") from exc
+        except (TypeError, ValueError, AttributeError) as exc:
+            raise RsmError(
+                f"{json_path}: malformed design file ({exc}); save the design again"
+            ) from exc
         if csv_path.exists():
             _check_sheet(design, csv_path)
         return design
@@ -292,7 +307,12 @@ def sheet_paths(path: str | os.PathLike) -> tuple[Path, Path]:
 
 
 def _check_sheet(design: Design, csv_path: Path) -> None:
-    sheet = pd.read_csv(csv_path)
+    try:
+        sheet = pd.read_csv(csv_path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise RsmError(
+            f"{csv_path}: cannot read the run sheet ({exc}); save the design again"
+        ) from exc
     expected = design.to_frame()
     missing = [c for c in expected.columns if c not in sheet.columns]
     if missing:
@@ -307,15 +327,15 @@ def _check_sheet(design: Design, csv_path: Path) -> None:
         raise RsmError(f"{csv_path}: std_order must hold 1..{len(expected)} once each")
     by_std = expected.set_index("std_order")
     for col in expected.columns[1:]:
-        a = sheet[col].to_numpy(dtype=float)
+        a = pd.to_numeric(sheet[col], errors="coerce").to_numpy(dtype=float)
         b = by_std.loc[sheet["std_order"], col].to_numpy(dtype=float)
         bad = np.flatnonzero(~np.isclose(a, b, rtol=1e-9, atol=1e-12))
         if bad.size:
             row = int(bad[0])
             raise RsmError(
                 f"{csv_path}: line {row + 2} (std_order {sheet['std_order'].iloc[row]}), "
-                f"column {col!r} is {a[row]!r} but the design says {b[row]!r}; the run sheet "
-                "was edited — save the design again"
+                f"column {col!r} is {str(sheet[col].iloc[row])!r} but the design says "
+                f"{b[row]:.10g}; the run sheet was edited — save the design again"
             )
 
 

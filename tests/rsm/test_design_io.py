@@ -96,6 +96,45 @@ def test_edited_sheet_and_missing_json_are_caught(tmp_path):
         rsm.Design.load(csv)
 
 
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d.pop("kind"), "design file lacks the key 'kind'"),
+    (lambda d: d.update(format="drillrsm.model/1"), "not a design file: format is"),
+    (lambda d: d.update(run_order=[1] * 15), "run_order must be a permutation"),
+    (lambda d: d.update(coded="x"), "malformed design file"),
+])
+def test_design_file_errors_name_the_json_path(tmp_path, edit, message):
+    csv, meta = rsm.box_behnken(FIVE[:3], seed=1).save(tmp_path / "runs.csv")
+    d = json.loads(meta.read_text())
+    edit(d)
+    meta.write_text(json.dumps(d))
+    for file in (csv, meta):
+        with pytest.raises(rsm.RsmError) as exc:
+            rsm.Design.load(file)
+        assert str(exc.value).startswith(f"{meta}: {message}")
+
+
+def test_unreadable_json_and_sheet_name_their_path(tmp_path):
+    csv, meta = rsm.box_behnken(FIVE[:3], seed=1).save(tmp_path / "runs.csv")
+    text = meta.read_text()
+    meta.write_text("[1, 2]")
+    with pytest.raises(rsm.RsmError, match=r"runs\.design\.json: a design file holds a JSON "
+                       "object, got list"):
+        rsm.Design.load(csv)
+    meta.write_text(text[:-20])
+    with pytest.raises(rsm.RsmError, match=r"runs\.design\.json: not valid JSON \(line"):
+        rsm.Design.load(csv)
+    meta.write_text(text)
+    csv.write_bytes(b"\xff\xfe\x00garbage")
+    with pytest.raises(rsm.RsmError, match=r"runs\.csv: cannot read the run sheet"):
+        rsm.Design.load(csv)
+    sheet = rsm.Design.from_dict(json.loads(text)).to_frame().astype({"tau": object})
+    sheet.loc[0, "tau"] = "x"
+    sheet.to_csv(csv, index=False)
+    with pytest.raises(rsm.RsmError, match=r"runs\.csv: line 2 \(std_order \d+\), column 'tau' "
+                       "is 'x' but the design says"):
+        rsm.Design.load(csv)
+
+
 def test_design_rejects_inconsistent_parts():
     with pytest.raises(rsm.RsmError, match="permutation"):
         rsm.Design(factors=tuple(FIVE[:1]), coded=[[0.0], [1.0]], block=[1, 1],
