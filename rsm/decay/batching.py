@@ -35,7 +35,7 @@ from rsm.fileio import write_text_atomic
 
 RUN_COLUMNS = ("run", "run_id", "id", "run_order", "std_order")
 #: result columns placed right after the run-sheet columns
-FIRST = ("zeta", "f_n")
+FIRST = ("zeta", "zeta_percent", "f_n")
 
 
 def normalise_id(value) -> str:

@@ -14,7 +14,8 @@ from rsm.decay.trace import Trace
 
 #: columns of :meth:`DecayResult.to_dict`, in order
 COLUMNS = (
-    "zeta", "zeta_stderr", "f_n", "f_d", "omega_n", "delta", "zeta_logdec", "method",
+    "zeta", "zeta_percent", "zeta_stderr", "f_n", "f_d", "omega_n", "delta", "zeta_logdec",
+    "method",
     "n_cycles", "samples_per_cycle", "snr_db", "amplitude", "offset", "drift", "start", "end",
     "n_modes", "coulomb_decrement", "unit", "flags",
 )
@@ -75,7 +76,11 @@ class DecayResult:
 
     def to_dict(self) -> dict[str, Any]:
         """Flat row for a table; ``flags`` joined with ``";"``."""
-        row = {k: getattr(self, k) for k in COLUMNS if k not in ("n_modes", "flags")}
+        row = {k: getattr(self, k) for k in COLUMNS
+               if k not in ("zeta_percent", "n_modes", "flags")}
+        # Published damping models (the paper's Eq. 6) are in percent of critical;
+        # both columns travel so a fit can use either without a unit slip.
+        row["zeta_percent"] = 100.0 * self.zeta
         row["n_modes"] = len(self.modes)
         row["flags"] = ";".join(self.flags)
         return {k: row[k] for k in COLUMNS}

@@ -38,8 +38,10 @@ def runs(tmp_path):
 def test_batch_joins_run_sheet_and_keeps_going(runs):
     files = sorted(runs.glob("run_*.out"))
     table = batch(files, runs=runs / "runs.csv", match=r"run_(\d+)", run_column="std_order")
-    assert list(table.columns[:7]) == ["std_order", "run_order", "block", "tau", "rho", "zeta",
-                                       "f_n"]
+    assert list(table.columns[:8]) == ["std_order", "run_order", "block", "tau", "rho", "zeta",
+                                       "zeta_percent", "f_n"]
+    assert table["zeta_percent"].to_numpy() == pytest.approx(100 * table["zeta"].to_numpy(),
+                                                             nan_ok=True)
     ok = table[table["error"] == ""]
     assert dict(zip(ok["std_order"].astype(int), ok["zeta"], strict=True)) == pytest.approx(ZETAS)
     bad = table[table["std_order"] == "4"].iloc[0]
