@@ -31,21 +31,22 @@ def register(subparsers) -> None:
         "(CSV) plus <stem>.design.json beside it. Choose the KIND, then see KIND --help.",
     )
     kinds = parser.add_subparsers(dest="kind", metavar="KIND", required=True)
-    common = _common_options()
     for name, text in KINDS.items():
+        common = _common_options(FACTOR_HELP + _FACTOR_NOTE.get(name, ""))
         sub = kinds.add_parser(name, parents=[common], help=text, description=f"Build a {text}.")
         _KIND_OPTIONS[name](sub)
         sub.set_defaults(func=run)
 
 
-def _common_options() -> argparse.ArgumentParser:
+FACTOR_HELP = ("a factor with its low/high (coded -1/+1) levels and unit, e.g. tau:0:10:Pa; "
+               "repeat once per factor, in column order")
+_FACTOR_NOTE = {"optimal": "; with --augment, default the augmented design's factors"}
+
+
+def _common_options(factor_help: str) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(add_help=False)
-    p.add_argument(
-        "--factor", action="append", default=[], metavar="NAME:LOW:HIGH[:UNIT]",
-        help="a factor with its low/high (coded -1/+1) levels and unit, e.g. tau:0:10:Pa; "
-        "repeat once per factor, in column order (optimal --augment: default the "
-        "augmented design's factors)",
-    )
+    p.add_argument("--factor", action="append", default=[], metavar="NAME:LOW:HIGH[:UNIT]",
+                   help=factor_help)
     p.add_argument("-o", "--output", required=True, metavar="runs.csv",
                    help="run sheet CSV to write; <stem>.design.json is written beside it")
     p.add_argument("--force", action="store_true",
@@ -85,16 +86,19 @@ def _ccd_options(p: argparse.ArgumentParser) -> None:
                    "default 5 for 2 factors, 6 otherwise, (3,3) when blocked")
     p.add_argument("--blocks", action="store_true",
                    help="two blocks: cube with its centres, axial points with theirs")
-    p.add_argument("--replicates", type=int, default=1, help="copies of the whole design")
+    p.add_argument("--replicates", type=int, default=1,
+                   help="copies of the whole design (default 1)")
 
 
 def _factorial_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--levels", type=int, default=2, help="levels per factor (full factorial)")
+    p.add_argument("--levels", type=int, default=2,
+                   help="levels per factor (full factorial; default 2)")
     p.add_argument("--fraction", default=None,
                    help="resolution (III, IV, V, ...) for the smallest such fraction, or "
-                   "generators such as 'D=A*B*C'; two-level only")
-    p.add_argument("--center", type=int, default=0, help="centre points")
-    p.add_argument("--replicates", type=int, default=1, help="copies of the whole design")
+                   "generators such as 'D=A*B*C'; two-level only; default the full factorial")
+    p.add_argument("--center", type=int, default=0, help="centre points (default 0)")
+    p.add_argument("--replicates", type=int, default=1,
+                   help="copies of the whole design (default 1)")
 
 
 def _optimal_options(p: argparse.ArgumentParser) -> None:
@@ -104,7 +108,8 @@ def _optimal_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--runs", type=int, required=True,
                    help="total number of runs (including those of --augment)")
     p.add_argument("--criterion", default="D", choices=("D", "I"),
-                   help="D: maximise det(X'X); I: minimise the average prediction variance")
+                   help="D: maximise det(X'X); I: minimise the average prediction variance "
+                   "(default D)")
     p.add_argument("--augment", default=None, metavar="runs.csv",
                    help="existing design (run sheet or .design.json) to augment; its runs are "
                    "kept and the new runs form a new block")

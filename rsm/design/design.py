@@ -192,6 +192,8 @@ class Design:
             lines.append(f"face: {self.info['face']}")
         if self.generators:
             lines.append(f"generators: {self.generators} (resolution {self.resolution})")
+            lines.append("aliases (main effects and two-factor interactions):")
+            lines.extend(f"  {chain}" for chain in self.aliases)
         if self.center_points:
             lines.append("centre points per block: " + ", ".join(map(str, self.center_points)))
         labels = {"criterion": "criterion", "model_size": "model parameters",

@@ -58,7 +58,13 @@ def test_each_kind(tmp_path, capsys):
     f = str(tmp_path / "f.csv")
     assert main(["design", "factorial", *FACTORS, "--fraction", "V", "--no-randomize",
                  "-o", f]) == 0
-    assert "resolution 5" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "resolution 5" in out
+    # 2^(5-1) with v = dmin*tau*kappa*rho (I = dmin*tau*kappa*rho*v): each main effect is aliased
+    # with a four-factor interaction and each 2FI with a three-factor one (Montgomery, Design and
+    # Analysis of Experiments, 8th ed., §8.2).
+    assert "aliases (main effects and two-factor interactions):" in out
+    assert "  dmin = tau*kappa*rho*v" in out and "  dmin*tau = kappa*rho*v" in out
     assert pd.read_csv(f)["run_order"].tolist() == list(range(1, 17))
     b = str(tmp_path / "b.csv")
     assert main(["design", "bbd", *FACTORS[:8], "--blocks", "-o", b]) == 0
@@ -115,3 +121,9 @@ def test_help_documents_every_option(kind, capsys):
     text = capsys.readouterr().out
     for option in ("--factor", "--output", "--force", "--seed", "--no-randomize"):
         assert option in text
+    assert ("--augment" in text) == (kind == "optimal")
+    defaults = {"factorial": ["levels per factor (full factorial; default 2)",
+                              "centre points (default 0)"],
+                "optimal": ["(default D)"]}
+    for phrase in defaults.get(kind, []):
+        assert phrase in " ".join(text.split())
