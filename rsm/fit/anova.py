@@ -36,9 +36,11 @@ def pure_error(
     coded: np.ndarray, block_labels: np.ndarray | None, z: np.ndarray
 ) -> tuple[float, int]:
     """Pure-error SS and df: residual of blocks + one mean per distinct factor setting."""
-    # + 0.0 makes -0.0 and 0.0 one setting
-    keys = np.round(coded, 9) + 0.0
-    settings = np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
+    # one code per distinct rounded row, in order of appearance (+ 0.0 turns -0.0 into 0.0,
+    # so equal settings have equal bytes)
+    first: dict[bytes, int] = {}
+    keys = np.ascontiguousarray(np.round(coded, 9) + 0.0)
+    settings = np.array([first.setdefault(row.tobytes(), len(first)) for row in keys])
     if block_labels is None:
         # the least-squares fit of one mean per setting, in closed form
         counts = np.bincount(settings)
@@ -116,8 +118,10 @@ def fit_statistics(
     Design-Expert); ``"total"`` by the corrected total (older versions).
     PRESS and Pred R² are None when a run has leverage 1.
     """
-    ss_model, df_model = table.at["Model", "SS"], int(table.at["Model", "df"])
-    ss_res, df_res = table.at["Residual", "SS"], int(table.at["Residual", "df"])
+    ss_col = dict(zip(table.index, table["SS"].tolist(), strict=True))
+    df_col = dict(zip(table.index, table["df"].tolist(), strict=True))
+    ss_model, df_model = ss_col["Model"], int(df_col["Model"])
+    ss_res, df_res = ss_col["Residual"], int(df_col["Residual"])
     ms_res = ss_res / df_res
     std_dev = math.sqrt(ms_res)
     mean = float(np.mean(z))
@@ -129,7 +133,7 @@ def fit_statistics(
     note = ""
     if np.all(leverage < 1 - LEVERAGE_ONE):
         press = float(np.sum((resid / (1 - leverage)) ** 2))
-        base = denom if pred_r2_base == "model" else table.at["Cor Total", "SS"]
+        base = denom if pred_r2_base == "model" else ss_col["Cor Total"]
         pred = 1 - press / base if base > 0 else math.nan
     else:
         runs = (np.flatnonzero(leverage >= 1 - LEVERAGE_ONE) + 1).tolist()

@@ -84,10 +84,11 @@ def fit(
     if pred_r2_base not in ("model", "total"):
         raise RsmError(f"pred_r2_base must be 'model' or 'total', not {pred_r2_base!r}")
     blocks = fd.block_matrix()
+    names = fd.names
     if not (isinstance(model, str) and model.lower() == "reduced-cubic"):
-        wanted = candidate_terms(model, fd.names)
-        check_runs(fd.n, len(wanted) + blocks.shape[1], [cached_label(t, fd.names) for t in wanted])
-    space = build(fd.coded, blocks, fd.names, model)
+        wanted = candidate_terms(model, names)
+        check_runs(fd.n, len(wanted) + blocks.shape[1], [cached_label(t, names) for t in wanted])
+    space = build(fd.coded, blocks, names, model)
     check_runs(fd.n, space.X.shape[1], space.labels)
     sel = select_terms(space, fd.z, select, alpha_in=alpha_in, alpha_out=alpha_out,
                        hierarchy=hierarchy)
@@ -144,10 +145,11 @@ def _coefficient_table(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,
     unscaled = ls.cov_unscaled()
     cols = [0, *(space.term_column(k) for k in range(1, len(space.terms)))]
     b, s = beta[cols], se[cols]
-    vif = [np.nan]
-    for j in cols[1:]:
-        centred = X[:, j] - X[:, j].mean()
-        vif.append(float(unscaled[j, j] * (centred @ centred)))
+    # column-major, so each column's mean is the same contiguous sum as X[:, j].mean()
+    terms_x = np.asfortranarray(X[:, cols[1:]])
+    centred = terms_x - terms_x.mean(axis=0)
+    vif = [np.nan] + [float(unscaled[j, j] * (centred[:, k] @ centred[:, k]))
+                      for k, j in enumerate(cols[1:])]
     with np.errstate(divide="ignore", invalid="ignore"):
         t = np.where(s > 0, b / s, np.nan)
     p = np.where(s > 0, 2 * scipy.special.stdtr(ls.df_resid, -np.abs(t)), np.nan)
