@@ -12,7 +12,8 @@ The per-run diagnostics table is built on first access of ``FitResult.diagnostic
 line "complete rsm.fit + .diagnostics" times the call plus that access.
 
 The variants are run interleaved (one of each per repetition) so that load from other
-processes hits them alike; medians of wall time (and of process CPU time, which is less
+processes hits them alike, each after a ``gc.collect()`` so that no variant pays for
+collecting another's garbage; medians of wall time (and of process CPU time, which is less
 sensitive to a busy machine) are printed with the ratios naive/ours. BLAS threads are
 pinned to one (unless OMP_NUM_THREADS is set): with tiny matrices thread hand-offs would
 dominate both sides.
@@ -23,6 +24,7 @@ Run: ``.venv/bin/python bench/fit.py [--repeat 15]``
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import time
 import warnings
@@ -89,6 +91,7 @@ def naive_statsmodels(X, y, alpha_out=0.1):
 
 
 def timed(fn):
+    gc.collect()  # the garbage of the previous variant is not this one's cost
     wall, cpu = time.perf_counter(), time.process_time()
     out = fn()
     return time.perf_counter() - wall, time.process_time() - cpu, out
