@@ -57,16 +57,64 @@ def factor_lines(model: ResponseModel, arguments: tuple[str, ...]) -> list[str]:
     return out
 
 
+#: Design-Expert's fit statistics with its labels, and the keys each may have in
+#: ``ResponseModel.statistics``: a fitted model keeps them under ``"fit_statistics"``,
+#: the published model files at top level with the paper's names (``R2``, ...).
+FIT_STATISTICS = (
+    (("std_dev",), "Std. Dev."),
+    (("mean",), "Mean"),
+    (("cv_percent",), "C.V. %"),
+    (("r2", "R2"), "R-Squared"),
+    (("adj_r2", "R2_adj"), "Adj R-Squared"),
+    (("pred_r2", "R2_pred"), "Pred R-Squared"),
+    (("press",), "PRESS"),
+    (("adeq_precision", "adequate_precision"), "Adeq Precision"),
+)
+
+
+def fit_statistic_lines(model: ResponseModel) -> list[str]:
+    """``label: value`` for each Design-Expert fit statistic the model records.
+
+    Examples
+    --------
+    >>> from rsm.factors import Factor
+    >>> m = ResponseModel(factors=(Factor("x", 0, 1),), response="y", terms=("Intercept",),
+    ...     coefficients_actual={"Intercept": 1.0},
+    ...     statistics={"fit_statistics": {"r2": 0.973, "press": 1.25}, "anova": []})
+    >>> fit_statistic_lines(m)
+    ['R-Squared: 0.973', 'PRESS: 1.25']
+    """
+    stats = dict(model.statistics)
+    nested = stats.get("fit_statistics")
+    if isinstance(nested, dict):
+        stats.update(nested)
+    out = []
+    for keys, label in FIT_STATISTICS:
+        values = [stats[k] for k in keys if _is_number(stats.get(k))]
+        if values:
+            out.append(f"{label}: {values[0]:.6g}")
+    return out
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 def provenance_lines(model: ResponseModel) -> list[str]:
-    """Model hash, fit statistics, provenance entries, citation, notes, generator and date."""
+    """Model hash, fit statistics, provenance entries, citation, notes, generator and date.
+
+    Only Design-Expert's fit statistics are listed (:func:`fit_statistic_lines`); the
+    ANOVA, coefficient table and selection steps stay in the model JSON.
+    """
     import rsm
 
     out = [f"model hash (sha256 of the model JSON): {model.data_hash()}"]
     for key, value in model.provenance.items():
         out.append(f"provenance {key}: {value}")
-    if model.statistics:
-        stats = ", ".join(f"{k} = {v}" for k, v in model.statistics.items())
-        out.append(f"fit statistics: {stats}")
+    stats = fit_statistic_lines(model)
+    if stats:
+        out.append("fit statistics (the full record is in the model JSON):")
+        out.extend(f"  {line}" for line in stats)
     if model.citation:
         out.append(f"citation: {model.citation}")
     if model.notes:
