@@ -274,8 +274,22 @@ class Solution:
     message: str | None = None
 
 
+_BANDS: dict[bytes, tuple[int, int]] = {}
+
+
 def band_structure(km, rng_seed: int = 0) -> tuple[int, int]:
-    """(kl, ku) of the Jacobian, from dense differences at two generic states."""
+    """(kl, ku) of the Jacobian, from dense differences at two generic states.
+
+    Memoised on the layout and on which parameters are zero (what can remove a coupling),
+    so a sweep over parameter values pays for it once.
+    """
+    key = km.lay.tobytes() + (km.par != 0.0).tobytes() + bytes([rng_seed])
+    if key not in _BANDS:
+        _BANDS[key] = _measure_band(km, rng_seed)
+    return _BANDS[key]
+
+
+def _measure_band(km, rng_seed: int) -> tuple[int, int]:
     n = km.n_states
     rng = np.random.default_rng(rng_seed)
     empty = np.zeros(0)
