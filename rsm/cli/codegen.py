@@ -40,8 +40,9 @@ def register(subparsers) -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--name", default=None,
-        help="module/function name (sanitised into an identifier); default: the output file "
-        "stem for python, the response name otherwise",
+        help="module/function name (sanitised into an identifier); default: the response name, "
+        "or for python the output file stem, which must be importable (bad-name.py and "
+        "class.py are refused) and which --name, if given, must equal",
     )
     p.add_argument(
         "--audit", action="store_true",
@@ -97,6 +98,8 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     import rsm.codegen as cg
+    from rsm.codegen.names import module_name
+    from rsm.errors import RsmError
     from rsm.fileio import write_text_atomic
     from rsm.model import ResponseModel
 
@@ -108,16 +111,24 @@ def run(args: argparse.Namespace) -> int:
         text = json.dumps(report.to_dict(), indent=2) if args.json else str(report)
         print(text, file=sys.stderr)
     to_stdout = args.output in ("-", "")
-    if args.target == "python":
-        name = args.name or ("model" if to_stdout else Path(args.output).stem)
-        source = cg.python_module(model, name, audit=report)
-    elif args.target == "latex":
-        source = cg.latex(model)
+    if args.target == "python" and not to_stdout:
+        name = module_name(args.output)
+        if args.name is not None and args.name != name:
+            raise RsmError(
+                f"--name {args.name!r} differs from {name!r}, the name {args.output} imports "
+                f"as; drop --name or write -o {Path(args.output).with_name(args.name + '.py')}"
+            )
+        path = cg.write_module(model, args.output, force=args.force, audit=report)
     else:
-        source = cg.TARGETS[args.target](model, name=args.name)
-    if to_stdout:
-        sys.stdout.write(source)
-    else:
+        if args.target == "python":
+            source = cg.python_module(model, args.name or "model", audit=report)
+        elif args.target == "latex":
+            source = cg.latex(model)
+        else:
+            source = cg.TARGETS[args.target](model, name=args.name)
+        if to_stdout:
+            sys.stdout.write(source)
+            return 0
         path = write_text_atomic(args.output, source, force=args.force)
-        print(f"wrote {path} ({args.target})", file=sys.stderr)
+    print(f"wrote {path} ({args.target})", file=sys.stderr)
     return 0

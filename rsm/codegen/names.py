@@ -22,9 +22,11 @@ Examples
 from __future__ import annotations
 
 import keyword
+import os
 import re
 import unicodedata
 from collections.abc import Iterable, Sequence
+from pathlib import Path
 
 from rsm.errors import RsmError
 
@@ -98,6 +100,44 @@ def identifier(name: str, what: str = "name") -> str:
     while text in RESERVED or text.startswith("__"):
         text = f"{text}_"
     return text
+
+
+#: Modules a generated Python module imports: a file of that name would import itself.
+PYTHON_IMPORTS = frozenset({"numpy", "numba", "math", "warnings"})
+
+
+def module_name(path: str | os.PathLike) -> str:
+    """The name a generated Python module file imports as: its stem, checked.
+
+    Raises :class:`RsmError` naming a usable file name when ``import <stem>`` would
+    fail (not an ASCII identifier, a Python keyword) or would find another module
+    (a stem such as ``numpy`` shadows what the generated code imports).
+
+    >>> module_name("out/drag_eq7.py")
+    'drag_eq7'
+    >>> module_name("bad-name.py")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    rsm.errors.RsmError: bad-name.py: 'bad-name' cannot be imported ...; name the file bad_name.py
+    """
+    p = Path(path)
+    stem = p.stem
+    if not (stem.isascii() and stem.isidentifier()):
+        why = "it is not an ASCII identifier"
+    elif keyword.iskeyword(stem):
+        why = "it is a Python keyword"
+    elif stem in PYTHON_IMPORTS:
+        why = "the generated code imports a module of that name"
+    else:
+        return stem
+    try:
+        suggestion = identifier(stem, "module name")
+    except RsmError:  # nothing usable in the stem (e.g. "-" or "ζ")
+        suggestion = "model"
+    raise RsmError(
+        f"{path}: {stem!r} cannot be imported as a module name ({why}); "
+        f"name the file {suggestion}{p.suffix or '.py'}"
+    )
 
 
 def unique_identifiers(names: Sequence[str], what: str = "factor") -> tuple[str, ...]:

@@ -42,7 +42,7 @@ from pathlib import Path
 from rsm.codegen.audit import AuditReport, resolve_box, transform_range
 from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines
 from rsm.codegen.expression import as_model, back_transform, horner, render
-from rsm.codegen.names import docstring_text, identifier, unique_identifiers
+from rsm.codegen.names import docstring_text, identifier, module_name, unique_identifiers
 from rsm.fileio import write_text_atomic
 from rsm.model import ResponseModel
 
@@ -252,6 +252,10 @@ def _docstring(m: ResponseModel, module: str, args: tuple[str, ...], audit) -> s
 
 def write_module(model, path: str | os.PathLike, force: bool = False,
                  audit: AuditReport | None = None) -> Path:
-    """Write :func:`python_module` atomically to ``path`` (module name = file stem)."""
-    p = Path(path)
-    return write_text_atomic(p, python_module(model, p.stem, audit=audit), force=force)
+    """Write :func:`python_module` atomically to ``path`` (module name = file stem).
+
+    Refuses (:class:`RsmError`, suggesting a file name) a path whose stem cannot be
+    imported as a module, e.g. ``bad-name.py`` or ``class.py``.
+    """
+    return write_text_atomic(path, python_module(model, module_name(path), audit=audit),
+                             force=force)

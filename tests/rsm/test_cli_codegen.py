@@ -53,3 +53,31 @@ def test_stdout_and_bad_input(tmp_path, capsys):
     assert "not valid JSON" in capsys.readouterr().err
     assert main(["codegen", DRAG, "--audit", "--box", "rho=lots"]) == 2
     assert "NAME=LOW:HIGH" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("file, why, suggestion", [
+    ("bad-name.py", "not an ASCII identifier", "bad_name.py"),
+    ("class.py", "a Python keyword", "class_.py"),
+    ("numpy.py", "imports a module of that name", "numpy_.py"),
+])
+def test_python_module_file_must_be_importable_by_its_name(tmp_path, capsys, file, why,
+                                                           suggestion):
+    out = tmp_path / file
+    assert main(["codegen", DRAG, "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert why in err and f"name the file {suggestion}" in err and not out.exists()
+    with pytest.raises(rsm.RsmError, match=f"name the file {suggestion}"):
+        rsm.codegen.write_module(rsm.ResponseModel.load(DRAG), out)
+    assert not out.exists()
+    # The suggested name imports (other targets keep any file name).
+    assert main(["codegen", DRAG, "-o", str(tmp_path / suggestion)]) == 0
+    assert load_module(tmp_path / suggestion).RESPONSE["name"] == "F_axial"
+    assert main(["codegen", DRAG, "--target", "c", "-o", str(tmp_path / "bad-name.h")]) == 0
+
+
+def test_name_must_match_the_module_file(tmp_path, capsys):
+    out = tmp_path / "drag.py"
+    assert main(["codegen", DRAG, "-o", str(out), "--name", "other"]) == 2
+    assert "--name 'other' differs from 'drag'" in capsys.readouterr().err and not out.exists()
+    assert main(["codegen", DRAG, "-o", str(out), "--name", "drag"]) == 0
+    assert load_module(out).__doc__.startswith("drag: response-surface model of F_axial")
