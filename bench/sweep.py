@@ -15,6 +15,7 @@ Target (issue 8): ratio >= 1.7.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import tempfile
 import time
 from pathlib import Path
@@ -28,6 +29,26 @@ def _warm_up(config) -> None:
     simulate(config)
 
 
+def _spin(n: int = 5_000_000) -> float:
+    start = time.perf_counter()
+    total = 0
+    for i in range(n):
+        total += i * i
+    return time.perf_counter() - start
+
+
+def cores_available(workers: int) -> float:
+    """How many cores' worth of CPU ``workers`` busy processes get right now (spin test).
+
+    ``workers`` on an idle machine; less when other processes share it, which
+    caps the speed-up any parallel run can show.
+    """
+    alone = _spin()
+    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+        together = max(pool.map(_spin, [5_000_000] * workers))
+    return workers * alone / together
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=16, help="sweep points (default 16)")
@@ -39,6 +60,8 @@ def main() -> None:
                         "(default 1); helps on a machine shared with other work")
     args = parser.parse_args()
 
+    print(f"cores available to {args.workers} busy processes now: "
+          f"{cores_available(args.workers):.2f} (spin test; the ceiling of the ratio)")
     base = presets.corrected(t_end=args.t_end, fluid="constant")
     grid = {"rpm": [round(30.0 + 60.0 * i / max(args.points - 1, 1), 6)
                     for i in range(args.points)]}
@@ -77,6 +100,8 @@ def main() -> None:
     print(f"ratio serial/dask: {t_serial / t_dask:.2f}x (target >= 1.7); end to end with the "
           f"cluster start and warm-up: {t_serial / (t_dask + t_start + t_warm):.2f}x; "
           f"identical metrics: {same}")
+    print(f"cores available to {args.workers} busy processes after the runs: "
+          f"{cores_available(args.workers):.2f}")
 
 
 if __name__ == "__main__":
