@@ -66,10 +66,55 @@ class Settings:
                    t_end=float(t_end or (QUICK_T_END if quick else DEFAULT_T_END)), **kw)
 
 
-def _need(path: Path, stage: str) -> Path:
-    if not path.exists():
-        raise RsmError(f"{path} is missing; run the {stage!r} stage first")
+#: The file each stage reads from an earlier stage (path in the output folder, that stage).
+INPUTS = {
+    "traces": ("design.csv", "design"),
+    "responses": ("traces/runs.csv", "traces"),
+    "fit": ("responses.csv", "responses"),
+    "codegen": ("zeta_model.json", "fit"),
+    "simulate": ("zeta_model.json", "fit"),
+    "report": ("responses.csv", "responses"),
+}
+
+
+def _need(s: Settings, stage: str) -> Path:
+    """The input file of ``stage`` in the output folder; RsmError naming it if it is missing."""
+    name, producer = INPUTS[stage]
+    path = s.out / name
+    if not path.is_file():
+        raise RsmError(f"{path} is missing: the {stage!r} stage reads it; run the {producer!r} "
+                       f"stage first (--stages {producer},{stage}) or choose the -o folder that "
+                       "holds it")
     return path
+
+
+def _check_user_traces(s: Settings) -> None:
+    """``--traces DIR`` must be a folder and ``--runs CSV`` a file."""
+    if not Path(s.traces).is_dir():
+        raise RsmError(f"--traces {s.traces}: no such folder; give the folder that holds the "
+                       "trace files named in --runs")
+    if not Path(s.runs).is_file():
+        raise RsmError(f"--runs {s.runs}: no such file; give the run table CSV (columns run, "
+                       f"trace, {', '.join(FACTOR_NAMES)}), e.g. {Path(s.traces) / 'runs.csv'}")
+
+
+def check_inputs(s: Settings, stages: Sequence[str]) -> None:
+    """Before anything is written: every input the ``stages`` do not make themselves exists.
+
+    >>> check_inputs(Settings(out=Path("/nonexistent")), ["design", "traces"])
+    >>> try:
+    ...     check_inputs(Settings(out=Path("/nonexistent")), ["fit"])
+    ... except RsmError as exc:
+    ...     print(str(exc).split(":")[0])
+    /nonexistent/responses.csv is missing
+    """
+    made: set[str] = set()
+    for stage in stages:
+        if stage == "traces" and s.traces is not None:
+            _check_user_traces(s)
+        elif stage in INPUTS and INPUTS[stage][1] not in made:
+            _need(s, stage)
+        made.add(stage)
 
 
 def stage_design(s: Settings) -> Path:
@@ -86,10 +131,11 @@ def stage_traces(s: Settings) -> Path:
 
     folder = s.out / "traces"
     if s.traces is None:
-        sheet = pd.read_csv(_need(s.out / "design.csv", "design"))
+        sheet = pd.read_csv(_need(s, "traces"))
         virtual_lab.write_trace_set(sheet, folder, seed=s.seed, force=s.force,
                                     progress=s.progress)
         return folder / "runs.csv"
+    _check_user_traces(s)
     runs = pd.read_csv(s.runs)
     missing = [c for c in ("run", "trace", *FACTOR_NAMES) if c not in runs.columns]
     if missing:
@@ -112,7 +158,7 @@ def stage_responses(s: Settings) -> Path:
     """Decay analysis of every trace → responses.csv (ζ as a fraction and in percent, f_n)."""
     from drillstring.casestudy.responses import responses_table
 
-    runs_csv = _need(s.out / "traces" / "runs.csv", "traces")
+    runs_csv = _need(s, "responses")
     table = responses_table(runs_csv, progress=s.progress)
     return write_text_atomic(s.out / "responses.csv", table.to_csv(index=False), force=s.force)
 
@@ -121,7 +167,7 @@ def stage_fit(s: Settings) -> Path:
     """Reduced-cubic backward-elimination refit → zeta_model.json, ANOVA, comparison tables."""
     from drillstring.casestudy import refit
 
-    responses = pd.read_csv(_need(s.out / "responses.csv", "responses"))
+    responses = pd.read_csv(_need(s, "fit"))
     result = refit.fit_zeta(responses)
     published_fit = refit.fit_published_terms(responses)
     comparison = refit.compare_with_published(result, published_fit)
@@ -150,7 +196,7 @@ def stage_codegen(s: Settings) -> list[Path]:
     from rsm import codegen
     from rsm.cli.codegen import SUFFIX
 
-    model_path = _need(s.out / "zeta_model.json", "fit")
+    model_path = _need(s, "codegen")
     written = [codegen.write_module(model_path, s.out / "zeta_model.py", force=s.force)]
     for target, suffix in SUFFIX.items():
         if target == "python":
@@ -164,7 +210,7 @@ def stage_simulate(s: Settings) -> Path:
     """Reference string with fixed damping vs the refitted model at each speed → metrics.csv."""
     from drillstring.casestudy.simulations import run_simulations
 
-    model_path = _need(s.out / "zeta_model.json", "fit")
+    model_path = _need(s, "simulate")
     metrics = run_simulations(model_path, s.out / "simulations", rpm=s.rpm, t_end=s.t_end,
                               force=s.force, progress=s.progress)
     return write_text_atomic(s.out / "metrics.csv", metrics.to_csv(index=False), force=s.force)
@@ -174,6 +220,7 @@ def stage_report(s: Settings) -> Path:
     """report.md, report.html and figures/*.png from the files of the other stages."""
     from drillstring.casestudy.report import write_report
 
+    _need(s, "report")
     return write_report(s.out, force=s.force)
 
 
@@ -195,9 +242,9 @@ def run_casestudy(settings: Settings, stages: Sequence[str] = STAGES) -> Path:
         raise RsmError(f"unknown case-study stage(s) {unknown}; choose from {list(STAGES)}")
     if settings.traces is not None and settings.runs is None:
         raise RsmError("--traces needs --runs (a CSV with run, trace and the five factors)")
+    stages = [st for st in stages if not (st == "design" and settings.traces is not None)]
+    check_inputs(settings, stages)
     settings.out.mkdir(parents=True, exist_ok=True)
     for stage in stages:
-        if stage == "design" and settings.traces is not None:
-            continue
         RUNNERS[stage](settings)
     return settings.out / "report.html"

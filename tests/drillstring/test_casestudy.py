@@ -189,3 +189,22 @@ def test_findings_statement_is_plain_either_way():
     # No contact in either case is not evidence either way.
     _, untested = check_findings(metrics.assign(contact_count=0.0))
     assert untested.agrees is None and "not a test" in untested.evidence
+
+
+def test_missing_run_table_is_named(tmp_path, capsys):
+    bundled = rsm.datasets.path("virtual_fsi")
+    missing = tmp_path / "nonexist.csv"
+    code = main(["casestudy", "-o", str(tmp_path / "o"), "--traces", str(bundled), "--runs",
+                 str(missing)])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert str(missing) in err and "run table" in err and "Traceback" not in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_stage_without_its_input_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "empty"
+    assert main(["casestudy", "-o", str(out), "--stages", "fit"]) == 2
+    err = capsys.readouterr().err
+    assert str(out / "responses.csv") in err and "'responses' stage" in err
+    assert not out.exists()
