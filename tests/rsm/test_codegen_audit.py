@@ -104,3 +104,21 @@ def test_bad_box_raises():
         cg.audit(m, box={"viscosity": (0, 1)})
     with pytest.raises(RsmError, match="low <= high"):
         cg.audit(m, box={"tau": (5, 1)})
+
+
+def test_drag_dmin_effect_stated_in_its_notes():
+    # datasets/models/drag_eq7.json notes: at the box centre F_axial goes 37.1 -> 20.4 N over
+    # dmin = 0 -> 36.46 mm through a minimum of 8.7 N near 20.5 mm; fed metres it is inert.
+    m = published("drag_eq7")
+    centre = {"tau": 5.0, "kappa": 1.0, "rho": 750.0, "v": 0.75}
+
+    def drag(d):
+        d = np.asarray(d, dtype=float)
+        return m.predict({"dmin": d, **{k: np.full(d.shape, v) for k, v in centre.items()}})
+
+    assert "37.1 N at dmin = 0 to 20.4 N at dmin = 36.46 mm" in m.notes
+    assert drag([0.0, 36.46]) == pytest.approx([37.1, 20.4], abs=0.05)
+    d = np.linspace(0.0, 36.46, 3647)
+    assert drag(d).min() == pytest.approx(8.7, abs=0.05)
+    assert d[np.argmin(drag(d))] == pytest.approx(20.5, abs=0.05)
+    assert drag([0.0, 0.0365]) == pytest.approx([37.1, 36.9], abs=0.05)
