@@ -208,7 +208,8 @@ def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[
                                     fig_dir / "metrics_vs_rpm.png")
     shown = metrics[["case", "rpm", "lateral_damping_mean", "dmin_mean_mm", FLUCTUATION,
                      "bending_moment_j10_p2p", INTERACTION, "contact_duration",
-                     "hook_load_mean", "hook_load_std", "wob_mean", "wob_std"]]
+                     "end_displacement_max_mm", "clearance_mm", "hook_load_mean",
+                     "hook_load_std", "wob_mean", "wob_std"]]
     fluid = ", ".join(f"{k} = {v:g}" for k, v in FLUID.items())
     return [
         ("h2", "7. Simulations of the reference string"),
@@ -227,8 +228,10 @@ def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[
         ("h3", "Lateral damping, bending moment, wellbore contact and WOB statistics"),
         ("p", "lateral_damping_mean: mean lateral damper R in N·s/m; dmin_mean_mm: mean gap "
               "d_min; bending moments in N·m; contact_duration in s summed over the 44 end "
-              "points; hook load and WOB in N. Note that, as in the paper's two 20-sim files, "
-              "the cases differ in buoyancy and drag as well as in damping."),
+              "points; end_displacement_max_mm: the largest lateral distance of an element end "
+              "point from the wellbore axis (contact where it reaches clearance_mm); hook load "
+              "and WOB in N. Note that, as in the paper's two 20-sim files, the cases differ in "
+              "buoyancy and drag as well as in damping."),
         ("table", shown),
     ]
 

@@ -21,7 +21,19 @@ Metrics (per run, after the start-up :data:`TRANSIENT_S`) are those of
 :meth:`drillstring.SimulationResult.metrics`: bending-moment std and
 peak-to-peak per joint, wellbore contact onsets/duration/impulse, hook load
 (apparent weight, Fig. 20) and WOB mean and std, plus the mean lateral damper
-R and gap d_min the run saw (:func:`fluid_model_means`).
+R and gap d_min the run saw (:func:`fluid_model_means`), and the largest
+lateral end-point displacement against the wellbore clearance
+(:func:`end_displacement_max`, :func:`clearance_m`), which shows how far a run
+without contact stayed from the wall.
+
+Contact: the fixed case has no fluid inputs, so its wellbore contact does not
+depend on the fluid setting; over 20 s it stays at most 34.5 mm from the axis
+at 50 rpm and 53.2 mm at 95.5 rpm against the 55.55 mm clearance, and first
+touches between 110 and 120 rpm. The model case with the reference's own
+random inputs (``fluid.kind = "noise"``, ρ 0–1500 kg/m³, outside the fitted
+box) reaches 41.9 mm at 50 rpm (no contact either). So no honest fluid
+setting makes the paper's "around 50 rpm" contact comparison testable on this
+string.
 
 Examples
 --------
@@ -90,6 +102,35 @@ def fluid_model_means(result) -> dict[str, float]:
             "dmin_mean_mm": 1e3 * float(late[gaps].to_numpy().mean())}
 
 
+def clearance_m(config) -> float:
+    """Radial clearance c_w (m) at which an end point touches the wellbore (spec §5)."""
+    g = config.geometry
+    pipe = g.r_upset_outer if config.contact.clearance == "upset" else g.r_pipe_outer
+    return g.r_well - pipe
+
+
+def end_displacement_max(result, half_length: float) -> float:
+    """Largest lateral distance (m) of any element end point from the wellbore axis after start-up.
+
+    The contact law's δ = |s_P| in x–y with s_P = X_G + (A − I)·r_P and
+    r_P = (0, 0, ∓L/2) (spec §5; drillstring.kernel.element): from the Cardan
+    angles φ, θ, the lateral part of (A − I)·r_P is z·(sin θ, −sin φ·cos θ).
+    A run touches the wellbore exactly where this reaches :func:`clearance_m`.
+    """
+    import numpy as np
+
+    late = result.signals[result.t >= TRANSIENT_S]
+    n = sum(1 for c in late.columns if c.startswith("position_e") and c.endswith("_x"))
+    largest = 0.0
+    for e in range(1, n + 1):
+        phi, theta = late[f"angle_e{e}_x"].to_numpy(), late[f"angle_e{e}_y"].to_numpy()
+        x, y = late[f"position_e{e}_x"].to_numpy(), late[f"position_e{e}_y"].to_numpy()
+        for z in (-half_length, half_length):
+            delta = np.hypot(x + z * np.sin(theta), y - z * np.sin(phi) * np.cos(theta))
+            largest = max(largest, float(delta.max()))
+    return largest
+
+
 def _simulate_with_fallback(config):
     """Simulate at :data:`RTOLS` in turn: a step-size collapse is retried at a tighter rtol."""
     from drillstring import simulate
@@ -120,13 +161,16 @@ def run_simulations(
         if out.exists() and not force:
             raise RsmError(f"{out} exists; pass --force to overwrite it")
         row = {"case": case, "rpm": float(r), "t_end_s": float(t_end), "file": out.name}
+        config = case_config(case, model_path, r, t_end)
         try:
-            result, row["rtol"] = _simulate_with_fallback(case_config(case, model_path, r, t_end))
+            result, row["rtol"] = _simulate_with_fallback(config)
         except SimulationError as exc:
             # A batch keeps going past a bad run: the row records why it has no metrics.
             rows.append({**row, "error": str(exc)})
             continue
         result.save(out, force=force)
+        reach = end_displacement_max(result, config.geometry.length / 2)
         rows.append({**row, "error": "", **result.metrics(after=TRANSIENT_S),
-                     **fluid_model_means(result)})
+                     **fluid_model_means(result), "end_displacement_max_mm": 1e3 * reach,
+                     "clearance_mm": 1e3 * clearance_m(config)})
     return pd.DataFrame(rows)

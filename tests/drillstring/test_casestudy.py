@@ -191,6 +191,31 @@ def test_findings_statement_is_plain_either_way():
     assert untested.agrees is None and "not a test" in untested.evidence
 
 
+def test_end_point_reach_is_where_contact_begins():
+    # Spec §5: contact where δ = |s_P| (x–y) ≥ c_w = r_w − r_p,o = 0.05555 m, force
+    # k_w·(δ − c_w) on each component of the sign vector, so |F| = √3·k_w·(δ − c_w).
+    # At 120 rpm the reference string touches within 2 s; at its peak the two must agree.
+    from drillstring import presets, simulate
+    from drillstring.casestudy.simulations import TRANSIENT_S, clearance_m, end_displacement_max
+    from drillstring.config import apply_overrides
+
+    config = apply_overrides(presets.reference_2022(damping=1e4, drag=None, buoyancy=False),
+                             {"rpm": 120.0, "t_end": 2.0})
+    result = simulate(config)
+    assert clearance_m(config) == pytest.approx(0.05555, abs=1e-12)
+    reach = end_displacement_max(result, config.geometry.length / 2)
+    peak = result.metrics(after=TRANSIENT_S)["contact_peak"]
+    assert peak > 0
+    assert peak == pytest.approx(np.sqrt(3) * config.contact.stiffness
+                                 * (reach - clearance_m(config)), rel=1e-3)
+
+
+def test_quick_metrics_show_no_contact_short_of_the_clearance(quick):
+    metrics = pd.read_csv(quick / "metrics.csv")
+    assert (metrics["contact_count"] == 0).all()
+    assert (metrics["end_displacement_max_mm"] < metrics["clearance_mm"]).all()
+
+
 def test_missing_run_table_is_named(tmp_path, capsys):
     bundled = rsm.datasets.path("virtual_fsi")
     missing = tmp_path / "nonexist.csv"
