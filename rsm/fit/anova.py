@@ -17,7 +17,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -61,6 +61,24 @@ def anova_table(
 ) -> pd.DataFrame:
     """The ANOVA DataFrame: Block, Model, one row per term, Residual, Lack of Fit, Pure Error,
     Cor Total; columns SS, df, MS, F, p and a ``note`` (e.g. terms kept for hierarchy)."""
+    return anova_frame(anova_rows(space, ls, data, notes))
+
+
+def anova_frame(rows: Mapping[str, Sequence]) -> pd.DataFrame:
+    """The ANOVA DataFrame of :func:`anova_rows`."""
+    columns = list(zip(*rows.values(), strict=True))
+    return pd.DataFrame(
+        {"SS": np.array(columns[0], dtype=float), "df": np.array(columns[1], dtype=np.int64),
+         **{c: np.array(v, dtype=float) for c, v in zip(COLUMNS[2:5], columns[2:5], strict=True)},
+         "note": list(columns[5])},
+        index=list(rows),
+    )
+
+
+def anova_rows(
+    space: ModelSpace, ls: LeastSquares, data: FitData, notes: Mapping[str, str] | None = None
+) -> dict[str, list]:
+    """The ANOVA as ``{source: [SS, df, MS, F, p, note]}`` (Python scalars, table order)."""
     notes = dict(notes or {})
     z = data.z
     n_base = 1 + space.n_block
@@ -99,29 +117,22 @@ def anova_table(
                                "significant" if p_lof < 0.10 else "not significant"]
         rows["Pure Error"] = [ss_pe, df_pe, ms_pe, nan, nan, ""]
     rows["Cor Total"] = [sst, len(z) - 1, nan, nan, nan, ""]
-    columns = list(zip(*rows.values(), strict=True))
-    return pd.DataFrame(
-        {"SS": np.array(columns[0], dtype=float), "df": np.array(columns[1], dtype=np.int64),
-         **{c: np.array(v, dtype=float) for c, v in zip(COLUMNS[2:5], columns[2:5], strict=True)},
-         "note": list(columns[5])},
-        index=list(rows),
-    )
+    return rows
 
 
 def fit_statistics(
-    table: pd.DataFrame, z: np.ndarray, fitted: np.ndarray, leverage: np.ndarray,
+    anova: Mapping[str, Sequence], z: np.ndarray, fitted: np.ndarray, leverage: np.ndarray,
     n_columns: int, pred_r2_base: str = "model",
 ) -> dict:
     """Std Dev, Mean, C.V. %, R², Adj R², Pred R², PRESS, Adeq Precision (Design-Expert).
 
+    ``anova`` is :func:`anova_rows` (``{source: [SS, df, ...]}``).
     ``pred_r2_base="model"`` divides PRESS by SS_model + SS_residual (current
     Design-Expert); ``"total"`` by the corrected total (older versions).
     PRESS and Pred R² are None when a run has leverage 1.
     """
-    ss_col = dict(zip(table.index, table["SS"].tolist(), strict=True))
-    df_col = dict(zip(table.index, table["df"].tolist(), strict=True))
-    ss_model, df_model = ss_col["Model"], int(df_col["Model"])
-    ss_res, df_res = ss_col["Residual"], int(df_col["Residual"])
+    ss_model, df_model = anova["Model"][0], int(anova["Model"][1])
+    ss_res, df_res = anova["Residual"][0], int(anova["Residual"][1])
     ms_res = ss_res / df_res
     std_dev = math.sqrt(ms_res)
     mean = float(np.mean(z))
@@ -133,7 +144,7 @@ def fit_statistics(
     note = ""
     if np.all(leverage < 1 - LEVERAGE_ONE):
         press = float(np.sum((resid / (1 - leverage)) ** 2))
-        base = denom if pred_r2_base == "model" else ss_col["Cor Total"]
+        base = denom if pred_r2_base == "model" else anova["Cor Total"][0]
         pred = 1 - press / base if base > 0 else math.nan
     else:
         runs = (np.flatnonzero(leverage >= 1 - LEVERAGE_ONE) + 1).tolist()

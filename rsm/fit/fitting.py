@@ -11,12 +11,13 @@ import pandas as pd
 import scipy.special
 
 from rsm.errors import RsmError
-from rsm.fit.anova import anova_table, fit_statistics
+from rsm.fit.anova import COLUMNS as ANOVA_COLUMNS
+from rsm.fit.anova import anova_frame, anova_rows, fit_statistics
 from rsm.fit.diagnostics import fitted_and_leverage
 from rsm.fit.inputs import FitData, check_runs, prepare
 from rsm.fit.modelspace import ModelSpace, build, cached_label, candidate_terms
 from rsm.fit.ols import LeastSquares
-from rsm.fit.result import STEP_COLUMNS, FitResult, records
+from rsm.fit.result import STEP_COLUMNS, FitResult, row_records
 from rsm.fit.selection import select_terms
 from rsm.model import ResponseModel
 from rsm.transform import Transform
@@ -95,13 +96,15 @@ def fit(
     final = space.subset(sel.keep)
     ls = LeastSquares.fit(final.X, fd.z)
     hier = [space.term_labels[i] for i in sel.hierarchy]
-    table = anova_table(final, ls, fd, {t: "hierarchy" for t in hier})
+    # statistics and the JSON records come from the plain rows: the first label lookups
+    # in a new DataFrame would cost more than the arithmetic
+    anova = anova_rows(final, ls, fd, {t: "hierarchy" for t in hier})
     # the per-run diagnostics table is built on first use of FitResult.diagnostics
     fitted, leverage = fitted_and_leverage(final.X, fd.z)
-    stats = fit_statistics(table, fd.z, fitted, leverage, ls.p, pred_r2_base)
+    stats = fit_statistics(anova, fd.z, fitted, leverage, ls.p, pred_r2_base)
     sigma2 = ls.sse / ls.df_resid
     cov = ls.cov_unscaled() * sigma2
-    coef_table = _coefficient_table(final, ls, cov, fd)
+    coef_labels, coef_columns = _coefficient_columns(final, ls, cov, fd)
     poly = [0, *range(1 + final.n_block, ls.p)]
     beta = ls.beta
     steps = _steps_frame(sel.steps)
@@ -110,8 +113,11 @@ def fit(
         "sigma": float(np.sqrt(sigma2)),
         "n_runs": fd.n,
         "fit_statistics": stats,
-        "anova": records(table, "source"),
-        "coefficient_table": records(coef_table, "term"),
+        "anova": row_records(anova, ANOVA_COLUMNS, anova.values(), "source"),
+        # all-numeric rows upcast to float, df included, as records(coef_table) gives them
+        "coefficient_table": row_records(
+            coef_labels, coef_columns, np.column_stack(list(coef_columns.values())).tolist(),
+            "term"),
         "steps": sel.steps,
         "aliased": space.aliased,
         "hierarchy_terms": hier,
@@ -132,12 +138,14 @@ def fit(
         covariance_coded=tuple(map(tuple, cov[np.ix_(poly, poly)].tolist())),
         statistics=statistics, provenance=_provenance(fd),
     )
-    return FitResult(model=rm, anova=table, stats=stats, coef_table=coef_table, steps=steps,
+    return FitResult(model=rm, anova=anova_frame(anova), stats=stats,
+                     coef_table=pd.DataFrame(coef_columns, index=coef_labels), steps=steps,
                      aliased=space.aliased, data=fd, space=final)
 
 
-def _coefficient_table(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,
-                       fd: FitData) -> pd.DataFrame:
+def _coefficient_columns(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,
+                         fd: FitData) -> tuple[list[str], dict[str, np.ndarray]]:
+    """Row labels and columns of the coded coefficient table."""
     beta = ls.beta
     se = np.sqrt(np.diag(cov))
     t_crit = scipy.special.stdtrit(ls.df_resid, 0.975)
@@ -170,7 +178,7 @@ def _coefficient_table(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,
         table = {k: np.concatenate([v[:1], block.get(k, np.full(len(C), np.nan)), v[1:]])
                  for k, v in table.items()}
         labels = labels[:1] + [f"Block {level}" for level in fd.block_levels] + labels[1:]
-    return pd.DataFrame(table, index=labels)
+    return labels, table
 
 
 def _steps_frame(steps: list[dict]) -> pd.DataFrame:

@@ -130,16 +130,16 @@ def prepare(
     actual = np.column_stack([numeric_column(data, f.name, "factor") for f in factors])
     y = numeric_column(data, response, "response")
     coded = to_coded(factors, actual)
-    for j, f in enumerate(factors):
-        far = np.flatnonzero(np.abs(coded[:, j]) > limit * (1 + 1e-9))
-        if far.size:
-            i = int(far[0])
-            raise RsmError(
-                f"factor column {f.name!r}: data row {i + 1} has {actual[i, j]:g}, "
-                f"{abs(coded[i, j]):.3g} half-ranges from the centre of [{f.low:g}, {f.high:g}] "
-                f"(allowed: {limit:g}); check the value or declare the factor's low/high "
-                "(or pass the design, whose axial distance sets the limit)"
-            )
+    far = np.abs(coded) > limit * (1 + 1e-9)
+    if far.any():
+        j = int(far.any(axis=0).argmax())  # the first factor with a run too far out
+        i, f = int(far[:, j].argmax()), factors[j]
+        raise RsmError(
+            f"factor column {f.name!r}: data row {i + 1} has {actual[i, j]:g}, "
+            f"{abs(coded[i, j]):.3g} half-ranges from the centre of [{f.low:g}, {f.high:g}] "
+            f"(allowed: {limit:g}); check the value or declare the factor's low/high "
+            "(or pass the design, whose axial distance sets the limit)"
+        )
     try:
         transform.check_domain(y, name=response)
     except RsmError as exc:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -41,11 +41,21 @@ def records(frame: pd.DataFrame, index_name: str) -> list[dict]:
     """A DataFrame as JSON-ready records with its index under ``index_name``."""
     # The rows of frame.to_numpy(), as iterrows() would give them (numeric columns upcast
     # together), without building one Series per row.
-    names = [str(c) for c in frame.columns]
+    return row_records(frame.index, frame.columns, frame.to_numpy().tolist(), index_name)
+
+
+def row_records(index: Iterable, columns: Iterable, rows: Iterable[Sequence],
+                index_name: str) -> list[dict]:
+    """Records from row values (what :func:`records` makes of a table's rows).
+
+    >>> row_records(["Model"], ["SS", "df"], [[np.float64(2.5), 3]], "source")
+    [{'source': 'Model', 'SS': 2.5, 'df': 3}]
+    """
+    names = [str(c) for c in columns]
     return [
         {index_name: idx, **{c: v.item() if isinstance(v, np.generic) else v
                              for c, v in zip(names, row, strict=True)}}
-        for idx, row in zip(frame.index, frame.to_numpy().tolist(), strict=True)
+        for idx, row in zip(index, rows, strict=True)
     ]
 
 

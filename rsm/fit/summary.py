@@ -25,7 +25,7 @@ import math
 import pandas as pd
 import scipy.special
 
-from rsm.fit.anova import anova_table, fit_statistics
+from rsm.fit.anova import anova_rows, fit_statistics
 from rsm.fit.diagnostics import fitted_and_leverage
 from rsm.fit.inputs import FitData
 from rsm.fit.modelspace import build
@@ -58,9 +58,9 @@ def sequential_summary(data: FitData, pred_r2_base: str = "model") -> pd.DataFra
         ss = previous.sse - ls.sse
         f = (ss / df) / (ls.sse / ls.df_resid) if df > 0 else math.nan
         p = float(scipy.special.fdtrc(df, ls.df_resid, f)) if df > 0 else math.nan
-        table = anova_table(space, ls, data)
-        stats = fit_statistics(table, z, *fitted_and_leverage(space.X, z), ls.p, pred_r2_base)
-        lof_p = table.loc["Lack of Fit", "p"] if "Lack of Fit" in table.index else math.nan
+        anova = anova_rows(space, ls, data)
+        stats = fit_statistics(anova, z, *fitted_and_leverage(space.X, z), ls.p, pred_r2_base)
+        lof_p = anova["Lack of Fit"][4] if "Lack of Fit" in anova else math.nan
         new = set(map(tuple, model_terms(key, data.names))) - set(map(tuple, previous_terms))
         new_aliased = any(parse_term(lbl, data.names) in new for lbl in space.aliased)
         previous_terms = model_terms(key, data.names)
