@@ -45,6 +45,26 @@ from drillstring.errors import SimulationError
 DEFAULT_PLOTS = ("bending_moment_j13_x", "hook_load", "contact_force_e11_a_x", "dmin_e13",
                  "damping_e13", "top_speed")
 _JOINT = re.compile(r"^bending_moment_j(\d+)$")
+#: SI unit of each signal family, by name prefix (the table above).
+UNITS = (("hook_load", "N"), ("support_force", "N"), ("wob", "N"), ("top_speed", "rad/s"),
+         ("top_angle", "rad"), ("top_torque", "N·m"), ("tau", "Pa"), ("kappa", "Pa·s^n"),
+         ("rho", "kg/m³"), ("v", "m/s"), ("pulse", "N"), ("bending_moment", "N·m"),
+         ("contact_force", "N"), ("dmin", "m"), ("damping", "N·s/m"), ("drag", "N"),
+         ("position", "m"), ("angle", "rad"))
+
+
+def unit_of(signal: str) -> str:
+    """SI unit of a signal column.
+
+    >>> unit_of("bending_moment_j13_x"), unit_of("damping_e13"), unit_of("t")
+    ('N·m', 'N·s/m', 's')
+    """
+    if signal == "t":
+        return "s"
+    for prefix, unit in UNITS:
+        if signal == prefix or signal.startswith(prefix + "_"):
+            return unit
+    raise SimulationError(f"no signal {signal!r}")
 _CONTACT = re.compile(r"^contact_force_e\d+_[ab]$")
 
 
@@ -173,7 +193,7 @@ class SimulationResult:
         mask = self.t >= after
         for ax, name in zip(axes[:, 0], names):
             ax.plot(self.t[mask], self.signals[name].to_numpy()[mask], lw=0.8)
-            ax.set_ylabel(name, fontsize=8)
+            ax.set_ylabel(f"{name} [{unit_of(name)}]", fontsize=8)
             ax.grid(alpha=0.3)
         axes[-1, 0].set_xlabel("t [s]")
         fig.tight_layout()
