@@ -5,17 +5,32 @@ underestimate the bending moment fluctuation at lower speeds"; (2) "at speeds
 around 50 rpm, the bond graph model with a fixed damping constant showed
 greater well bore interaction than the bond graph model with variable
 damping". Each is turned into a comparison of two numbers from metrics.csv and
-stated plainly, with the numbers, whichever way it comes out.
+stated plainly, with the numbers, whichever way it comes out:
+
+* the relative difference ``(a − b) / max(|a|, |b|)`` of the two numbers
+  decides: above :data:`BAND` the claim agrees, below −:data:`BAND` it does
+  not, in between the run is **inconclusive** (the two cases are too close to
+  call a direction);
+* a run whose window after the start-up is shorter than
+  :data:`MIN_REVOLUTIONS` revolutions of the compared speed is **too short to
+  judge** (``--quick``): the numbers are given, the verdict is not;
+* finding 2 is **not tested** when neither case touches the wellbore; the
+  evidence then gives the largest lateral end-point displacement of each case
+  against the radial clearance.
 
 Examples
 --------
 >>> m = pd.DataFrame({"case": ["fixed", "model", "fixed", "model"], "rpm": [30, 30, 50, 50],
-...                   "bending_moment_j10_std": [1.0, 2.0, 1.0, 1.0],
+...                   "t_end_s": 20.0, "bending_moment_j10_std": [1.0, 2.0, 1.0, 1.0],
 ...                   "contact_count": [5, 5, 9, 3]})
->>> [f.agrees for f in check_findings(m)]
-[True, True]
->>> check_findings(m.assign(contact_count=0))[1].verdict
+>>> [f.outcome for f in check_findings(m)]
+['agrees', 'agrees']
+>>> check_findings(m.assign(bending_moment_j10_std=[1.0, 1.04, 1.0, 1.0]))[0].verdict
+'inconclusive: the two cases differ by less than 5 %'
+>>> check_findings(m.assign(contact_count=0))[1].outcome
 'not tested'
+>>> check_findings(m.assign(t_end_s=3.0))[0].outcome
+'too short'
 """
 
 from __future__ import annotations
@@ -24,6 +39,8 @@ from dataclasses import dataclass
 
 import pandas as pd
 
+from drillstring.casestudy.simulations import TRANSIENT_S
+
 #: metrics.csv columns the findings compare (SimulationResult.metrics): the std of the bending
 #: moment at joint 10 (between elements 10 and 11, where the pulse and the unbalance act; the
 #: paper's Fig. 19 signal) and the number of wellbore-contact onsets over all end points.
@@ -31,51 +48,128 @@ FLUCTUATION = "bending_moment_j10_std"
 INTERACTION = "contact_count"
 #: "around 50 rpm" (paper §3)
 INTERACTION_RPM = 50.0
+#: Relative differences within ±5 % are inconclusive. The joint-10 fluctuation of the two cases
+#: differs by 2 % in a 3 s run and by 5.5 % the other way in a 20 s run (30 rpm, metrics.csv of
+#: `drillrsm casestudy --quick` and of the default run), so a smaller difference says nothing
+#: about which case fluctuates more.
+BAND = 0.05
+#: The window after the start-up (:data:`~drillstring.casestudy.simulations.TRANSIENT_S`) must
+#: span this many revolutions of the compared speed: 10 s at 30 rpm, 6 s at 50 rpm. The
+#: unbalance load rotates once per revolution, so a window of one or two revolutions (the 3 s
+#: `--quick` run) holds too few cycles for a fluctuation statistic.
+MIN_REVOLUTIONS = 5.0
+
+VERDICTS = {
+    "agrees": "agrees with the paper",
+    "disagrees": "does NOT agree with the paper",
+    "inconclusive": f"inconclusive: the two cases differ by less than {100 * BAND:g} %",
+    "too short": "not judged: the run is too short to judge",
+    "not tested": "not tested",
+}
 
 
 @dataclass(frozen=True)
 class Finding:
-    """One of the paper's claims, the numbers that test it here, and the verdict."""
+    """One of the paper's claims, the numbers that test it here, and the outcome.
+
+    ``outcome`` is one of the keys of :data:`VERDICTS`.
+    """
 
     claim: str
     evidence: str
-    agrees: bool | None
+    outcome: str
 
     @property
     def verdict(self) -> str:
-        if self.agrees is None:
-            return "not tested"
-        return "agrees with the paper" if self.agrees else "does NOT agree with the paper"
+        return VERDICTS[self.outcome]
 
 
-def _pair(metrics: pd.DataFrame, rpm: float, column: str) -> tuple[float, float]:
-    rows = metrics[metrics["rpm"] == rpm].set_index("case")[column]
-    return float(rows["fixed"]), float(rows["model"])
+def relative_difference(a: float, b: float) -> float:
+    """``(a − b) / max(|a|, |b|)``, 0 when both are 0.
+
+    >>> relative_difference(105.0, 100.0)
+    0.047619047619047616
+    """
+    scale = max(abs(a), abs(b))
+    return 0.0 if scale == 0 else (a - b) / scale
+
+
+def _outcome(difference: float, window_s: float, rpm: float) -> str:
+    """The outcome of a claim "a exceeds b" with ``difference`` = relative_difference(a, b)."""
+    if window_s * rpm / 60.0 < MIN_REVOLUTIONS:
+        return "too short"
+    if abs(difference) <= BAND:
+        return "inconclusive"
+    return "agrees" if difference > 0 else "disagrees"
+
+
+def _rows(metrics: pd.DataFrame, rpm: float) -> pd.DataFrame:
+    return metrics[metrics["rpm"] == rpm].set_index("case")
+
+
+def _window(rows: pd.DataFrame, rpm: float) -> tuple[float, str]:
+    window = float(rows["t_end_s"].min()) - TRANSIENT_S
+    return window, (f"; the {window:g} s analysed after the start-up span "
+                    f"{window * rpm / 60.0:.2g} revolutions (at least {MIN_REVOLUTIONS:g} needed)")
+
+
+def _fluctuation(metrics: pd.DataFrame, low: float) -> Finding:
+    rows = _rows(metrics, low)
+    fixed, model = float(rows.loc["fixed", FLUCTUATION]), float(rows.loc["model", FLUCTUATION])
+    diff = relative_difference(model, fixed)
+    window, span = _window(rows, low)
+    return Finding(
+        claim="Fixed damping underestimates the bending-moment fluctuation at low speed.",
+        evidence=f"at {low:g} rpm the joint-10 bending-moment fluctuation (std) is "
+        f"{fixed:.4g} N·m with fixed damping and {model:.4g} N·m with the fitted damping model "
+        f"(model {100 * diff:+.1f} % relative to the larger){span}",
+        outcome=_outcome(diff, window, low),
+    )
+
+
+def _clearance_note(rows: pd.DataFrame) -> str:
+    if "end_displacement_max_mm" not in rows.columns:
+        return ""
+    fixed, model = rows.loc["fixed", "end_displacement_max_mm"], rows.loc["model",
+                                                                           "end_displacement_max_mm"]
+    return (f": the largest lateral end-point displacement is {fixed:.4g} mm with fixed damping "
+            f"and {model:.4g} mm with the model, against a radial clearance of "
+            f"{rows['clearance_mm'].iloc[0]:.4g} mm")
+
+
+def _interaction(metrics: pd.DataFrame, near: float) -> Finding:
+    rows = _rows(metrics, near)
+    fixed, model = float(rows.loc["fixed", INTERACTION]), float(rows.loc["model", INTERACTION])
+    diff = relative_difference(fixed, model)
+    window, span = _window(rows, near)
+    outcome = _outcome(diff, window, near)
+    if abs(near - INTERACTION_RPM) > 10.0:
+        caveat, outcome = f" ({near:g} rpm is not near 50 rpm, so this is not a test)", "not tested"
+    elif fixed == model == 0:
+        caveat = (" (the string never touches the wellbore in either case, so this is not a "
+                  f"test{_clearance_note(rows)})")
+        outcome = "not tested"
+    else:
+        caveat = span
+    return Finding(
+        claim="Around 50 rpm, fixed damping shows more wellbore interaction than the model.",
+        evidence=f"at {near:g} rpm there are {fixed:.0f} wellbore contact events with fixed "
+        f"damping and {model:.0f} with the fitted damping model" + caveat,
+        outcome=outcome,
+    )
+
+
+#: How the verdicts are reached, for the report.
+RULE = ("Each claim compares two numbers of this run: a relative difference within "
+        f"±{100 * BAND:g} % of the larger is inconclusive; a run whose window after the "
+        f"start-up spans fewer than {MIN_REVOLUTIONS:g} revolutions of the compared speed is "
+        "too short to judge; with no wellbore contact in either case the interaction claim is "
+        "not tested. The fixed-damping case has no fluid inputs (no fluid damping model, drag "
+        "or buoyancy), so no choice of fluid setting can make it touch the wellbore.")
 
 
 def check_findings(metrics: pd.DataFrame) -> list[Finding]:
     """Finding 1 at the lowest simulated speed, finding 2 at the speed nearest 50 rpm."""
     speeds = sorted(metrics["rpm"].unique())
-    low = speeds[0]
-    fixed, model = _pair(metrics, low, FLUCTUATION)
-    first = Finding(
-        claim="Fixed damping underestimates the bending-moment fluctuation at low speed.",
-        evidence=f"at {low:g} rpm the joint-10 bending-moment fluctuation (std) is "
-        f"{fixed:.4g} N·m with fixed damping and {model:.4g} N·m with the fitted damping model",
-        agrees=fixed < model,
-    )
     near = min(speeds, key=lambda r: abs(r - INTERACTION_RPM))
-    fixed, model = _pair(metrics, near, INTERACTION)
-    if abs(near - INTERACTION_RPM) > 10.0:
-        caveat = f" ({near:g} rpm is not near 50 rpm, so this is not a test)"
-    elif fixed == model == 0:
-        caveat = " (the string never touches the wellbore in either case, so this is not a test)"
-    else:
-        caveat = ""
-    second = Finding(
-        claim="Around 50 rpm, fixed damping shows more wellbore interaction than the model.",
-        evidence=f"at {near:g} rpm there are {fixed:.0f} wellbore contact events with fixed "
-        f"damping and {model:.0f} with the fitted damping model" + caveat,
-        agrees=None if caveat else fixed > model,
-    )
-    return [first, second]
+    return [_fluctuation(metrics, speeds[0]), _interaction(metrics, near)]

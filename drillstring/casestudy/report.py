@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from drillstring.casestudy import figures
-from drillstring.casestudy.findings import FLUCTUATION, INTERACTION, check_findings
+from drillstring.casestudy.findings import FLUCTUATION, INTERACTION, RULE, check_findings
 from drillstring.casestudy.simulations import FIXED_DAMPING_NS_M, FLUID, TRANSIENT_S, result_path
 from rsm.errors import RsmError
 from rsm.fileio import write_text_atomic
@@ -258,6 +258,7 @@ def build_blocks(out: Path) -> list[Block]:
         blocks.append(("h2", "Findings"))
         blocks += [("p", f"{f.claim} Here: {f.evidence} → {f.verdict}.")
                    for f in check_findings(metrics)]
+        blocks.append(("p", RULE))
     blocks += _design_blocks(out, fig_dir)
     blocks += [("h2", "2. Traces"), ("p", f"{len(responses)} runs, {source}.")]
     blocks += [("h2", "3. Decay analysis"),

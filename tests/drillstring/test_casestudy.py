@@ -179,16 +179,52 @@ def test_bad_options_name_the_problem(tmp_path, capsys, argv, message):
     assert message in capsys.readouterr().err
 
 
+def _metrics(fluctuation, contacts, t_end=20.0):
+    return pd.DataFrame({"case": ["fixed", "model"] * 2, "rpm": [30.0, 30.0, 50.0, 50.0],
+                         "t_end_s": t_end, "bending_moment_j10_std": fluctuation,
+                         "contact_count": contacts, "end_displacement_max_mm": 34.5,
+                         "clearance_mm": 55.55})
+
+
 def test_findings_statement_is_plain_either_way():
-    metrics = pd.DataFrame({"case": ["fixed", "model"] * 2, "rpm": [30.0, 30.0, 50.0, 50.0],
-                            "bending_moment_j10_std": [2.0, 1.0, 1.0, 1.0],
-                            "contact_count": [1.0, 4.0, 1.0, 4.0]})
-    first, second = check_findings(metrics)
-    assert not first.agrees and "does NOT agree" in first.verdict
-    assert second.agrees is False and "does NOT agree" in second.verdict
-    # No contact in either case is not evidence either way.
-    _, untested = check_findings(metrics.assign(contact_count=0.0))
-    assert untested.agrees is None and "not a test" in untested.evidence
+    first, second = check_findings(_metrics([2.0, 1.0, 1.0, 1.0], [1.0, 4.0, 1.0, 4.0]))
+    assert first.outcome == "disagrees" and "does NOT agree" in first.verdict
+    assert second.outcome == "disagrees" and "does NOT agree" in second.verdict
+    first, second = check_findings(_metrics([1.0, 2.0, 1.0, 1.0], [1.0, 1.0, 4.0, 1.0]))
+    assert first.outcome == second.outcome == "agrees"
+
+
+def test_findings_within_the_band_are_inconclusive():
+    # The two runs of the review: --quick 53.63 vs 54.73 N·m (model +2.0 %) and the default
+    # 29.47 vs 27.85 N·m (model −5.5 %); a ±5 % band calls the first inconclusive.
+    first, _ = check_findings(_metrics([53.63, 54.73, 1.0, 1.0], [0.0] * 4))
+    assert first.outcome == "inconclusive" and "+2.0 %" in first.evidence
+    first, _ = check_findings(_metrics([29.47, 27.85, 1.0, 1.0], [0.0] * 4))
+    assert first.outcome == "disagrees" and "-5.5 %" in first.evidence
+    _, second = check_findings(_metrics([1.0] * 4, [0.0, 0.0, 100.0, 97.0]))
+    assert second.outcome == "inconclusive"
+
+
+def test_a_short_run_is_not_judged():
+    # 3 s − 0.5 s start-up at 30 rpm is 1.25 revolutions, fewer than MIN_REVOLUTIONS.
+    first, second = check_findings(_metrics([1.0, 2.0, 4.0, 1.0], [0.0, 0.0, 4.0, 1.0], 3.0))
+    assert first.outcome == second.outcome == "too short"
+    assert "1.2 revolutions" in first.evidence and "too short to judge" in first.verdict
+
+
+def test_no_contact_is_not_a_test_and_says_how_far_from_the_wall():
+    _, untested = check_findings(_metrics([1.0] * 4, [0.0] * 4))
+    assert untested.outcome == "not tested" and "not a test" in untested.evidence
+    assert "34.5 mm" in untested.evidence and "55.55 mm" in untested.evidence
+
+
+def test_quick_report_states_that_the_run_is_too_short(quick):
+    # 3 s at 30 rpm leaves 1.25 revolutions after the start-up; at 50 rpm nothing touches.
+    md = (quick / "report.md").read_text(encoding="utf-8")
+    first, second = check_findings(pd.read_csv(quick / "metrics.csv"))
+    assert first.outcome == "too short" and second.outcome == "not tested"
+    assert "→ not judged: the run is too short to judge." in md
+    assert "against a radial clearance of 55.55 mm" in md
 
 
 def test_end_point_reach_is_where_contact_begins():
