@@ -1,10 +1,11 @@
 """Stage 3 of the case study: decay analysis of every trace → the responses table.
 
 :func:`rsm.decay.batch` analyses the traces named in the trace set's
-``runs.csv`` and joins the results to it; this stage adds ``zeta_percent``
-(ζ in percent of critical, the unit of the paper's Eq. 6 that the next stage
-fits). A trace that cannot be read or analysed keeps its row with NaN ζ and
-the reason in ``error``; the fit leaves such rows out.
+``runs.csv`` and joins the results to it, ``zeta`` (fraction) beside
+``zeta_percent`` (ζ in percent of critical, the unit of the paper's Eq. 6
+that the next stage fits): the same table ``drillrsm decay`` writes. A trace
+that cannot be read or analysed keeps its row with NaN ζ and the reason in
+``error``; the fit leaves such rows out.
 """
 
 from __future__ import annotations
@@ -31,6 +32,4 @@ def responses_table(runs_csv: str | Path, progress: bool = False) -> pd.DataFram
     traces = {run: runs_csv.parent / name for run, name in zip(runs["run"], runs["trace"])}
     table = rsm.decay.batch(traces, runs=runs, run_column="run", progress=progress)
     table["run"] = pd.to_numeric(table["run"])
-    table = table.sort_values("run", kind="stable").reset_index(drop=True)
-    table.insert(table.columns.get_loc("zeta") + 1, "zeta_percent", 100.0 * table["zeta"])
-    return table
+    return table.sort_values("run", kind="stable").reset_index(drop=True)

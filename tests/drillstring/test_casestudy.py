@@ -152,6 +152,21 @@ def test_generic_fit_command_on_the_responses_gives_the_same_model(quick, tmp_pa
     assert _model_dict(tmp_path / "m.json") == _model_dict(quick / "zeta_model.json")
 
 
+def test_decay_command_on_the_traces_gives_the_responses_table(quick, tmp_path):
+    # The README tour: `drillrsm decay 'traces/*.out' --runs runs.csv --match ...` writes the
+    # same ζ (fraction and percent, rsm.decay emits both) as the case study's responses stage.
+    traces = quick / "traces"
+    out = tmp_path / "responses.csv"
+    assert main(["decay", str(traces / "*.out"), "--runs", str(traces / "runs.csv"), "--match",
+                 r"run(?P<run>\d+)", "-o", str(out), "--no-progress"]) == 0
+    tour = pd.read_csv(out).sort_values("run").reset_index(drop=True)
+    ours = pd.read_csv(quick / "responses.csv")
+    assert tour["run"].tolist() == ours["run"].tolist()
+    for column in ("zeta", "zeta_percent", "f_n"):
+        assert np.allclose(tour[column], ours[column], rtol=1e-12, atol=0), column
+    assert np.allclose(ours["zeta_percent"], 100.0 * ours["zeta"], rtol=1e-12, atol=0)
+
+
 def test_user_traces_give_the_same_model(quick, tmp_path):
     bundled = rsm.datasets.path("virtual_fsi")
     out = tmp_path / "user"
