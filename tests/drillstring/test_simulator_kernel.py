@@ -286,3 +286,20 @@ def test_config_overrides_keep_the_layout():
     km = build_model(apply_overrides(cfg, {"n_elements": 5, "unbalance.element": 3,
                                            "pulse.element": 2}), 1.0)
     assert km.n_states == 6 + 5 * 9 + 4 * 3 + 4 * 6 + 6 + 3
+
+
+def test_contact_laws():
+    from drillstring.kernel.contact import contact_effort
+    from drillstring.kernel.layout import CONTACT_COMPONENTWISE, CONTACT_RADIAL
+
+    out = np.empty(3)
+    s = (0.048, -0.036, 0.004)  # δ = 0.060 m, 4.45 mm past the 55.55 mm clearance
+    f = 1e6 * (0.060 - 0.05555)
+    # spec §5: the file's effort k_w(δ − c_w)·[sgn s_x, sgn s_y, sgn s_z], axial part included
+    contact_effort(*s, 1e6, 0.05555, CONTACT_COMPONENTWISE, out, 0)
+    np.testing.assert_allclose(out, [f, -f, f])
+    # corrected: along the radial unit vector, no axial part (spec §12-1)
+    contact_effort(*s, 1e6, 0.05555, CONTACT_RADIAL, out, 0)
+    np.testing.assert_allclose(out, [f * 0.8, -f * 0.6, 0.0])
+    contact_effort(0.03, 0.03, 0.0, 1e6, 0.05555, CONTACT_COMPONENTWISE, out, 0)
+    assert np.all(out == 0.0)  # δ = 42.4 mm: no contact
