@@ -20,7 +20,7 @@ import hashlib
 import math
 import numbers
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,12 +84,19 @@ def resolve_factors(factors) -> tuple[tuple[Factor, ...], float]:
 
 def numeric_column(frame: pd.DataFrame, name: str, role: str) -> np.ndarray:
     """A numeric, finite column as float64, or an RsmError naming the column and row."""
+    return _finite(_column(frame, name, role), name, role)
+
+
+def _column(frame: pd.DataFrame, name: str, role: str) -> pd.Series:
     if name not in frame.columns:
         raise RsmError(
             f"{role} column {name!r} is not in the data; the columns are {list(frame.columns)} "
             "(check the spelling or rename the column)"
         )
-    raw = frame[name]
+    return frame[name]
+
+
+def _finite(raw: pd.Series, name: str, role: str) -> np.ndarray:
     # to_numeric returns a numeric column unchanged: only convert the others
     numeric = raw if pd.api.types.is_numeric_dtype(raw.dtype) else pd.to_numeric(
         raw, errors="coerce")
@@ -127,8 +134,11 @@ def prepare(
         raise RsmError(f"transform must be an rsm.Transform, got {transform!r}")
     if len(data) == 0:
         raise RsmError("the data has no rows")
-    actual = np.column_stack([numeric_column(data, f.name, "factor") for f in factors])
-    y = numeric_column(data, response, "response")
+    # each column is read from the frame once (for the checks and the data hash)
+    raw = {f.name: _column(data, f.name, "factor") for f in factors}
+    raw[response] = _column(data, response, "response")
+    actual = np.column_stack([_finite(raw[f.name], f.name, "factor") for f in factors])
+    y = _finite(raw[response], response, "response")
     coded = to_coded(factors, actual)
     far = np.abs(coded) > limit * (1 + 1e-9)
     if far.any():
@@ -146,7 +156,7 @@ def prepare(
         raise RsmError(f"response column {response!r}: {exc}") from exc
     labels, levels = _blocks(data, block)
     used = [f.name for f in factors] + [response] + ([block] if block else [])
-    digest = hashlib.sha256(csv_text(data, used).encode()).hexdigest()
+    digest = hashlib.sha256(csv_text(data, used, raw).encode()).hexdigest()
     return FitData(
         factors=factors, response=response, actual=actual, coded=coded, y=y,
         z=np.asarray(transform.forward(y), dtype=float), transform=transform, block=block,
@@ -154,13 +164,14 @@ def prepare(
     )
 
 
-def csv_text(data: pd.DataFrame, columns: Sequence[str]) -> str:
+def csv_text(data: pd.DataFrame, columns: Sequence[str],
+             read: Mapping[str, pd.Series] | None = None) -> str:
     """``data.to_csv(index=False, columns=columns)``, the text the data hash is taken of.
 
     A table of float64/int64 columns without NaN and with plain names is joined here
     directly, the way pandas writes it (each value as ``astype(str)``, commas,
     ``os.linesep``), several times faster than ``to_csv``; anything else goes through
-    ``to_csv``.
+    ``to_csv``. ``read`` holds columns already taken from ``data``.
 
     >>> frame = pd.DataFrame({"x": [0.1, -2.0, 1e-300], "n": [1, 2, 3]})
     >>> csv_text(frame, ["n", "x"]) == frame.to_csv(index=False, columns=["n", "x"])
@@ -171,7 +182,8 @@ def csv_text(data: pd.DataFrame, columns: Sequence[str]) -> str:
     if data.columns.is_unique and len(set(columns)) == len(columns) and all(
         isinstance(c, str) and c and not set(c) & set(',"\r\n') for c in columns
     ):
-        arrays = [data[c].to_numpy() for c in columns]
+        read = read or {}
+        arrays = [(read[c] if c in read else data[c]).to_numpy() for c in columns]
     if not arrays or not all(
         a.dtype == np.int64 or (a.dtype == np.float64 and not np.isnan(a).any()) for a in arrays
     ):

@@ -27,6 +27,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -36,7 +37,7 @@ import scipy.special
 from rsm.errors import RsmError
 from rsm.fit.modelspace import ModelSpace
 from rsm.fit.ols import Elimination, LeastSquares
-from rsm.terms import parents
+from rsm.terms import Term, parents
 
 METHODS = (None, "backward", "forward", "stepwise", "aicc", "bic")
 HIERARCHY = ("enforce", "restore", "none")
@@ -65,13 +66,20 @@ def information_criterion(sse: float, n: int, p: int, kind: str) -> float:
     return m2ll + 2 * k + (2 * k * (k + 1) / (n - k - 1) if n - k - 1 > 0 else math.inf)
 
 
+@functools.lru_cache(maxsize=32)
+def _containment(terms: tuple[Term, ...]) -> np.ndarray:
+    """``contains[i, j]``: term j contains term i (i divides j: a parent of j). Read-only."""
+    exps = np.array(terms, dtype=int)
+    contains = (exps[:, None, :] <= exps[None, :, :]).all(axis=2)
+    np.fill_diagonal(contains, False)
+    contains.flags.writeable = False
+    return contains
+
+
 class _Selector:
     def __init__(self, space: ModelSpace, z: np.ndarray, hierarchy: str):
         self.space, self.z, self.hierarchy = space, z, hierarchy
-        exps = np.array(space.terms, dtype=int)
-        # contains[i, j]: term j contains term i (i divides j: a parent of j).
-        self.contains = (exps[:, None, :] <= exps[None, :, :]).all(axis=2)
-        np.fill_diagonal(self.contains, False)
+        self.contains = _containment(tuple(space.terms))
         self.steps: list[dict] = []
 
     def record(self, action: str, i: int, p: float | None, criterion: float | None = None) -> None:
