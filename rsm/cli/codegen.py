@@ -17,7 +17,7 @@ import sys
 SUFFIX = {"python": ".py", "c": ".h", "modelica": ".mo", "sidops": ".txt", "latex": ".tex"}
 
 
-def register(subparsers) -> argparse.ArgumentParser:
+def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add the ``codegen`` parser to the ``drillrsm`` subcommands."""
     p = subparsers.add_parser(
         "codegen",

@@ -23,7 +23,7 @@ KINDS = {
 }
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "design",
         help="design an experiment (BBD, CCD, factorial, optimal) and write its run sheet",

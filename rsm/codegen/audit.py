@@ -43,7 +43,7 @@ import numpy as np
 from scipy import optimize
 from scipy.stats import qmc
 
-from rsm.codegen.expression import as_model
+from rsm.codegen.expression import ModelSource, as_model
 from rsm.errors import RsmError
 from rsm.model import ResponseModel
 from rsm.transform import Transform
@@ -153,8 +153,8 @@ class AuditReport:
 
 
 def audit(
-    model,
-    box: Mapping | None = None,
+    model: ModelSource,
+    box: Mapping[str, float | tuple[float, float]] | None = None,
     bound: float | None = None,
     samples: int = 2**16,
     seed: int = 0,
@@ -173,6 +173,18 @@ def audit(
         Number of Sobol points (rounded up to a power of two).
     seed:
         Seed of the Sobol scrambling (results are reproducible).
+
+    Examples
+    --------
+    >>> from rsm.factors import Factor
+    >>> from rsm.model import ResponseModel
+    >>> from rsm.transform import Transform
+    >>> m = ResponseModel(factors=(Factor("x", 0, 2, "m"),), response="F", response_unit="N",
+    ...     terms=("Intercept", "x"), coefficients_actual={"Intercept": 1.0, "x": -1.0},
+    ...     transform=Transform("inverse"))
+    >>> report = audit(m, samples=256)  # 1/F = 1 - x: the pole F = inf sits at x = 1
+    >>> report.fraction_outside_transform, report.maximum
+    (0.5, inf)
     """
     m = as_model(model)
     limits = resolve_box(m, box)

@@ -18,15 +18,23 @@ True
 from __future__ import annotations
 
 from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines, target_names
-from rsm.codegen.expression import as_model, back_transform, horner, render
+from rsm.codegen.expression import ModelSource, as_model, back_transform, horner, render
 from rsm.codegen.names import (
     ascii_lines,
     block_comment_text,
 )
 
 
-def c_source(model, name: str | None = None) -> str:
-    """C99 header text for ``model``; the function is named ``name`` (default: the response)."""
+def c_source(model: ModelSource, name: str | None = None) -> str:
+    """C99 header text for ``model``; the function is named ``name`` (default: the response).
+
+    Examples
+    --------
+    >>> import rsm
+    >>> src = c_source(rsm.datasets.path("models/drag_eq7"))
+    >>> [line for line in src.splitlines() if line.startswith("double F_axial(")][0]
+    'double F_axial(double dmin, double tau, double kappa, double rho, double v);'
+    """
     m = as_model(model)
     args, func = target_names(m, name, "function name")
     params = ", ".join(f"double {a}" for a in args)

@@ -7,17 +7,6 @@ its ``predict_scalar`` is returned. Writing a real file is what lets numba's
 ``exec`` cannot be cached). The folder is ``$DRILLRSM_CACHE_DIR``, else
 ``$XDG_CACHE_HOME/drillrsm/codegen`` (``~/.cache/drillrsm/codegen``), else a
 folder in the system temporary directory.
-
-Examples
---------
->>> from rsm.factors import Factor
->>> from rsm.model import ResponseModel
->>> m = ResponseModel(factors=(Factor("x", 0, 1),), response="y",
-...     terms=("Intercept", "x"), coefficients_actual={"Intercept": 1.0, "x": 2.0})
->>> import tempfile
->>> f = compile(m, folder=tempfile.mkdtemp())
->>> f(0.25)
-1.5
 """
 
 from __future__ import annotations
@@ -28,11 +17,15 @@ import sys
 import tempfile
 import types
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from rsm.codegen.expression import as_model
+from rsm.codegen.expression import ModelSource, as_model
 from rsm.codegen.python_target import python_module
 from rsm.errors import RsmError
 from rsm.fileio import write_text_atomic
+
+if TYPE_CHECKING:
+    from numba.core.dispatcher import Dispatcher
 
 _LOADED: dict[tuple[str, str], types.ModuleType] = {}
 
@@ -59,7 +52,8 @@ def load_module(path: str | os.PathLike, name: str | None = None) -> types.Modul
     return module
 
 
-def compiled_module(model, folder: str | os.PathLike | None = None) -> types.ModuleType:
+def compiled_module(model: ModelSource,
+                    folder: str | os.PathLike | None = None) -> types.ModuleType:
     """The generated module of ``model``, written to and imported from ``folder``.
 
     ``folder`` defaults to :func:`cache_dir`.
@@ -89,11 +83,23 @@ def compiled_module(model, folder: str | os.PathLike | None = None) -> types.Mod
     return module
 
 
-def compile(model, folder: str | os.PathLike | None = None):
+def compile(model: ModelSource, folder: str | os.PathLike | None = None) -> Dispatcher:
     """An in-memory numba dispatcher ``f(x1, …, xk) -> float`` for ``model``.
 
     Positional float64 arguments in factor order, actual units, back-transformed
     response; the same function as the generated module's ``predict_scalar``,
     callable from other ``@njit`` code. ``folder`` overrides :func:`cache_dir`.
+
+    Examples
+    --------
+    >>> from rsm.factors import Factor
+    >>> from rsm.model import ResponseModel
+    >>> m = ResponseModel(factors=(Factor("x", 0, 1),), response="y",
+    ...     terms=("Intercept", "x"), coefficients_actual={"Intercept": 1.0, "x": 2.0})
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     f = compile(m, folder=tmp)
+    ...     print(f(0.25))  # y = 1 + 2x
+    1.5
     """
     return compiled_module(model, folder).predict_scalar

@@ -29,6 +29,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, TypeAlias
 
 import sympy
 
@@ -37,8 +38,15 @@ from rsm.model import ResponseModel
 from rsm.terms import Term, parse_term
 from rsm.transform import Transform
 
+if TYPE_CHECKING:
+    from rsm.fit import FitResult
 
-def as_model(model) -> ResponseModel:
+#: What every codegen function takes as ``model``: the data-only model, a fit
+#: result (its ``.model`` is used) or the path of a model JSON file.
+ModelSource: TypeAlias = "ResponseModel | FitResult | str | os.PathLike[str]"
+
+
+def as_model(model: ModelSource) -> ResponseModel:
     """A :class:`ResponseModel` from a model, a ``FitResult`` (its ``.model``) or a JSON path."""
     if isinstance(model, ResponseModel):
         return model
@@ -173,7 +181,7 @@ def _sym_horner(tree: Horner, xs: Sequence[sympy.Symbol]) -> sympy.Expr:
     return expr
 
 
-def linear_predictor_expression(model, form: str = "expanded") -> sympy.Expr:
+def linear_predictor_expression(model: ModelSource, form: str = "expanded") -> sympy.Expr:
     """The polynomial on the transformed scale; ``form`` is ``expanded`` or ``horner``."""
     m = as_model(model)
     xs = symbols(m)
@@ -187,7 +195,7 @@ def linear_predictor_expression(model, form: str = "expanded") -> sympy.Expr:
     ])
 
 
-def expression(model, form: str = "expanded") -> sympy.Expr:
+def expression(model: ModelSource, form: str = "expanded") -> sympy.Expr:
     """Sympy expression of the back-transformed response in actual units.
 
     Parameters
@@ -198,6 +206,14 @@ def expression(model, form: str = "expanded") -> sympy.Expr:
         ``"expanded"`` (sum of monomials) or ``"horner"`` (nested evaluation form).
 
     Coefficients are sympy Floats carrying the float64 values exactly.
+
+    Examples
+    --------
+    >>> import rsm
+    >>> y = expression(rsm.datasets.path("models/drag_eq7"))
+    >>> point = {"dmin": 0.036, "tau": 5, "kappa": 1, "rho": 750, "v": 0.75}
+    >>> round(float(y.subs({x: point[x.name] for x in y.free_symbols})), 2)  # F_axial in N
+    36.91
     """
     m = as_model(model)
     eta = linear_predictor_expression(m, form)

@@ -19,7 +19,7 @@ Examples
 
 from __future__ import annotations
 
-from rsm.codegen.expression import as_model, number
+from rsm.codegen.expression import ModelSource, as_model, number
 from rsm.codegen.names import identifier, plain_text
 from rsm.terms import parse_term
 
@@ -72,8 +72,18 @@ def _lhs(model) -> str:
     }[t.kind]
 
 
-def latex(model, terms_per_line: int = 4) -> str:
-    """``align*`` environment with the equation; units listed after it."""
+def latex(model: ModelSource, terms_per_line: int = 4) -> str:
+    r"""``align*`` environment with the equation; units listed after it.
+
+    Examples
+    --------
+    >>> from rsm.factors import Factor
+    >>> from rsm.model import ResponseModel
+    >>> m = ResponseModel(factors=(Factor("tau", 0, 10, "Pa"),), response="zeta",
+    ...     terms=("Intercept", "tau"), coefficients_actual={"Intercept": 2.5, "tau": 0.125})
+    >>> print(latex(m).splitlines()[1])
+    \zeta ={}& 2.5 + 0.125\,\tau
+    """
     m = as_model(model)
     names = m.factor_names
     syms = [symbol(n) for n in names]

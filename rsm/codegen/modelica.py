@@ -17,7 +17,14 @@ end y;
 from __future__ import annotations
 
 from rsm.codegen.describe import equation_lines, provenance_lines, target_names
-from rsm.codegen.expression import as_model, back_transform, horner, number, render
+from rsm.codegen.expression import (
+    ModelSource,
+    as_model,
+    back_transform,
+    horner,
+    number,
+    render,
+)
 from rsm.codegen.names import (
     ascii_lines,
     block_comment_text,
@@ -26,8 +33,15 @@ from rsm.codegen.names import (
 )
 
 
-def modelica(model, name: str | None = None) -> str:
-    """Modelica ``function`` text; named ``name`` (default: the response)."""
+def modelica(model: ModelSource, name: str | None = None) -> str:
+    """Modelica ``function`` text; named ``name`` (default: the response).
+
+    Examples
+    --------
+    >>> import rsm
+    >>> modelica(rsm.datasets.path("models/drag_eq7"), name="drag").splitlines()[0]
+    'function drag "Response-surface model of F_axial [N]"'
+    """
     m = as_model(model)
     args, func = target_names(m, name, "function name")
     out_name = distinct("y", (*args, func))

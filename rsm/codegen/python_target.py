@@ -41,7 +41,7 @@ from pathlib import Path
 
 from rsm.codegen.audit import AuditReport, resolve_box, transform_range
 from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines
-from rsm.codegen.expression import as_model, back_transform, horner, render
+from rsm.codegen.expression import ModelSource, as_model, back_transform, horner, render
 from rsm.codegen.names import docstring_text, identifier, module_name, unique_identifiers
 from rsm.fileio import write_text_atomic
 from rsm.model import ResponseModel
@@ -168,7 +168,8 @@ def check_domain({args}, policy="raise"):
 '''
 
 
-def python_module(model, name: str = "model", audit: AuditReport | None = None) -> str:
+def python_module(model: ModelSource, name: str = "model",
+                  audit: AuditReport | None = None) -> str:
     """Source text of a standalone module for ``model`` (see the module docstring).
 
     Parameters
@@ -180,6 +181,15 @@ def python_module(model, name: str = "model", audit: AuditReport | None = None) 
     audit:
         An :func:`rsm.codegen.audit` report: its box and bound become ``DOMAIN``
         and its summary ``AUDIT``. Without one, ``DOMAIN`` is the fitted box.
+
+    Examples
+    --------
+    >>> import rsm
+    >>> src = python_module(rsm.datasets.path("models/drag_eq7"), "drag")
+    >>> src.splitlines()[0].lstrip('"')
+    'drag: response-surface model of F_axial [N].'
+    >>> "def predict_scalar(dmin, tau, kappa, rho, v):" in src
+    True
     """
     m = as_model(model)
     args = unique_identifiers(m.factor_names)
@@ -250,12 +260,21 @@ def _docstring(m: ResponseModel, module: str, args: tuple[str, ...], audit) -> s
     return "\n".join(lines)
 
 
-def write_module(model, path: str | os.PathLike, force: bool = False,
+def write_module(model: ModelSource, path: str | os.PathLike, force: bool = False,
                  audit: AuditReport | None = None) -> Path:
     """Write :func:`python_module` atomically to ``path`` (module name = file stem).
 
     Refuses (:class:`RsmError`, suggesting a file name) a path whose stem cannot be
     imported as a module, e.g. ``bad-name.py`` or ``class.py``.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, rsm
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = write_module(rsm.datasets.path("models/drag_eq7"),
+    ...                         pathlib.Path(tmp) / "drag.py")
+    ...     print(path.name, "MODEL = {" in path.read_text())
+    drag.py True
     """
     return write_text_atomic(path, python_module(model, module_name(path), audit=audit),
                              force=force)

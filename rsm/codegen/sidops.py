@@ -17,12 +17,20 @@ True
 from __future__ import annotations
 
 from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines, target_names
-from rsm.codegen.expression import as_model, back_transform, horner, render
+from rsm.codegen.expression import ModelSource, as_model, back_transform, horner, render
 from rsm.codegen.names import ascii_lines, line_comments
 
 
-def sidops(model, name: str | None = None) -> str:
-    """20-sim equation text; the output signal is named ``name`` (default: the response)."""
+def sidops(model: ModelSource, name: str | None = None) -> str:
+    """20-sim equation text; the output signal is named ``name`` (default: the response).
+
+    Examples
+    --------
+    >>> import rsm
+    >>> text = sidops(rsm.datasets.path("models/drag_eq7"))
+    >>> [line.strip() for line in text.splitlines() if line.startswith("    F_axial =")]
+    ['F_axial = 1.0/(eta*eta) - 6.0;']
+    """
     m = as_model(model)
     args, out = target_names(m, name, "output name")
     header = [

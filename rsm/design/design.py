@@ -348,7 +348,7 @@ def build(
     kind: str,
     randomize: bool,
     seed: int | None,
-    **meta,
+    **meta: object,
 ) -> Design:
     """Assemble a :class:`Design` from standard-order points and randomise within blocks."""
     coded = np.asarray(coded, dtype=float)
@@ -395,7 +395,7 @@ def yates_sorted(points: np.ndarray) -> np.ndarray:
     return points[np.lexsort(points.T)]
 
 
-def check_count(value, name: str, minimum: int = 0) -> int:
+def check_count(value: object, name: str, minimum: int = 0) -> int:
     """A non-negative whole number of runs (centre points, replicates, run count)."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer, float)) or (
         isinstance(value, float) and not value.is_integer()
