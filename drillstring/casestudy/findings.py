@@ -48,10 +48,10 @@ FLUCTUATION = "bending_moment_j10_std"
 INTERACTION = "contact_count"
 #: "around 50 rpm" (paper §3)
 INTERACTION_RPM = 50.0
-#: Relative differences within ±5 % are inconclusive. The joint-10 fluctuation of the two cases
-#: differs by 2 % in a 3 s run and by 5.5 % the other way in a 20 s run (30 rpm, metrics.csv of
-#: `drillrsm casestudy --quick` and of the default run), so a smaller difference says nothing
-#: about which case fluctuates more.
+#: Relative differences within ±5 % are inconclusive. At 30 rpm the joint-10 fluctuation of the
+#: model case relative to the fixed case is +2.0 % over 3 s, −4.2 % over 10 s, −5.5 % over 20 s,
+#: −6.0 % over 40 s and −6.2 % over 60 s (this repository's bundled data, case_config): a
+#: difference inside the band can still change sign with the length of the run.
 BAND = 0.05
 #: The window after the start-up (:data:`~drillstring.casestudy.simulations.TRANSIENT_S`) must
 #: span this many revolutions of the compared speed: 10 s at 30 rpm, 6 s at 50 rpm. The
