@@ -78,10 +78,10 @@ UNIT_SCALES = {
 }
 #: Response units → how the kernel reads the model output.
 RESPONSE_KINDS = {
-    "damping": {"%": OUT_PERCENT, "percent": OUT_PERCENT, "": OUT_FRACTION, "1": OUT_FRACTION,
+    "damping": {"%": OUT_PERCENT, "percent": OUT_PERCENT, "1": OUT_FRACTION,
                 "-": OUT_FRACTION, "n*s/m": OUT_COEFFICIENT, "n·s/m": OUT_COEFFICIENT,
                 "ns/m": OUT_COEFFICIENT},
-    "drag": {"n": OUT_FORCE, "": OUT_FORCE},
+    "drag": {"n": OUT_FORCE},
 }
 #: The published models (paper Eq. 6 and Eq. 7) in the bundled datasets.
 PUBLISHED = {"eq6": "models/zeta_eq6", "eq7": "models/drag_eq7"}
@@ -180,6 +180,7 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
     if units not in ("declared", "metres"):
         raise SimulationError(f"model_units {units!r}: use 'declared' or 'metres'")
     model = resolve_model(source)
+    origin = source if isinstance(source, str | os.PathLike) else f"model {model.response!r}"
     columns = []
     scales = np.ones(len(MODEL_INPUTS))
     for f in model.factors:
@@ -188,8 +189,15 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
         if k in columns:
             raise SimulationError(f"model has two factors for {q!r}: rename one")
         columns.append(k)
+        if not f.unit.strip():
+            # An undeclared unit is never guessed: d_min in mm vs m is exactly the
+            # slip of the reference file (spec §8.5).
+            raise SimulationError(
+                f"{origin}: factor {f.name!r} declares no unit; set it in the model file "
+                f"(one of {list(UNIT_SCALES[q])}), e.g. drillrsm fit --factor NAME:LOW:HIGH:UNIT"
+            )
         if not (units == "metres" and q == "dmin"):
-            scales[k] = _scale(q, f.unit, f.name) if f.unit else 1.0
+            scales[k] = _scale(q, f.unit, f.name)
     terms = model.actual_term_tuples
     exps = np.zeros((len(terms), len(MODEL_INPUTS)), np.int64)
     for r, term in enumerate(terms):
@@ -200,8 +208,9 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
     kinds = RESPONSE_KINDS[role]
     if unit not in kinds:
         raise SimulationError(
-            f"{role} model response {model.response!r} has unit {model.response_unit!r}; "
-            f"the simulator reads {list(kinds)}"
+            f"{origin}: {role} model response {model.response!r} has unit "
+            f"{model.response_unit!r}; declare one of {list(kinds)} "
+            "(drillrsm fit --response-unit UNIT)"
         )
     mpar = np.zeros(N_MPAR)
     tr = model.transform

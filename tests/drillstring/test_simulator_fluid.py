@@ -186,3 +186,17 @@ def test_generated_module_and_compiled_closure_are_accepted(tmp_path):
                                    rel=1e-9)
     with pytest.raises(SimulationError, match="closure"):
         resolve_model(lambda x: x)
+
+
+@pytest.mark.parametrize("factor_unit, response_unit, match", [
+    ("", "%", "factor 'dmin' declares no unit"),
+    ("mm", "", "has unit ''; declare one of"),
+])
+def test_undeclared_units_are_refused_not_guessed(factor_unit, response_unit, match):
+    # ARCHITECTURE.md: conversion happens at the fluid adapter, never by silent
+    # assumption — a unitless ζ of 12 read as a fraction would be 1200 % of critical.
+    m = ResponseModel(factors=(Factor("dmin", 0, 36.5, factor_unit),), response="zeta",
+                      response_unit=response_unit, terms=("Intercept", "dmin"),
+                      coefficients_actual={"Intercept": 12.0, "dmin": -0.1})
+    with pytest.raises(SimulationError, match=match):
+        model_arrays(m, units="declared", role="damping")
