@@ -148,10 +148,17 @@ def run(args) -> int:
             raise RsmError(f"{path} exists; pass --force to overwrite it")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = rsm.fit(data, args.response, factors, model=model, select=args.select,
-                         alpha_out=args.alpha_out, alpha_in=args.alpha_in,
-                         hierarchy=args.hierarchy, block=args.block, transform=transform,
-                         response_unit=args.response_unit, pred_r2_base=args.pred_r2_base)
+        try:
+            result = rsm.fit(data, args.response, factors, model=model, select=args.select,
+                             alpha_out=args.alpha_out, alpha_in=args.alpha_in,
+                             hierarchy=args.hierarchy, block=args.block, transform=transform,
+                             response_unit=args.response_unit, pred_r2_base=args.pred_r2_base)
+        except RsmError as exc:
+            raise RsmError(f"{args.data}: {exc}") from exc
+    if not args.response_unit:
+        print(f"drillrsm fit: warning: no --response-unit given; the model file will not say "
+              f"what unit {args.response!r} is in, and the simulator refuses such a model",
+              file=sys.stderr)
     for w in caught:
         print(f"drillrsm fit: warning: {w.message}", file=sys.stderr)
     out = result.save(args.output, force=args.force)
