@@ -29,7 +29,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, TypeAlias
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import sympy
 
@@ -142,31 +142,75 @@ SPELLING = {
 }
 
 
+@dataclass(frozen=True)
+class Algebra:
+    """The operations a back-transform is written with: one target's text, or sympy."""
+
+    num: Callable[[float], Any]
+    mul: Callable[[Any, Any], Any]
+    div: Callable[[Any, Any], Any]
+    exp: Callable[[Any], Any]
+    pow: Callable[[Any, Any], Any]
+    minus: Callable[[Any, float], Any]  # (body, k) -> body - k
+
+
+def text_algebra(target: str) -> Algebra:
+    """Infix text in the spelling of ``target`` (python, c, modelica, sidops)."""
+    spell = SPELLING[target]
+    return Algebra(
+        num=number,
+        mul=lambda a, b: f"{a}*{b}",
+        div=lambda a, b: f"{a}/({b})" if any(ch in b for ch in "+-*/ ") else f"{a}/{b}",
+        exp=spell["exp"].format,
+        pow=spell["pow"].format,
+        minus=lambda body, k: f"{body} {'-' if k > 0 else '+'} {number(abs(k))}",
+    )
+
+
+def _sympy_number(value: float) -> sympy.Expr:
+    return sympy.Integer(int(value)) if float(value).is_integer() else sympy.Float(value)
+
+
+#: Sympy expressions; coefficients as sympy Floats carrying the float64 values exactly.
+SYMPY = Algebra(
+    num=_sympy_number,
+    mul=lambda a, b: a * b,
+    div=lambda a, b: a / b,
+    exp=sympy.exp,
+    pow=lambda a, b: a**b,
+    minus=lambda body, k: body - sympy.Float(k),
+)
+
+#: ``g⁻¹(eta)`` of each transform kind (before ``− k``), given the algebra and λ: the one
+#: table behind :func:`back_transform` (every target's text) and :func:`expression`.
+INVERSE: dict[str, Callable[[Any, Algebra, float | None], Any]] = {
+    "none": lambda e, a, lam: e,
+    "sqrt": lambda e, a, lam: a.mul(e, e),
+    "ln": lambda e, a, lam: a.exp(e),
+    "log10": lambda e, a, lam: a.pow(a.num(10.0), e),
+    "inverse-sqrt": lambda e, a, lam: a.div(a.num(1.0), a.mul(e, e)),
+    "inverse": lambda e, a, lam: a.div(a.num(1.0), e),
+    "power": lambda e, a, lam: a.exp(e) if lam == 0.0 else a.pow(e, a.num(1.0 / lam)),
+}
+
+
+def inverse_transform(transform: Transform, eta: Any, algebra: Algebra) -> Any:
+    """The response ``g⁻¹(eta) − k`` of ``transform`` written in ``algebra``.
+
+    >>> inverse_transform(Transform("inverse", k=-0.5), sympy.Symbol("eta"), SYMPY)
+    0.5 + 1/eta
+    """
+    body = INVERSE[transform.kind](eta, algebra, transform.lam)
+    return body if transform.k == 0.0 else algebra.minus(body, transform.k)
+
+
 def back_transform(transform: Transform, eta: str, target: str) -> str:
     """Infix text of the response from the linear predictor ``eta`` (``1/eta² − k`` …).
 
     >>> back_transform(Transform("inverse-sqrt", k=6), "eta", "c")
     '1.0/(eta*eta) - 6.0'
     """
-    spell = SPELLING[target]
-    kind = transform.kind
-    if kind == "none":
-        body = eta
-    elif kind == "sqrt":
-        body = f"{eta}*{eta}"
-    elif kind == "ln" or (kind == "power" and transform.lam == 0.0):
-        body = spell["exp"].format(eta)
-    elif kind == "log10":
-        body = spell["pow"].format("10.0", eta)
-    elif kind == "inverse-sqrt":
-        body = f"1.0/({eta}*{eta})"
-    elif kind == "inverse":
-        body = f"1.0/{eta}"
-    else:
-        body = spell["pow"].format(eta, number(1.0 / transform.lam))
-    if transform.k == 0.0:
-        return body
-    return f"{body} {'-' if transform.k > 0 else '+'} {number(abs(transform.k))}"
+    return inverse_transform(transform, eta, text_algebra(target))
 
 
 def symbols(model: ResponseModel) -> tuple[sympy.Symbol, ...]:
@@ -216,20 +260,4 @@ def expression(model: ModelSource, form: str = "expanded") -> sympy.Expr:
     36.91
     """
     m = as_model(model)
-    eta = linear_predictor_expression(m, form)
-    t = m.transform
-    if t.kind == "none":
-        y = eta
-    elif t.kind == "sqrt":
-        y = eta**2
-    elif t.kind == "ln" or (t.kind == "power" and t.lam == 0.0):
-        y = sympy.exp(eta)
-    elif t.kind == "log10":
-        y = sympy.Integer(10) ** eta
-    elif t.kind == "inverse-sqrt":
-        y = 1 / eta**2
-    elif t.kind == "inverse":
-        y = 1 / eta
-    else:
-        y = eta ** sympy.Float(1.0 / t.lam)
-    return y - sympy.Float(t.k) if t.k != 0.0 else y
+    return inverse_transform(m.transform, linear_predictor_expression(m, form), SYMPY)
