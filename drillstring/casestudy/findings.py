@@ -103,58 +103,61 @@ def _outcome(difference: float, window_s: float, rpm: float) -> str:
     return "agrees" if difference > 0 else "disagrees"
 
 
-def _rows(metrics: pd.DataFrame, rpm: float) -> pd.DataFrame:
-    return metrics[metrics["rpm"] == rpm].set_index("case")
+@dataclass(frozen=True)
+class _Comparison:
+    fixed: float
+    model: float
+    difference: float
+    outcome: str
+    span: str
 
 
-def _window(rows: pd.DataFrame, rpm: float) -> tuple[float, str]:
+def _compare(metrics: pd.DataFrame, rpm: float, column: str, larger: str) -> _Comparison:
+    """Fixed vs model ``column`` at ``rpm``, judged for the claim that case ``larger`` exceeds."""
+    rows = metrics[metrics["rpm"] == rpm].set_index("case")
+    fixed, model = float(rows.loc["fixed", column]), float(rows.loc["model", column])
+    diff = relative_difference(fixed, model) if larger == "fixed" else relative_difference(
+        model, fixed)
     window = float(rows["t_end_s"].min()) - TRANSIENT_S
-    return window, (f"; the {window:g} s analysed after the start-up span "
-                    f"{window * rpm / 60.0:.2g} revolutions (at least {MIN_REVOLUTIONS:g} needed)")
+    span = (f"; the {window:g} s analysed after the start-up span {window * rpm / 60.0:.2g} "
+            f"revolutions (at least {MIN_REVOLUTIONS:g} needed)")
+    return _Comparison(fixed, model, diff, _outcome(diff, window, rpm), span)
 
 
 def _fluctuation(metrics: pd.DataFrame, low: float) -> Finding:
-    rows = _rows(metrics, low)
-    fixed, model = float(rows.loc["fixed", FLUCTUATION]), float(rows.loc["model", FLUCTUATION])
-    diff = relative_difference(model, fixed)
-    window, span = _window(rows, low)
+    c = _compare(metrics, low, FLUCTUATION, larger="model")
     return Finding(
         claim="Fixed damping underestimates the bending-moment fluctuation at low speed.",
         evidence=f"at {low:g} rpm the joint-10 bending-moment fluctuation (std) is "
-        f"{fixed:.4g} N·m with fixed damping and {model:.4g} N·m with the fitted damping model "
-        f"(model {100 * diff:+.1f} % relative to the larger){span}",
-        outcome=_outcome(diff, window, low),
+        f"{c.fixed:.4g} N·m with fixed damping and {c.model:.4g} N·m with the fitted damping "
+        f"model (model {100 * c.difference:+.1f} % relative to the larger){c.span}",
+        outcome=c.outcome,
     )
 
 
-def _clearance_note(rows: pd.DataFrame) -> str:
-    if "end_displacement_max_mm" not in rows.columns:
+def _clearance_note(metrics: pd.DataFrame, rpm: float) -> str:
+    if "end_displacement_max_mm" not in metrics.columns:
         return ""
-    fixed, model = rows.loc["fixed", "end_displacement_max_mm"], rows.loc["model",
-                                                                           "end_displacement_max_mm"]
-    return (f": the largest lateral end-point displacement is {fixed:.4g} mm with fixed damping "
-            f"and {model:.4g} mm with the model, against a radial clearance of "
+    rows = metrics[metrics["rpm"] == rpm].set_index("case")
+    reach = rows["end_displacement_max_mm"]
+    return (f": the largest lateral end-point displacement is {reach['fixed']:.4g} mm with fixed "
+            f"damping and {reach['model']:.4g} mm with the model, against a radial clearance of "
             f"{rows['clearance_mm'].iloc[0]:.4g} mm")
 
 
 def _interaction(metrics: pd.DataFrame, near: float) -> Finding:
-    rows = _rows(metrics, near)
-    fixed, model = float(rows.loc["fixed", INTERACTION]), float(rows.loc["model", INTERACTION])
-    diff = relative_difference(fixed, model)
-    window, span = _window(rows, near)
-    outcome = _outcome(diff, window, near)
+    c = _compare(metrics, near, INTERACTION, larger="fixed")
+    outcome, caveat = c.outcome, c.span
     if abs(near - INTERACTION_RPM) > 10.0:
         caveat, outcome = f" ({near:g} rpm is not near 50 rpm, so this is not a test)", "not tested"
-    elif fixed == model == 0:
+    elif c.fixed == c.model == 0:
         caveat = (" (the string never touches the wellbore in either case, so this is not a "
-                  f"test{_clearance_note(rows)})")
+                  f"test{_clearance_note(metrics, near)})")
         outcome = "not tested"
-    else:
-        caveat = span
     return Finding(
         claim="Around 50 rpm, fixed damping shows more wellbore interaction than the model.",
-        evidence=f"at {near:g} rpm there are {fixed:.0f} wellbore contact events with fixed "
-        f"damping and {model:.0f} with the fitted damping model" + caveat,
+        evidence=f"at {near:g} rpm there are {c.fixed:.0f} wellbore contact events with fixed "
+        f"damping and {c.model:.0f} with the fitted damping model" + caveat,
         outcome=outcome,
     )
 
