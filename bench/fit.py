@@ -8,8 +8,9 @@ with exact actual-unit coefficients, steps) — against a naive loop that refits
 OLS after every removal and applies the same rule (least significant eligible term with
 p > alpha_out, hierarchy enforced). All must end with the same terms.
 
-The per-run diagnostics table is built on first access of ``FitResult.diagnostics``; the
-line "complete rsm.fit + .diagnostics" times the call plus that access.
+The per-run diagnostics table and the steps DataFrame are built on first access of
+``FitResult.diagnostics`` / ``FitResult.steps``; the line "rsm.fit + .diagnostics +
+.steps" times the call plus those accesses.
 
 The variants are run interleaved (one of each per repetition) so that load from other
 processes hits them alike, each after a ``gc.collect()`` so that no variant pays for
@@ -18,7 +19,7 @@ sensitive to a busy machine) are printed with the ratios naive/ours. BLAS thread
 pinned to one (unless OMP_NUM_THREADS is set): with tiny matrices thread hand-offs would
 dominate both sides.
 
-Run: ``.venv/bin/python bench/fit.py [--repeat 15]``
+Run: ``.venv/bin/python bench/fit.py [--repeat 21]``
 """
 
 from __future__ import annotations
@@ -61,10 +62,10 @@ def ours(factors, data):
                    hierarchy="enforce").terms
 
 
-def ours_with_diagnostics(factors, data):
+def ours_with_lazy_parts(factors, data):
     res = rsm.fit(data, "zeta", factors, model="cubic", select="backward", alpha_out=0.1,
                   hierarchy="enforce")
-    res.diagnostics  # noqa: B018 - built on first access
+    res.diagnostics, res.steps  # noqa: B018 - built on first access
     return res.terms
 
 
@@ -99,7 +100,7 @@ def timed(fn):
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=15, help="timed repetitions (median)")
+    parser.add_argument("--repeat", type=int, default=21, help="timed repetitions (median)")
     args = parser.parse_args()
     factors, data, x, y = make_problem()
     # both eliminations start from the same model matrix, built once outside the timing
@@ -109,7 +110,7 @@ def main() -> None:
         "naive": lambda: naive_statsmodels(X, y),
         "elimination": lambda: ours_elimination(space, y),
         "fit": lambda: ours(factors, data),
-        "fit+diagnostics": lambda: ours_with_diagnostics(factors, data),
+        "fit+lazy": lambda: ours_with_lazy_parts(factors, data),
     }
     wall: dict[str, list[float]] = {k: [] for k in variants}
     cpu: dict[str, list[float]] = {k: [] for k in variants}
@@ -133,12 +134,12 @@ def main() -> None:
     rows = [("naive statsmodels refit loop", "naive"),
             ("ours, elimination (select_terms)", "elimination"),
             ("ours, complete rsm.fit", "fit"),
-            ("ours, complete rsm.fit + .diagnostics", "fit+diagnostics")]
+            ("ours, rsm.fit + .diagnostics + .steps", "fit+lazy")]
     for label, key in rows:
-        print(f"{label:38s}: {med[key] * 1e3:8.2f} ms | {med_cpu[key] * 1e3:8.2f} ms")
+        print(f"{label:48s}: {med[key] * 1e3:6.2f} ms | {med_cpu[key] * 1e3:6.2f} ms")
     for label, key in rows[1:]:
-        print(f"speed-up, {label[6:]:28s} (naive/ours): {med['naive'] / med[key]:6.1f}x | "
-              f"{med_cpu['naive'] / med_cpu[key]:6.1f}x")
+        print(f"{'speed-up naive/ours, ' + label[6:]:48s}: {med['naive'] / med[key]:7.1f}x | "
+              f"{med_cpu['naive'] / med_cpu[key]:7.1f}x")
 
 
 if __name__ == "__main__":

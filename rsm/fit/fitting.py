@@ -17,7 +17,7 @@ from rsm.fit.diagnostics import fitted_and_leverage
 from rsm.fit.inputs import FitData, check_runs, prepare
 from rsm.fit.modelspace import ModelSpace, build, cached_label, candidate_terms
 from rsm.fit.ols import LeastSquares
-from rsm.fit.result import STEP_COLUMNS, FitResult, row_records
+from rsm.fit.result import FitResult, row_records
 from rsm.fit.selection import select_terms
 from rsm.model import ResponseModel
 from rsm.transform import Transform
@@ -107,7 +107,6 @@ def fit(
     coef_labels, coef_columns = _coefficient_columns(final, ls, cov, fd)
     poly = [0, *range(1 + final.n_block, ls.p)]
     beta = ls.beta
-    steps = _steps_frame(sel.steps)
     statistics = {
         "residual_df": ls.df_resid,
         "sigma": float(np.sqrt(sigma2)),
@@ -139,7 +138,7 @@ def fit(
         statistics=statistics, provenance=_provenance(fd),
     )
     return FitResult(model=rm, anova=anova_frame(anova), stats=stats,
-                     coef_table=pd.DataFrame(coef_columns, index=coef_labels), steps=steps,
+                     coef_table=pd.DataFrame(coef_columns, index=coef_labels), steps=sel.steps,
                      aliased=space.aliased, data=fd, space=final)
 
 
@@ -179,14 +178,6 @@ def _coefficient_columns(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,
                  for k, v in table.items()}
         labels = labels[:1] + [f"Block {level}" for level in fd.block_levels] + labels[1:]
     return labels, table
-
-
-def _steps_frame(steps: list[dict]) -> pd.DataFrame:
-    """The selection history indexed by ``step`` (built column-wise: one pass, no set_index)."""
-    if not steps:
-        return pd.DataFrame(columns=["step", *STEP_COLUMNS]).set_index("step")
-    return pd.DataFrame({c: [s[c] for s in steps] for c in STEP_COLUMNS},
-                        index=pd.Index([s["step"] for s in steps], name="step"))
 
 
 def _provenance(fd: FitData) -> dict:

@@ -59,6 +59,19 @@ def row_records(index: Iterable, columns: Iterable, rows: Iterable[Sequence],
     ]
 
 
+def steps_frame(steps: Sequence[Mapping]) -> pd.DataFrame:
+    """The selection history (dicts with ``step`` and :data:`STEP_COLUMNS`) indexed by step.
+
+    >>> steps_frame([{"step": 1, "action": "remove", "term": "A", "p": 0.5,
+    ...               "criterion": None}])["term"].tolist()
+    ['A']
+    """
+    if not steps:
+        return pd.DataFrame(columns=["step", *STEP_COLUMNS]).set_index("step")
+    return pd.DataFrame({c: [s[c] for s in steps] for c in STEP_COLUMNS},
+                        index=pd.Index([s["step"] for s in steps], name="step"))
+
+
 def from_records(rows: Sequence[Mapping], index_name: str,
                  columns: Sequence[str] = ()) -> pd.DataFrame:
     """Inverse of :func:`records` (JSON nulls back to NaN in numeric columns)."""
@@ -85,7 +98,8 @@ class FitResult:
         ``Lack of Fit``, ``Pure Error``, ``Cor Total`` and columns SS, df, MS, F, p, note.
     stats: dict of Design-Expert fit statistics (``std_dev``, ``mean``, ``cv_percent``,
         ``r2``, ``adj_r2``, ``pred_r2``, ``press``, ``adeq_precision``).
-    steps: DataFrame of the selection history (step, action, term, p, criterion).
+    steps: DataFrame of the selection history (step, action, term, p, criterion), built on
+        first access (like ``diagnostics``).
     aliased: dict of removed (non-estimable) terms and their aliases.
 
     Examples
@@ -105,18 +119,25 @@ class FitResult:
 
     def __init__(
         self, model: ResponseModel, anova: pd.DataFrame, stats: dict, coef_table: pd.DataFrame,
-        steps: pd.DataFrame, aliased: Mapping, data: FitData | None = None,
+        steps: pd.DataFrame | Sequence[Mapping], aliased: Mapping, data: FitData | None = None,
         space: ModelSpace | None = None, diagnostics: pd.DataFrame | None = None,
     ):
         self.model = model
         self.anova = anova
         self.stats = stats
         self._coef_table = coef_table
-        self.steps = steps
+        self._steps = steps
         self.aliased = dict(aliased)
         self._data = data
         self._space = space
         self._diagnostics = diagnostics
+
+    @property
+    def steps(self) -> pd.DataFrame:
+        """The selection history indexed by ``step``: action, term, p, criterion."""
+        if not isinstance(self._steps, pd.DataFrame):
+            self._steps = steps_frame(self._steps)
+        return self._steps
 
     @property
     def terms(self) -> list[str]:
