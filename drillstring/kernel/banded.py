@@ -38,22 +38,30 @@ def band_jacobian(t: float, y, f0, model, kl: int, ku: int, jb, ytmp, ftmp, empt
 
 
 @njit(cache=True)
-def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm) -> bool:
+def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, ext) -> bool:
     """LU-factor W = I − scale·J into ``ab``/``piv``; False if W is singular.
 
     The multipliers of column k are also kept contiguously in ``lm[k]`` (n × kl) for a
-    cache-friendly forward substitution.
+    cache-friendly forward substitution. ``ext[k, 0]`` is the number of multipliers of
+    column k up to its last nonzero, ``ext[k, 1]`` the last nonzero column of row k of U:
+    the fill stays well inside the band (about half of it), and the elimination and the
+    solves skip the structural zeros beyond these extents (exactly, not approximately).
     """
     n = jb.shape[0]
     wide = 2 * kl + ku + 1
     for i in range(n):
         for d in range(wide):
             ab[i, d] = 0.0
+        end = i
         for d in range(kl + ku + 1):
             j = i + d - kl
             if 0 <= j < n:
-                ab[i, d] = -scale * jb[i, d]
+                v = -scale * jb[i, d]
+                ab[i, d] = v
+                if v != 0.0 and j > end:
+                    end = j
         ab[i, kl] += 1.0
+        ext[i, 1] = end
     for k in range(n):
         last = min(n - 1, k + kl)
         p = k
@@ -65,25 +73,34 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm) -> bool:
         piv[k] = p
         if big == 0.0:
             return False
-        hi = min(n - 1, k + kl + ku)
         if p != k:
+            hi = max(ext[k, 1], ext[p, 1])
             for col in range(k, hi + 1):
                 a = ab[k, col - k + kl]
                 ab[k, col - k + kl] = ab[p, col - p + kl]
                 ab[p, col - p + kl] = a
+            e = ext[k, 1]
+            ext[k, 1] = ext[p, 1]
+            ext[p, 1] = e
+        hi = ext[k, 1]
         pivot = ab[k, kl]
+        nl = 0
         for i in range(k + 1, last + 1):
             m = ab[i, k - i + kl] / pivot
             ab[i, k - i + kl] = m
             lm[k, i - k - 1] = m
             if m != 0.0:
+                nl = i - k
                 for col in range(k + 1, hi + 1):
                     ab[i, col - i + kl] -= m * ab[k, col - k + kl]
+                if hi > ext[i, 1]:
+                    ext[i, 1] = hi
+        ext[k, 0] = nl
     return True
 
 
 @njit(cache=True)
-def band_solve(ab, piv, lm, kl: int, ku: int, b) -> None:
+def band_solve(ab, piv, lm, ext, kl: int, b) -> None:
     """Solve W·x = b in place with the factors of :func:`band_factor`."""
     n = b.shape[0]
     for k in range(n):
@@ -94,10 +111,12 @@ def band_solve(ab, piv, lm, kl: int, ku: int, b) -> None:
             b[p] = tmp
         bk = b[k]
         if bk != 0.0:
-            for i in range(k + 1, min(n, k + kl + 1)):
-                b[i] -= lm[k, i - k - 1] * bk
+            row = lm[k]
+            for i in range(ext[k, 0]):
+                b[k + 1 + i] -= row[i] * bk
     for k in range(n - 1, -1, -1):
         s = b[k]
-        for col in range(k + 1, min(n, k + kl + ku + 1)):
-            s -= ab[k, col - k + kl] * b[col]
-        b[k] = s / ab[k, kl]
+        row = ab[k]
+        for col in range(k + 1, ext[k, 1] + 1):
+            s -= row[col - k + kl] * b[col]
+        b[k] = s / row[kl]
