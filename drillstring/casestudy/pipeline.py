@@ -37,8 +37,11 @@ from drillstring.casestudy.design import CASE_FACTORS, DEFAULT_SEED
 from rsm.errors import RsmError
 from rsm.fileio import write_text_atomic
 
-#: Paper §3 / Fig. 19–20 compare speeds; 95.5 rpm is the reference model's 10 rad/s set-point.
-DEFAULT_RPM = (30.0, 50.0, 70.0, 95.5)
+#: Paper §3 / Fig. 19–20 compare speeds; 95.5 rpm is the reference model's 10 rad/s set-point;
+#: 120 rpm is the lowest tried speed at which the fixed-damping string touches the wellbore
+#: (it first touches between 110 and 120 rpm), so the paper's Conclusion reading of finding 2
+#: ("exaggerated at higher rotational speeds") can be tested.
+DEFAULT_RPM = (30.0, 50.0, 70.0, 95.5, 120.0)
 QUICK_RPM = (30.0, 50.0)
 DEFAULT_T_END = 20.0
 QUICK_T_END = 3.0

@@ -47,7 +47,7 @@ def register(subparsers) -> argparse.ArgumentParser:
                    "overwritten without --force")
     p.add_argument("--quick", action="store_true",
                    help="fewer speeds (30, 50 rpm) and 3 s of simulated time, about a minute "
-                   "in all, instead of 30, 50, 70, 95.5 rpm and 20 s (a few minutes)")
+                   "in all, instead of 30, 50, 70, 95.5, 120 rpm and 20 s (a few minutes)")
     p.add_argument("--traces", type=Path, metavar="DIR",
                    help="use your own decay traces from DIR instead of the virtual FSI lab "
                    "(needs --runs)")
@@ -55,8 +55,11 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="run table for --traces: columns run, trace (file name in DIR), dmin "
                    "(mm), tau (Pa), kappa (Pa*s^n), rho (kg/m^3), v (m/s)")
     p.add_argument("--rpm", type=parse_rpm, metavar="LIST",
-                   help="comma-separated rotary speeds in rpm (default 30,50,70,95.5; "
-                   "--quick: 30,50)")
+                   help="comma-separated rotary speeds in rpm (default 30,50,70,95.5,120; "
+                   "--quick: 30,50). The paper's finding 2 is judged around 50 rpm (its "
+                   "Discussion) and at the speeds above 60 rpm where the string touches the "
+                   "wellbore (its Conclusions; the fixed-damping string first touches between "
+                   "110 and 120 rpm)")
     p.add_argument("--t-end", type=float, metavar="S",
                    help="simulated time per run in seconds (default 20; --quick: 3)")
     p.add_argument("--seed", type=int, default=None,

@@ -1,5 +1,6 @@
 """`drillrsm casestudy --quick` end to end, and the refit's recovery of the published Eq. 6."""
 
+import argparse
 import json
 
 import numpy as np
@@ -194,50 +195,115 @@ def test_bad_options_name_the_problem(tmp_path, capsys, argv, message):
     assert message in capsys.readouterr().err
 
 
-def _metrics(fluctuation, contacts, t_end=20.0):
-    return pd.DataFrame({"case": ["fixed", "model"] * 2, "rpm": [30.0, 30.0, 50.0, 50.0],
+def _metrics(fluctuation, contacts, t_end=20.0, rpm=(30.0, 50.0), impulse=None):
+    """A synthetic metrics.csv: rows fixed, model per speed; impulse (N·s) defaults to contacts."""
+    return pd.DataFrame({"case": ["fixed", "model"] * len(rpm),
+                         "rpm": [r for r in rpm for _ in range(2)],
                          "t_end_s": t_end, "bending_moment_j10_std": fluctuation,
-                         "contact_count": contacts, "end_displacement_max_mm": 34.5,
-                         "clearance_mm": 55.55})
+                         "contact_count": contacts,
+                         "contact_impulse": contacts if impulse is None else impulse,
+                         "end_displacement_max_mm": 34.5, "clearance_mm": 55.55})
 
 
 def test_findings_statement_is_plain_either_way():
-    first, second = check_findings(_metrics([2.0, 1.0, 1.0, 1.0], [1.0, 4.0, 1.0, 4.0]))
+    first, second, _ = check_findings(_metrics([2.0, 1.0, 1.0, 1.0], [1.0, 4.0, 1.0, 4.0]))
     assert first.outcome == "disagrees" and "does NOT agree" in first.verdict
     assert second.outcome == "disagrees" and "does NOT agree" in second.verdict
-    first, second = check_findings(_metrics([1.0, 2.0, 1.0, 1.0], [1.0, 1.0, 4.0, 1.0]))
+    first, second, _ = check_findings(_metrics([1.0, 2.0, 1.0, 1.0], [1.0, 1.0, 4.0, 1.0]))
     assert first.outcome == second.outcome == "agrees"
 
 
 def test_findings_within_the_band_are_inconclusive():
     # The two runs of the review: --quick 53.63 vs 54.73 N·m (model +2.0 %) and the default
     # 29.47 vs 27.85 N·m (model −5.5 %); a ±5 % band calls the first inconclusive.
-    first, _ = check_findings(_metrics([53.63, 54.73, 1.0, 1.0], [0.0] * 4))
+    first, _, _ = check_findings(_metrics([53.63, 54.73, 1.0, 1.0], [0.0] * 4))
     assert first.outcome == "inconclusive" and "+2.0 %" in first.evidence
-    first, _ = check_findings(_metrics([29.47, 27.85, 1.0, 1.0], [0.0] * 4))
+    first, _, _ = check_findings(_metrics([29.47, 27.85, 1.0, 1.0], [0.0] * 4))
     assert first.outcome == "disagrees" and "-5.5 %" in first.evidence
-    _, second = check_findings(_metrics([1.0] * 4, [0.0, 0.0, 100.0, 97.0]))
+    _, second, _ = check_findings(_metrics([1.0] * 4, [0.0, 0.0, 100.0, 97.0]))
     assert second.outcome == "inconclusive"
 
 
 def test_a_short_run_is_not_judged():
     # 3 s − 0.5 s start-up at 30 rpm is 1.25 revolutions, fewer than MIN_REVOLUTIONS.
-    first, second = check_findings(_metrics([1.0, 2.0, 4.0, 1.0], [0.0, 0.0, 4.0, 1.0], 3.0))
+    first, second, _ = check_findings(_metrics([1.0, 2.0, 4.0, 1.0], [0.0, 0.0, 4.0, 1.0], 3.0))
     assert first.outcome == second.outcome == "too short"
     assert "1.2 revolutions" in first.evidence and "too short to judge" in first.verdict
 
 
 def test_no_contact_is_not_a_test_and_says_how_far_from_the_wall():
-    _, untested = check_findings(_metrics([1.0] * 4, [0.0] * 4))
+    _, untested, _ = check_findings(_metrics([1.0] * 4, [0.0] * 4))
     assert untested.outcome == "not tested" and "not a test" in untested.evidence
     assert "34.5 mm" in untested.evidence and "55.55 mm" in untested.evidence
+
+
+#: Speeds of the default run: finding 2b concerns those above 60 rpm (paper §5 Conclusions,
+#: "the well bore interaction is exaggerated at higher rotational speeds").
+DEFAULT_SPEEDS = (30.0, 50.0, 70.0, 95.5, 120.0)
+_QUIET = [1.0] * 10
+
+
+def _high_speed(contacts, impulse=None, t_end=20.0):
+    """Default-speed metrics with no contact below 120 rpm and ``contacts`` (fixed, model) there."""
+    return check_findings(_metrics(_QUIET, [0.0] * 8 + list(contacts), t_end, DEFAULT_SPEEDS,
+                                   None if impulse is None else [0.0] * 8 + list(impulse)))
+
+
+def test_higher_speed_reading_is_judged_where_the_string_touches():
+    # The default run measured 48 contacts / 336.2 N·s with fixed damping and 190 / 17155.8 N·s
+    # with the model at 120 rpm over 20 s (nothing touches at ≤ 95.5 rpm): 2a stays untested
+    # at 50 rpm while 2b is judged at 120 rpm and disagrees with the paper.
+    _, around_50, higher = _high_speed([48.0, 190.0], [336.2, 17155.8])
+    assert around_50.outcome == "not tested" and "at 50 rpm" in around_50.evidence
+    assert higher.outcome == "disagrees" and "§5 Conclusions" in higher.claim
+    assert "at 120 rpm: contact events 48 with fixed damping and 190 with the model" in (
+        higher.evidence)
+    assert "-74.7 %" in higher.evidence and "-98.0 %" in higher.evidence
+    assert "no contact in either case at 70, 95.5 rpm" in higher.evidence
+    assert "§4 Discussion" in around_50.claim
+    assert _high_speed([41.0, 2.0], [30.0, 1.0])[2].outcome == "agrees"
+
+
+def test_higher_speed_reading_needs_count_and_impulse_to_point_the_same_way():
+    assert _high_speed([41.0, 2.0], [1.0, 30.0])[2].outcome == "mixed"
+    assert _high_speed([100.0, 97.0], [50.0, 49.0])[2].outcome == "inconclusive"
+    # Two touching speeds that disagree with each other are mixed too.
+    metrics = _metrics(_QUIET, [0.0] * 6 + [10.0, 1.0, 1.0, 10.0], rpm=DEFAULT_SPEEDS)
+    higher = check_findings(metrics)[2]
+    assert higher.outcome == "mixed" and "not all point the same way" in higher.verdict
+    assert higher.evidence.index("at 120 rpm") < higher.evidence.index("at 95.5 rpm")
+
+
+def test_higher_speed_reading_without_contact_or_higher_speeds_is_not_a_test():
+    higher = _high_speed([0.0, 0.0])[2]
+    assert higher.outcome == "not tested" and "never touches" in higher.evidence
+    assert "55.55 mm" in higher.evidence and "at 120 rpm" in higher.evidence
+    higher = check_findings(_metrics([1.0] * 4, [3.0, 0.0, 3.0, 0.0]))[2]
+    assert higher.outcome == "not tested" and "no speed above 60 rpm" in higher.evidence
+
+
+def test_higher_speed_reading_of_a_short_run_is_not_judged():
+    # 3 s − 0.5 s at 70 rpm is 2.9 revolutions, fewer than MIN_REVOLUTIONS.
+    metrics = _metrics([1.0] * 6, [0.0] * 4 + [41.0, 2.0], 3.0, (30.0, 50.0, 70.0))
+    assert check_findings(metrics)[2].outcome == "too short"
+
+
+def test_help_states_the_default_speeds():
+    from drillstring.casestudy.pipeline import DEFAULT_RPM
+    from drillstring.cli.casestudy import register
+
+    parser = register(argparse.ArgumentParser().add_subparsers())
+    text = " ".join(parser.format_help().split())
+    assert DEFAULT_RPM == DEFAULT_SPEEDS
+    assert f"default {','.join(f'{r:g}' for r in DEFAULT_RPM)};" in text
 
 
 def test_quick_report_states_that_the_run_is_too_short(quick):
     # 3 s at 30 rpm leaves 1.25 revolutions after the start-up; at 50 rpm nothing touches.
     md = (quick / "report.md").read_text(encoding="utf-8")
-    first, second = check_findings(pd.read_csv(quick / "metrics.csv"))
+    first, second, higher = check_findings(pd.read_csv(quick / "metrics.csv"))
     assert first.outcome == "too short" and second.outcome == "not tested"
+    assert higher.outcome == "not tested" and "no speed above 60 rpm" in higher.evidence
     assert "→ not judged: the run is too short to judge." in md
     assert "against a radial clearance of 55.55 mm" in md
 
