@@ -395,6 +395,9 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     try:
         for c in range(1, chunks + 1):
             t_stop = t_end * c / chunks
+            if fixed_h > 0.0:
+                # chunk ends on the step grid: a clipped step would cost two refactorizations
+                t_stop = min(t_end, math.ceil(t_stop / fixed_h - 1e-9) * fixed_h)
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
                                fixed_h, jac_every, kl, ku, jb, ab, piv, lm, ext, buf, breaks, st,
                                _A_T, _C_T, _M_T, _E_T, _C, _GAMMA, facmax, rej_jac, pairs,

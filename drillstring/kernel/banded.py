@@ -114,9 +114,21 @@ def band_solve(ab, piv, lm, ext, kl: int, b) -> None:
             row = lm[k]
             for i in range(ext[k, 0]):
                 b[k + 1 + i] -= row[i] * bk
+    # back substitution: each row's dot product in four interleaved partial sums, so the
+    # additions do not wait on one another (a single running sum is latency-bound)
     for k in range(n - 1, -1, -1):
-        s = b[k]
         row = ab[k]
-        for col in range(k + 1, ext[k, 1] + 1):
-            s -= row[col - k + kl] * b[col]
-        b[k] = s / row[kl]
+        off = kl - k
+        end = ext[k, 1] + 1
+        s0 = s1 = s2 = s3 = 0.0
+        col = k + 1
+        while col + 3 < end:
+            s0 += row[col + off] * b[col]
+            s1 += row[col + 1 + off] * b[col + 1]
+            s2 += row[col + 2 + off] * b[col + 2]
+            s3 += row[col + 3 + off] * b[col + 3]
+            col += 4
+        while col < end:
+            s0 += row[col + off] * b[col]
+            col += 1
+        b[k] = (b[k] - ((s0 + s1) + (s2 + s3))) / row[kl]
