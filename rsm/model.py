@@ -117,28 +117,49 @@ class ResponseModel:
         return [parse_term(t, self.factor_names) for t in self.coefficients_actual]
 
     def _coded_to_actual(self) -> dict[str, float]:
-        # Exact expansion of prod((x - c)/h)^e in rational arithmetic: float
-        # inputs are exact binary fractions, so the only rounding is the final
-        # conversion of each coefficient to float64.
+        # Exact expansion of prod_i((x_i - c_i)/h_i)^e_i in integer arithmetic.
+        # Floats are exact rationals: h = p/q, c = r/s, beta = b/2^m, so
+        #   ((x - c)/h)^e = q^e (s·x - r)^e / (p·s)^e
+        #                 = q^e Σ_j C(e,j) s^j (-r)^(e-j) x^j / (p·s)^e.
+        # Over the common denominator D = 2^M · prod_i (p_i·s_i)^E_i (E_i the largest
+        # exponent of factor i) every contribution is an integer; the only rounding
+        # is the final, correctly rounded int/int division per coefficient.
         names = self.factor_names
-        centre = [Fraction(f.center) for f in self.factors]
-        half = [Fraction(f.half_range) for f in self.factors]
-        acc: dict[Term, Fraction] = {}
-        for label, beta in self.coefficients_coded.items():
-            term = parse_term(label, names)
-            poly = {intercept(len(names)): Fraction(beta)}
+        k = len(names)
+        terms = [parse_term(lbl, names) for lbl in self.coefficients_coded]
+        betas = [Fraction(b) for b in self.coefficients_coded.values()]
+        top = [max((t[i] for t in terms), default=0) for i in range(k)]
+        big_m = max((b.denominator for b in betas), default=1)
+        tables = []
+        for i, f in enumerate(self.factors):
+            p, q = Fraction(f.half_range).as_integer_ratio()
+            r, s = Fraction(f.center).as_integer_ratio()
+            ps = p * s
+            tables.append([
+                [q**e * ps ** (top[i] - e) * math.comb(e, j) * s**j * (-r) ** (e - j)
+                 for j in range(e + 1)]
+                for e in range(top[i] + 1)
+            ])
+        denominator = big_m
+        for i in range(k):
+            p, _ = Fraction(self.factors[i].half_range).as_integer_ratio()
+            _, s = Fraction(self.factors[i].center).as_integer_ratio()
+            denominator *= (p * s) ** top[i]
+        acc: dict[Term, int] = {}
+        for term, beta in zip(terms, betas):
+            poly = {intercept(k): beta.numerator * (big_m // beta.denominator)}
             for i, e in enumerate(term):
-                for _ in range(e):
-                    nxt: dict[Term, Fraction] = {}
-                    for mono, c in poly.items():
-                        up = list(mono)
-                        up[i] += 1
-                        nxt[tuple(up)] = nxt.get(tuple(up), Fraction(0)) + c / half[i]
-                        nxt[mono] = nxt.get(mono, Fraction(0)) - c * centre[i] / half[i]
-                    poly = nxt
+                uni = tables[i][e]
+                nxt: dict[Term, int] = {}
+                for mono, c in poly.items():
+                    for j, u in enumerate(uni):
+                        if u:
+                            key = mono[:i] + (mono[i] + j,) + mono[i + 1:] if j else mono
+                            nxt[key] = nxt.get(key, 0) + c * u
+                poly = nxt
             for mono, c in poly.items():
-                acc[mono] = acc.get(mono, Fraction(0)) + c
-        return {term_label(m, names): float(acc[m]) for m in sort_terms(list(acc))}
+                acc[mono] = acc.get(mono, 0) + c
+        return {term_label(m, names): acc[m] / denominator for m in sort_terms(list(acc))}
 
     def frame_to_array(self, data) -> np.ndarray:
         """Factor columns (actual units) from a DataFrame, mapping or (n, k) array."""
