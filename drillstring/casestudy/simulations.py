@@ -33,7 +33,9 @@ touches between 110 and 120 rpm. The model case with the reference's own
 random inputs (``fluid.kind = "noise"``, ρ 0–1500 kg/m³, outside the fitted
 box) reaches 41.9 mm at 50 rpm (no contact either). So no honest fluid
 setting makes the paper's "around 50 rpm" contact comparison testable on this
-string.
+string; the default speeds add 120 rpm, where the fixed case touches, to judge
+the paper's other wording, "exaggerated at higher rotational speeds"
+(:mod:`drillstring.casestudy.findings`).
 
 Examples
 --------
