@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
-from drillstring.kernel.fluid import back_transform, beyond_pole, linear_predictor
+from drillstring.kernel.fluid import back_transform, beyond_pole, d_degree, poly_in_d, reduce_in_d
 from drillstring.kernel.kinematics import angle_rates, cross_add, mat_t_vec, mat_vec, rotation
 from drillstring.kernel.layout import (
     DAMP_FIXED_R,
@@ -99,16 +100,31 @@ def gaps(x: float, y: float, par) -> tuple[float, float]:
     return clearance - x, clearance - y
 
 
-@njit(cache=True)
 def damping_coefficient(d: float, tau: float, kappa: float, rho: float, v: float, par,
                         exps, coefs, mpar) -> float:
     """Lateral damper R (N·s/m) from a fixed value, a fixed ζ or the model (spec §8.3)."""
+    red = np.zeros(d_degree(exps) + 1)
+    reduce_in_d(exps, coefs, mpar, tau, kappa, rho, v, red)
+    return damping_at(d, par, red, mpar)
+
+
+def axial_drag(d: float, tau: float, kappa: float, rho: float, v: float, par, exps, coefs,
+               mpar) -> float:
+    """Upward axial drag F_a (N per element); the optional guard caps |F_a| (spec §8.4)."""
+    red = np.zeros(d_degree(exps) + 1)
+    reduce_in_d(exps, coefs, mpar, tau, kappa, rho, v, red)
+    return drag_at(d, par, red, mpar)
+
+
+@njit(cache=True)
+def damping_at(d: float, par, red, mpar) -> float:
+    """:func:`damping_coefficient` from the model reduced to the current fluid inputs."""
     mode = int(par[P_DAMP_MODE])
     if mode == DAMP_FIXED_R:
         return par[P_DAMP_VALUE]
     if mode == DAMP_FIXED_ZETA:
         return 0.01 * par[P_DAMP_VALUE] * par[P_CC]
-    out = back_transform(linear_predictor(exps, coefs, mpar, d, tau, kappa, rho, v), mpar)
+    out = back_transform(poly_in_d(red, mpar, d), mpar)
     kind = int(mpar[M_OUT])
     if kind == OUT_PERCENT:
         return 0.01 * out * par[P_CC]
@@ -120,12 +136,11 @@ def damping_coefficient(d: float, tau: float, kappa: float, rho: float, v: float
 
 
 @njit(cache=True)
-def axial_drag(d: float, tau: float, kappa: float, rho: float, v: float, par, exps, coefs,
-               mpar) -> float:
-    """Upward axial drag F_a (N per element); the optional guard caps |F_a| (spec §8.4)."""
+def drag_at(d: float, par, red, mpar) -> float:
+    """:func:`axial_drag` from the model reduced to the current fluid inputs."""
     if int(par[P_DRAG_MODE]) != DRAG_MODEL:
         return 0.0
-    w = linear_predictor(exps, coefs, mpar, d, tau, kappa, rho, v)
+    w = poly_in_d(red, mpar, d)
     guard = par[P_DRAG_GUARD]
     if guard > 0.0 and beyond_pole(w, mpar):
         return guard
@@ -136,17 +151,19 @@ def axial_drag(d: float, tau: float, kappa: float, rho: float, v: float, par, ex
 
 
 @njit(cache=True)
-def field_forces(y, eo: int, tau: float, kappa: float, rho: float, v: float, par,
-                 dm_e, dm_c, dm_p, dr_e, dr_c, dr_p, force, diag) -> None:
+def field_forces(y, eo: int, rho: float, par, dm_red, dm_p, dr_red, dr_p, force,
+                 diag) -> None:
     """Weight − buoyancy − drag and the lateral fluid damper at G, added to ``force``.
 
-    ``diag`` receives (d_min,x, d_min,y, R_x, R_y, F_a).
+    ``dm_red``/``dr_red`` are the damping and drag models reduced to the current fluid
+    inputs (:func:`drillstring.kernel.fluid.reduce_in_d`). ``diag`` receives
+    (d_min,x, d_min,y, R_x, R_y, F_a).
     """
     m, g = par[P_M], par[P_G]
     dx, dyy = gaps(y[eo + 6], y[eo + 7], par)
-    rx = damping_coefficient(dx, tau, kappa, rho, v, par, dm_e, dm_c, dm_p)
-    ry = damping_coefficient(dyy, tau, kappa, rho, v, par, dm_e, dm_c, dm_p)
-    fa = axial_drag(dx, tau, kappa, rho, v, par, dr_e, dr_c, dr_p)
+    rx = damping_at(dx, par, dm_red, dm_p)
+    ry = damping_at(dyy, par, dm_red, dm_p)
+    fa = drag_at(dx, par, dr_red, dr_p)
     buoyancy = par[P_VOLUME] * rho * g if par[P_BUOYANCY] != 0.0 else 0.0
     force[0] -= rx * y[eo + 3] / m
     force[1] -= ry * y[eo + 4] / m

@@ -45,19 +45,22 @@ def fluid_input(t: float, times, values, count, take_abs, k: int) -> float:
 
 
 @njit(cache=True)
-def linear_predictor(exps, coefs, mpar, d: float, tau: float, kappa: float, rho: float,
-                     v: float) -> float:
-    """The polynomial at the SI inputs converted to the model's units."""
-    x0 = d * mpar[M_SCALE]
+def reduce_in_d(exps, coefs, mpar, tau: float, kappa: float, rho: float, v: float,
+                red) -> None:
+    """The polynomial as one in d_min: ``red[p]`` = Σ of its terms with d_min^p, d_min = 1.
+
+    The fluid inputs are the same for every element, so the right-hand side reduces the
+    model once per call and each element evaluates only :func:`poly_in_d` (``red`` needs
+    the d_min degree + 1 slots; unused ones are zeroed).
+    """
     x1 = tau * mpar[M_SCALE + 1]
     x2 = kappa * mpar[M_SCALE + 2]
     x3 = rho * mpar[M_SCALE + 3]
     x4 = v * mpar[M_SCALE + 4]
-    total = 0.0
+    for p in range(red.shape[0]):
+        red[p] = 0.0
     for r in range(coefs.shape[0]):
         term = coefs[r]
-        for _ in range(exps[r, 0]):
-            term *= x0
         for _ in range(exps[r, 1]):
             term *= x1
         for _ in range(exps[r, 2]):
@@ -66,8 +69,22 @@ def linear_predictor(exps, coefs, mpar, d: float, tau: float, kappa: float, rho:
             term *= x3
         for _ in range(exps[r, 4]):
             term *= x4
-        total += term
+        red[exps[r, 0]] += term
+
+
+@njit(cache=True)
+def poly_in_d(red, mpar, d: float) -> float:
+    """The reduced polynomial of :func:`reduce_in_d` at the SI d_min (Horner)."""
+    x0 = d * mpar[M_SCALE]
+    total = 0.0
+    for p in range(red.shape[0] - 1, -1, -1):
+        total = total * x0 + red[p]
     return total
+
+
+def d_degree(exps) -> int:
+    """Highest power of d_min in a model's exponent matrix (0 for an empty model)."""
+    return int(exps[:, 0].max()) if exps.shape[0] else 0
 
 
 @njit(cache=True)

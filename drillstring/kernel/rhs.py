@@ -15,7 +15,7 @@ from numba import njit
 
 from drillstring.kernel.contact import contact_effort
 from drillstring.kernel.element import field_forces, kinematics, point_load
-from drillstring.kernel.fluid import fluid_input
+from drillstring.kernel.fluid import fluid_input, reduce_in_d
 from drillstring.kernel.joints import joint
 from drillstring.kernel.kinematics import cross_add
 from drillstring.kernel.layout import (
@@ -85,6 +85,10 @@ def rhs(t: float, y, dy, model, sig) -> None:
     kappa = fluid_input(t, fl_t, fl_v, fl_n, fl_abs, 1)
     rho = fluid_input(t, fl_t, fl_v, fl_n, fl_abs, 2)
     v = fluid_input(t, fl_t, fl_v, fl_n, fl_abs, 3)
+    # the fluid models reduced once to polynomials in d_min (same inputs for every element)
+    dm_red, dr_red = aux[5], aux[6]
+    reduce_in_d(dm_e, dm_c, dm_p, tau, kappa, rho, v, dm_red)
+    reduce_in_d(dr_e, dr_c, dr_p, tau, kappa, rho, v, dr_red)
     omega_top, omega_top_dot = aux[0], aux[1]
     top_drive(t, y, dy, pid, par, omega_top, omega_top_dot)
     kw, cw, law, rwb = par[P_KW], par[P_CW], int(par[P_CONTACT_LAW]), par[P_RWB]
@@ -99,8 +103,7 @@ def rhs(t: float, y, dy, model, sig) -> None:
         for c in range(3):
             force[c] = 0.0
             moment[c] = 0.0
-        field_forces(y, eo, tau, kappa, rho, v, par, dm_e, dm_c, dm_p, dr_e, dr_c, dr_p,
-                     force, diag)
+        field_forces(y, eo, rho, par, dm_red, dm_p, dr_red, dr_p, force, diag)
         if pulse_on and i == int(par[P_PULSE_ELEM]):
             force[0] += par[P_PULSE_FX]
             force[1] += par[P_PULSE_FY]
