@@ -13,7 +13,8 @@ excluded by a warm-up run) of
   relative difference of the case-study metrics against the reference.
 
 Usage: ``python bench/simulate.py [--t-end 30] [--baseline-t-end 30] [--steps 2e-3,4e-3]``.
-Timings depend on the machine's load; best of ``--repeat`` runs is reported.
+Timings depend on the machine's load (printed before and after); the best and the median
+of ``--repeat`` runs are reported.
 
 ``--cases DIR`` instead runs the four reference cases of the 20-sim files
 (DampingModel and FixedDamping, 30 s with constant fluid and 100 s with the
@@ -24,6 +25,8 @@ seeded random inputs), saving each result as Parquet and the file's plots
 from __future__ import annotations
 
 import argparse
+import os
+import statistics
 import time
 
 from drillstring import presets, simulate
@@ -35,12 +38,13 @@ METRICS = ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std", "bending_mo
 
 
 def timed(config, t_end, repeat, **kw):
-    best, result = float("inf"), None
+    """(best, median) wall time (s) of ``repeat`` runs and the last result."""
+    walls, result = [], None
     for _ in range(repeat):
         start = time.perf_counter()
         result = simulate(config, t_end=t_end, **kw)
-        best = min(best, time.perf_counter() - start)
-    return best, result
+        walls.append(time.perf_counter() - start)
+    return min(walls), statistics.median(walls), result
 
 
 def worst_difference(ref: dict, other: dict, after_keys=METRICS) -> tuple[str, float]:
@@ -97,16 +101,19 @@ def main() -> None:
     cfg = presets.reference_2022(fluid="constant")
     simulate(cfg, t_end=0.05)
     simulate(cfg, t_end=0.05, method="rosw-fixed", h=1e-3)
-    wall, ref = timed(cfg, args.t_end, args.repeat)
+    print(f"load average (1, 5, 15 min) before: {load()}; {os.cpu_count()} cores; "
+          f"best and median of {args.repeat} runs")
+    wall, median, ref = timed(cfg, args.t_end, args.repeat)
     m_ref = ref.metrics(after=args.after)
     print(f"case: reference-2022 DampingModel, constant fluid (tau=5 Pa, kappa=1, rho=1000, "
           f"v=0.75), {args.t_end:g} s")
-    print(f"reference rosw rtol=1e-5: wall {wall:.2f} s, real-time factor {args.t_end / wall:.1f}"
-          f", {ref.stats['steps']} steps, {ref.stats['rejected']} rejected, "
+    print(f"reference rosw rtol=1e-5: wall {wall:.2f} s (median {median:.2f} s), real-time "
+          f"factor {args.t_end / wall:.1f} (median {args.t_end / median:.1f}), "
+          f"{ref.stats['steps']} steps, {ref.stats['rejected']} rejected, "
           f"{ref.stats['jacobians']} Jacobians")
     span = args.baseline_t_end or args.t_end
     if span < args.t_end:
-        wall_short, _ = timed(cfg, span, args.repeat)
+        wall_short, _, _ = timed(cfg, span, args.repeat)
     else:
         wall_short = wall
     start = time.perf_counter()
@@ -117,12 +124,19 @@ def main() -> None:
           f" reference over the same span {wall_short:.2f} s -> speed-up "
           f"{wall_base / wall_short:.1f}x")
     for h in (float(x) for x in args.steps.split(",")):
-        wall_fast, fast = timed(cfg, args.t_end, args.repeat, method="rosw-fixed", h=h)
+        wall_fast, median_fast, fast = timed(cfg, args.t_end, args.repeat, method="rosw-fixed",
+                                             h=h)
         name, diff = worst_difference(m_ref, fast.metrics(after=args.after))
-        print(f"fast rosw-fixed h={h:g} s: wall {wall_fast:.2f} s, real-time factor "
-              f"{args.t_end / wall_fast:.1f}, {wall / wall_fast:.1f}x the reference; worst "
+        print(f"fast rosw-fixed h={h:g} s: wall {wall_fast:.2f} s (median {median_fast:.2f} s), "
+              f"real-time factor {args.t_end / wall_fast:.1f} (median "
+              f"{args.t_end / median_fast:.1f}), {wall / wall_fast:.1f}x the reference; worst "
               f"metric difference {100 * diff:.2f} % ({name})")
     print("reference metrics:", {k: round(m_ref[k], 3) for k in METRICS})
+    print(f"load average after: {load()}")
+
+
+def load() -> str:
+    return ", ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 if __name__ == "__main__":
