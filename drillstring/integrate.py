@@ -120,7 +120,7 @@ def _rotate(x, pairs, c: float, s: float) -> None:
 
 @njit(cache=True)
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
-               jac_every, kl, ku, jb, ab, piv, lm, ext, buf, breaks, st, a_t, c_t, m_t, e_t, c,
+               jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks, st, a_t, c_t, m_t, e_t, c,
                gamma, facmax, rej_jac, pairs, spin):
     """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k."""
     n = y.shape[0]
@@ -143,7 +143,7 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             st[ST_PSI_J] = y[spin]
         ratio = st[ST_HW] / hstep
         if ratio < 0.8 or ratio > 1.25:
-            if not band_factor(jb, gamma * hstep, kl, ku, ab, piv, lm, ext):
+            if not band_factor(jb, gamma * hstep, kl, ku, ab, piv, lm, uc, ext):
                 st[ST_STATUS] = SINGULAR
                 break
             st[ST_HW] = hstep
@@ -173,7 +173,7 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             for i in range(n):
                 us[i] = gamma * (hstep * fs[i] + us[i])
             _rotate(us, pairs, rot_c, -rot_s)
-            band_solve(ab, piv, lm, ext, kl, us)
+            band_solve(ab, piv, lm, uc, ext, kl, us)
             _rotate(us, pairs, rot_c, rot_s)
         yn, err = buf[_YN], buf[_ERR]
         for i in range(n):
@@ -373,7 +373,8 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     ab = np.zeros((n, 2 * kl + ku + 1))
     piv = np.zeros(n, np.int64)
     lm = np.zeros((n, max(kl, 1)))
-    ext = np.zeros((n, 2), np.int64)
+    uc = np.zeros((n, max(kl + ku, 1)))
+    ext = np.zeros((n, 3), np.int64)
     buf = np.zeros((N_BUF, n))
     st = np.zeros(N_ST)
     st[ST_H] = 1e-5 if fixed_h <= 0 else fixed_h
@@ -399,8 +400,8 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
                 # chunk ends on the step grid: a clipped step would cost two refactorizations
                 t_stop = min(t_end, math.ceil(t_stop / fixed_h - 1e-9) * fixed_h)
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
-                               fixed_h, jac_every, kl, ku, jb, ab, piv, lm, ext, buf, breaks, st,
-                               _A_T, _C_T, _M_T, _E_T, _C, _GAMMA, facmax, rej_jac, pairs,
+                               fixed_h, jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks,
+                               st, _A_T, _C_T, _M_T, _E_T, _C, _GAMMA, facmax, rej_jac, pairs,
                                int(km.lay[5]) + 2)
             if bar is not None:
                 bar.update(st[ST_T] - bar.n)

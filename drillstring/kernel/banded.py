@@ -38,14 +38,16 @@ def band_jacobian(t: float, y, f0, model, kl: int, ku: int, jb, ytmp, ftmp, empt
 
 
 @njit(cache=True)
-def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, ext) -> bool:
+def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext) -> bool:
     """LU-factor W = I − scale·J into ``ab``/``piv``; False if W is singular.
 
-    The multipliers of column k are also kept contiguously in ``lm[k]`` (n × kl) for a
-    cache-friendly forward substitution. ``ext[k, 0]`` is the number of multipliers of
-    column k up to its last nonzero, ``ext[k, 1]`` the last nonzero column of row k of U:
-    the fill stays well inside the band (about half of it), and the elimination and the
-    solves skip the structural zeros beyond these extents (exactly, not approximately).
+    For cache-friendly, vectorisable solves the multipliers of column k are also kept
+    contiguously in ``lm[k]`` (n × kl) and the column k of U above the diagonal, upwards,
+    in ``uc[k]`` (n × (kl + ku)). ``ext[k, 0]`` is the number of multipliers of column k
+    up to its last nonzero, ``ext[k, 1]`` the last nonzero column of row k of U and
+    ``ext[k, 2]`` the length of column k of U up to its topmost nonzero: the fill stays
+    well inside the band (about half of it), and the elimination and the solves skip the
+    structural zeros beyond these extents (exactly, not approximately).
     """
     n = jb.shape[0]
     wide = 2 * kl + ku + 1
@@ -96,12 +98,23 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, ext) -> bool:
                 if hi > ext[i, 1]:
                     ext[i, 1] = hi
         ext[k, 0] = nl
+    for k in range(n):
+        ext[k, 2] = 0
+        for m in range(uc.shape[1]):
+            uc[k, m] = 0.0
+    for i in range(n):
+        for col in range(i + 1, ext[i, 1] + 1):
+            u = ab[i, col - i + kl]
+            if u != 0.0:
+                uc[col, col - 1 - i] = u
+                if col - i > ext[col, 2]:
+                    ext[col, 2] = col - i
     return True
 
 
 @njit(cache=True)
-def band_solve(ab, piv, lm, ext, kl: int, b) -> None:
-    """Solve W·x = b in place with the factors of :func:`band_factor`."""
+def band_solve(ab, piv, lm, uc, ext, kl: int, b) -> None:
+    """Solve W·x = b in place with the factors of :func:`band_factor` (column-oriented)."""
     n = b.shape[0]
     for k in range(n):
         p = piv[k]
@@ -114,21 +127,9 @@ def band_solve(ab, piv, lm, ext, kl: int, b) -> None:
             row = lm[k]
             for i in range(ext[k, 0]):
                 b[k + 1 + i] -= row[i] * bk
-    # back substitution: each row's dot product in four interleaved partial sums, so the
-    # additions do not wait on one another (a single running sum is latency-bound)
     for k in range(n - 1, -1, -1):
-        row = ab[k]
-        off = kl - k
-        end = ext[k, 1] + 1
-        s0 = s1 = s2 = s3 = 0.0
-        col = k + 1
-        while col + 3 < end:
-            s0 += row[col + off] * b[col]
-            s1 += row[col + 1 + off] * b[col + 1]
-            s2 += row[col + 2 + off] * b[col + 2]
-            s3 += row[col + 3 + off] * b[col + 3]
-            col += 4
-        while col < end:
-            s0 += row[col + off] * b[col]
-            col += 1
-        b[k] = (b[k] - ((s0 + s1) + (s2 + s3))) / row[kl]
+        xk = b[k] / ab[k, kl]
+        b[k] = xk
+        col = uc[k]
+        for m in range(ext[k, 2]):
+            b[k - 1 - m] -= col[m] * xk
