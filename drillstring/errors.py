@@ -1,5 +1,12 @@
 """The single exception family of the :mod:`drillstring` package."""
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from drillstring.outputs import SimulationResult
+
 
 class SimulationError(RuntimeError):
     """A simulation could not be set up or did not complete.
@@ -13,6 +20,6 @@ class SimulationError(RuntimeError):
     #: The CLI prints these as one-line messages instead of a traceback.
     user_facing = True
 
-    def __init__(self, message: str, partial=None):
+    def __init__(self, message: str, partial: SimulationResult | None = None):
         super().__init__(message)
         self.partial = partial

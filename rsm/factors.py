@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from rsm.errors import RsmError
 
@@ -77,18 +78,20 @@ class Factor:
 
     @property
     def center(self) -> float:
+        """Actual value at coded 0."""
         return (self.low + self.high) / 2.0
 
     @property
     def half_range(self) -> float:
+        """Actual distance from the centre to coded ±1."""
         return (self.high - self.low) / 2.0
 
-    def to_coded(self, actual):
+    def to_coded(self, actual: ArrayLike) -> float | np.ndarray:
         """Actual value(s) -> coded value(s)."""
         coded = (np.asarray(actual, dtype=float) - self.center) / self.half_range
         return float(coded) if coded.ndim == 0 else coded
 
-    def to_actual(self, coded):
+    def to_actual(self, coded: ArrayLike) -> float | np.ndarray:
         """Coded value(s) -> actual value(s)."""
         actual = np.asarray(coded, dtype=float) * self.half_range + self.center
         return float(actual) if actual.ndim == 0 else actual
@@ -98,10 +101,14 @@ class Factor:
         return f"{self.name} [{self.unit}]" if self.unit else self.name
 
     def to_dict(self) -> dict:
+        """JSON form ``{"name", "low", "high", "unit"}`` used by design and model files."""
         return {"name": self.name, "low": self.low, "high": self.high, "unit": self.unit}
 
     @classmethod
     def from_dict(cls, d: dict) -> Factor:
+        """Inverse of :meth:`to_dict`; a missing key is an :class:`RsmError`."""
+        if not isinstance(d, dict):
+            raise RsmError(f"a factor entry must be a JSON object, got {d!r}")
         try:
             return cls(d["name"], d["low"], d["high"], d.get("unit", ""))
         except KeyError as exc:

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 
 from rsm.errors import RsmError
 from rsm.factors import Factor, check_factors, to_coded
@@ -106,14 +107,17 @@ class ResponseModel:
 
     @property
     def factor_names(self) -> tuple[str, ...]:
+        """Factor names in model order."""
         return tuple(f.name for f in self.factors)
 
     @property
     def term_tuples(self) -> list[Term]:
+        """Exponent tuples of :attr:`terms` (the coded basis)."""
         return [parse_term(t, self.factor_names) for t in self.terms]
 
     @property
     def actual_term_tuples(self) -> list[Term]:
+        """Exponent tuples of the actual-unit monomials, in ``coefficients_actual`` order."""
         return [parse_term(t, self.factor_names) for t in self.coefficients_actual]
 
     def _coded_to_actual(self) -> dict[str, float]:
@@ -161,7 +165,8 @@ class ResponseModel:
                 acc[mono] = acc.get(mono, 0) + c
         return {term_label(m, names): acc[m] / denominator for m in sort_terms(list(acc))}
 
-    def frame_to_array(self, data) -> np.ndarray:
+    def frame_to_array(self, data: pd.DataFrame | Mapping[str, ArrayLike] | ArrayLike
+                       ) -> np.ndarray:
         """Factor columns (actual units) from a DataFrame, mapping or (n, k) array."""
         names = self.factor_names
         if isinstance(data, pd.DataFrame | Mapping):
@@ -181,7 +186,8 @@ class ResponseModel:
             )
         return arr
 
-    def linear_predictor(self, data) -> np.ndarray:
+    def linear_predictor(self, data: pd.DataFrame | Mapping[str, ArrayLike] | ArrayLike
+                         ) -> np.ndarray:
         """The polynomial's value (on the transformed scale) at actual factor values."""
         x = self.frame_to_array(data)
         if self.coefficients_coded is not None:
@@ -190,11 +196,12 @@ class ResponseModel:
         beta = np.array(list(self.coefficients_actual.values()))
         return model_matrix(x, self.actual_term_tuples) @ beta
 
-    def predict(self, data) -> np.ndarray:
+    def predict(self, data: pd.DataFrame | Mapping[str, ArrayLike] | ArrayLike) -> np.ndarray:
         """Back-transformed response at actual factor values."""
         return self.transform.inverse(self.linear_predictor(data))
 
     def to_dict(self) -> dict:
+        """The JSON form (schema ``drillrsm.model/1``); floats at full precision."""
         return {
             "schema": SCHEMA_ID,
             "response": {
@@ -289,6 +296,7 @@ class ResponseModel:
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> ResponseModel:
+        """Read a model JSON file (data only: never pickled, never evaluated)."""
         p = Path(path)
         try:
             d = json.loads(p.read_text(encoding="utf-8"))

@@ -32,10 +32,12 @@ MODEL_ORDERS = {"mean": 0, "linear": 1, "2fi": 2, "quadratic": 2, "cubic": 3}
 
 
 def intercept(k: int) -> Term:
+    """The constant term over ``k`` factors: ``(0,) * k``."""
     return (0,) * k
 
 
 def degree(term: Term) -> int:
+    """Total degree: ``dmin*tau^2`` has degree 3."""
     return int(sum(term))
 
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from rsm.errors import RsmError
 
@@ -74,9 +75,10 @@ class Transform:
 
     @property
     def is_identity(self) -> bool:
+        """True when the response is modelled as is (no transform, k = 0)."""
         return self.kind == "none" and self.k == 0.0
 
-    def check_domain(self, y, name: str = "response") -> None:
+    def check_domain(self, y: ArrayLike, name: str = "response") -> None:
         """Raise :class:`RsmError` when the transform is undefined for some ``y``.
 
         The message counts rows from 1 (the first data row is row 1).
@@ -99,7 +101,7 @@ class Transform:
                 f"{-float(np.min(y - self.k)):g} or another transform"
             )
 
-    def forward(self, y):
+    def forward(self, y: ArrayLike) -> np.ndarray:
         """Response -> transformed scale."""
         z = np.asarray(y, dtype=float) + self.k
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -117,7 +119,7 @@ class Transform:
                 return 1.0 / z
             return z**self.lam
 
-    def inverse(self, w):
+    def inverse(self, w: ArrayLike) -> np.ndarray:
         """Transformed scale -> response (``1/w² − k`` for the inverse square root)."""
         w = np.asarray(w, dtype=float)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -155,10 +157,12 @@ class Transform:
         }[self.kind]
 
     def to_dict(self) -> dict:
+        """JSON form ``{"kind", "k", "lam"}``."""
         return {"kind": self.kind, "k": self.k, "lam": self.lam}
 
     @classmethod
     def from_dict(cls, d: dict | None) -> Transform:
+        """Inverse of :meth:`to_dict`; ``None`` or ``{}`` is no transform."""
         if not d:
             return cls()
         kind = d.get("kind", "none")

@@ -17,6 +17,7 @@ ORDER = ("design", "decay", "fit", "codegen", "simulate", "casestudy", "sweep")
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The top-level parser with every registered subcommand."""
     parser = argparse.ArgumentParser(
         prog="drillrsm",
         description="Design experiments, analyse decay traces, fit response surfaces, "
@@ -38,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _unavailable(name: str, exc: Exception):
-    def run(_args) -> int:
+    def run(_args: argparse.Namespace) -> int:
         print(f"drillrsm {name}: unavailable in this installation: {exc}", file=sys.stderr)
         return 2
 
@@ -46,6 +47,13 @@ def _unavailable(name: str, exc: Exception):
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run ``drillrsm`` with ``argv`` (default: the process arguments); returns the exit code.
+
+    A user error is one line on stderr and exit status 2, not a traceback:
+
+    >>> main(["design", "bbd", "--factor", "a:0:1", "--factor", "b:0:1", "-o", "never.csv"])
+    2
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
