@@ -95,6 +95,16 @@ def load(name: str) -> pd.DataFrame | ResponseModel:
     The run table of a trace set gains a ``trace_path`` column holding the
     absolute path of each run's trace file (from its ``trace`` column), ready
     for :func:`rsm.decay.read`.
+
+    Examples
+    --------
+    >>> load("montgomery_11_2").columns.tolist()
+    ['run', 'Time', 'Temp', 'Yield']
+    >>> load("models/zeta_eq6").factor_names
+    ('dmin', 'tau', 'kappa', 'rho', 'v')
+    >>> runs = load("virtual_fsi")
+    >>> len(runs), Path(runs["trace_path"][0]).is_file()
+    (78, True)
     """
     p = path(name)
     if p.is_dir():

@@ -23,14 +23,19 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
 from rsm.errors import RsmError
+from rsm.factors import Factor
 from rsm.fit.inputs import prepare
 from rsm.fit.modelspace import build
 from rsm.transform import LAMBDA, Transform
+
+if TYPE_CHECKING:
+    from rsm.design import Design
 
 STANDARD = (0.5, 0.0, -0.5, -1.0)
 
@@ -48,6 +53,7 @@ class BoxCoxResult:
     recommended: Transform
 
     def frame(self) -> pd.DataFrame:
+        """The curve as a table: columns ``lambda`` and ``ln_ss``."""
         return pd.DataFrame({"lambda": self.lambdas, "ln_ss": self.ln_ss})
 
     def __str__(self) -> str:
@@ -59,11 +65,23 @@ class BoxCoxResult:
 
 
 def box_cox(
-    data: pd.DataFrame, response: str, factors, model: str | Sequence[str] = "quadratic",
+    data: pd.DataFrame, response: str, factors: Factor | Sequence[Factor] | Design,
+    model: str | Sequence[str] = "quadratic",
     k: float = 0.0, block: str | None = None, lambdas: Sequence[float] | None = None,
     level: float = 0.95,
 ) -> BoxCoxResult:
-    """Box–Cox analysis of ``response`` for a model (see the module docstring)."""
+    """Box–Cox analysis of ``response`` for a model (see the module docstring).
+
+    Examples
+    --------
+    The Montgomery Example 11.2 yield needs no transform (λ = 1 is inside the interval):
+
+    >>> import rsm
+    >>> data = rsm.datasets.load("montgomery_11_2")
+    >>> bc = rsm.box_cox(data, "Yield", [rsm.Factor("Time", 80, 90), rsm.Factor("Temp", 170, 180)])
+    >>> bc.recommended.kind, bc.ci[0] <= 1.0 <= bc.ci[1]
+    ('none', True)
+    """
     import scipy.optimize  # deferred: keeps `import rsm` fast
 
     fd = prepare(data, response, factors, block=block)

@@ -5,12 +5,14 @@ from __future__ import annotations
 import datetime as _dt
 import os
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 import scipy.special
 
 from rsm.errors import RsmError
+from rsm.factors import Factor
 from rsm.fit.anova import COLUMNS as ANOVA_COLUMNS
 from rsm.fit.anova import anova_frame, anova_rows, fit_statistics
 from rsm.fit.diagnostics import fitted_and_leverage
@@ -22,11 +24,14 @@ from rsm.fit.selection import select_terms
 from rsm.model import ResponseModel
 from rsm.transform import Transform
 
+if TYPE_CHECKING:
+    from rsm.design import Design
+
 
 def fit(
     data: pd.DataFrame,
     response: str,
-    factors,
+    factors: Factor | Sequence[Factor] | Design,
     model: str | Sequence[str] = "quadratic",
     select: str | None = None,
     alpha_out: float = 0.1,

@@ -22,6 +22,7 @@ import numbers
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -29,6 +30,9 @@ import pandas as pd
 from rsm.errors import RsmError
 from rsm.factors import Factor, check_factors, to_coded
 from rsm.transform import Transform
+
+if TYPE_CHECKING:
+    from rsm.design import Design
 
 #: Largest |coded| value accepted when the factors come without a design: the
 #: axial distance of a rotatable CCD on 16 cube points. A Design passes its own alpha.
@@ -53,10 +57,12 @@ class FitData:
 
     @property
     def n(self) -> int:
+        """Number of runs."""
         return len(self.y)
 
     @property
     def names(self) -> tuple[str, ...]:
+        """Factor names, in column order."""
         return tuple(f.name for f in self.factors)
 
     def block_matrix(self) -> np.ndarray:
@@ -71,7 +77,9 @@ class FitData:
         return out
 
 
-def resolve_factors(factors) -> tuple[tuple[Factor, ...], float]:
+def resolve_factors(
+    factors: Factor | Sequence[Factor] | Design,
+) -> tuple[tuple[Factor, ...], float]:
     """Factors from a list or a design-like object, and the largest |coded| value allowed."""
     if hasattr(factors, "factors"):
         alpha = getattr(factors, "alpha", None)
@@ -116,7 +124,7 @@ def _finite(raw: pd.Series, name: str, role: str) -> np.ndarray:
 def prepare(
     data: pd.DataFrame,
     response: str,
-    factors,
+    factors: Factor | Sequence[Factor] | Design,
     block: str | None = None,
     transform: Transform | None = None,
     max_coded: float | None = None,

@@ -53,10 +53,12 @@ class ModelSpace:
 
     @cached_property
     def term_labels(self) -> list[str]:
+        """Labels of ``terms`` (``Intercept`` first)."""
         return [cached_label(t, self.names) for t in self.terms]
 
     @cached_property
     def labels(self) -> list[str]:
+        """Labels of the columns of ``X``: the terms with ``Block[j]`` after the intercept."""
         labels = self.term_labels
         return labels[:1] + [f"Block[{j + 1}]" for j in range(self.n_block)] + labels[1:]
 
@@ -66,6 +68,7 @@ class ModelSpace:
 
     @property
     def block_columns(self) -> list[int]:
+        """Columns of ``X`` holding the block effects."""
         return list(range(1, 1 + self.n_block))
 
     def subset(self, keep: Sequence[int]) -> ModelSpace:

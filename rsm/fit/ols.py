@@ -52,6 +52,7 @@ class LeastSquares:
     def fit(
         cls, X: np.ndarray, y: np.ndarray, columns: Sequence[int] | None = None
     ) -> LeastSquares:
+        """QR fit of ``y`` on ``X``; ``columns`` names X's columns (default ``0..p-1``)."""
         X = np.asarray(X, dtype=float)
         y = np.asarray(y, dtype=float)
         n, p = X.shape
@@ -65,14 +66,17 @@ class LeastSquares:
 
     @property
     def p(self) -> int:
+        """Number of coefficients."""
         return self.r.shape[1]
 
     @property
     def df_resid(self) -> int:
+        """Residual degrees of freedom, ``n - p``."""
         return self.n - self.p
 
     @cached_property
     def r_inverse(self) -> np.ndarray:
+        """``R⁻¹`` of the QR factorisation (raises RsmError if R is singular)."""
         inv, info = scipy.linalg.lapack.dtrtri(self.r, lower=0)
         if info != 0:
             raise RsmError("the model matrix is singular; remove aliased terms (rsm.estimability)")
@@ -80,6 +84,7 @@ class LeastSquares:
 
     @cached_property
     def beta(self) -> np.ndarray:
+        """Least-squares coefficients, in column order."""
         return self.r_inverse @ self.qty
 
     def cov_unscaled(self) -> np.ndarray:
@@ -125,10 +130,12 @@ class Elimination:
 
     @property
     def p(self) -> int:
+        """Number of coefficients still in the fit."""
         return self._p
 
     @property
     def df_resid(self) -> int:
+        """Residual degrees of freedom of the current fit."""
         return self.n - self._p
 
     @property
@@ -138,6 +145,7 @@ class Elimination:
 
     @property
     def beta(self) -> np.ndarray:
+        """Coefficients of the columns still in the fit, in order."""
         return self._beta[self.active]
 
     def partial_ss(self, positions: np.ndarray) -> np.ndarray:

@@ -14,6 +14,7 @@ import math
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -27,6 +28,9 @@ from rsm.fit.modelspace import ModelSpace
 from rsm.fit.summary import sequential_summary
 from rsm.model import ResponseModel
 from rsm.terms import model_matrix, parse_term, term_label
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 #: Columns of :attr:`FitResult.steps` (indexed by ``step``).
 STEP_COLUMNS = ("action", "term", "p", "criterion")
@@ -146,10 +150,12 @@ class FitResult:
 
     @property
     def response(self) -> str:
+        """Response column name."""
         return self.model.response
 
     @property
     def residual_df(self) -> int:
+        """Residual degrees of freedom of the fit."""
         return int(self._fit_statistic("residual_df"))
 
     @property
@@ -188,6 +194,18 @@ class FitResult:
         In coded form the block effects (sum to zero over blocks) follow the
         intercept. In actual units the standard errors come from the exact
         linear map coded → actual applied to the coded covariance.
+
+        Examples
+        --------
+        >>> import rsm
+        >>> data = rsm.datasets.load("montgomery_11_2")
+        >>> res = rsm.fit(data, "Yield", [rsm.Factor("Time", 80, 90, "min"),
+        ...                               rsm.Factor("Temp", 170, 180, "degF")])
+        >>> table = res.coefficient_table()
+        >>> list(table.columns)
+        ['coef', 'std_error', 'df', 't', 'p', 'ci_low', 'ci_high', 'vif']
+        >>> table.loc["Time", ["coef", "std_error"]].round(4).tolist()  # Montgomery Ex. 11.2
+        [0.995, 0.094]
         """
         if coded:
             table = self._coef_table.copy()
@@ -221,6 +239,21 @@ class FitResult:
         One line per term (``+0.9325 * Time``); ``coded=False`` gives it in
         actual units. ``style="letter"`` writes coded terms as Design-Expert's
         letters (``A``, ``AB``, ``A²``). Full precision lives in :meth:`coefficients`.
+
+        Examples
+        --------
+        >>> import rsm
+        >>> data = rsm.datasets.load("montgomery_11_2")
+        >>> res = rsm.fit(data, "Yield", [rsm.Factor("Time", 80, 90, "min"),
+        ...                               rsm.Factor("Temp", 170, 180, "degF")])
+        >>> print(res.equation(digits=4, style="letter"))  # Montgomery (2017), Ex. 11.2
+        Yield =
+          +79.94
+          +0.995 * A
+          +0.5152 * B
+          +0.25 * AB
+          -1.376 * A²
+          -1.001 * B²
         """
         if style not in ("name", "letter"):
             raise RsmError(f"style must be 'name' or 'letter', not {style!r}")
@@ -235,12 +268,27 @@ class FitResult:
         return "\n".join(lines)
 
     # ------------------------------------------------------------------ prediction
-    def predict(self, frame, interval: str | None = None, level: float = 0.95):
+    def predict(
+        self, frame: pd.DataFrame | Mapping[str, ArrayLike] | ArrayLike,
+        interval: str | None = None, level: float = 0.95,
+    ) -> np.ndarray | pd.DataFrame:
         """Back-transformed predictions at actual factor values (blocks averaged out).
 
         ``interval=None`` returns an array; ``"confidence"`` or ``"prediction"``
         a DataFrame with ``prediction``, ``lower``, ``upper`` (the bounds are
         computed on the fitted scale and back-transformed).
+
+        Examples
+        --------
+        >>> import rsm
+        >>> data = rsm.datasets.load("montgomery_11_2")
+        >>> res = rsm.fit(data, "Yield", [rsm.Factor("Time", 80, 90, "min"),
+        ...                               rsm.Factor("Temp", 170, 180, "degF")])
+        >>> res.predict({"Time": [85.0], "Temp": [175.0]}).round(2).tolist()
+        [79.94]
+        >>> res.predict(data.head(1), interval="prediction").round(3)
+           prediction   lower   upper
+        0      76.302  75.501  77.104
         """
         point = self.model.predict(frame)
         if interval is None:
@@ -361,6 +409,7 @@ def format_stats(stats: Mapping) -> str:
 
 
 def format_result(result: FitResult) -> str:
+    """The printed result (``str(result)``): header, ANOVA, fit statistics, equations."""
     m = result.model
     sel = m.statistics.get("selection", {})
     shown = "none" if m.transform.is_identity else m.transform.label(m.response)
