@@ -85,16 +85,21 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext) -> boo
             ext[k, 1] = ext[p, 1]
             ext[p, 1] = e
         hi = ext[k, 1]
-        pivot = ab[k, kl]
+        rk = ab[k, kl + 1:kl + 1 + hi - k]
+        inv = 1.0 / ab[k, kl]
         nl = 0
         for i in range(k + 1, last + 1):
-            m = ab[i, k - i + kl] / pivot
-            ab[i, k - i + kl] = m
-            lm[k, i - k - 1] = m
-            if m != 0.0:
+            a = ab[i, k - i + kl]
+            lm[k, i - k - 1] = 0.0
+            if a != 0.0:
+                m = a * inv
+                ab[i, k - i + kl] = m
+                lm[k, i - k - 1] = m
                 nl = i - k
-                for col in range(k + 1, hi + 1):
-                    ab[i, col - i + kl] -= m * ab[k, col - k + kl]
+                # row i from column k + 1 on, against the pivot row's U part (contiguous)
+                ri = ab[i, k + 1 - i + kl:k + 1 - i + kl + hi - k]
+                for c in range(hi - k):
+                    ri[c] -= m * rk[c]
                 if hi > ext[i, 1]:
                     ext[i, 1] = hi
         ext[k, 0] = nl
