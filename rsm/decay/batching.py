@@ -38,7 +38,7 @@ RUN_COLUMNS = ("run", "run_id", "id", "run_order", "std_order")
 FIRST = ("zeta", "zeta_percent", "f_n")
 
 
-def normalise_id(value) -> str:
+def normalise_id(value: object) -> str:
     """Run id as comparable text.
 
     Examples
@@ -112,7 +112,8 @@ def batch(
     --------
     >>> import tempfile, pathlib
     >>> from rsm.decay import synthetic
-    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> folder = pathlib.Path(tmp.name)
     >>> tr = synthetic(zeta=0.04, f_n=4.5, dt=0.03, duration=6.0)
     >>> rows = "\\n".join(f"{a},{b}" for a, b in zip(tr.t, 1e3 * tr.x))
     >>> _ = (folder / "007.csv").write_text("t [s],x [mm]\\n" + rows)
@@ -123,6 +124,7 @@ def batch(
     [['7', 2.0, 0.04], ['8', 4.0, nan], ['9', 6.0, nan]]
     >>> table["error"].str.split(":").str[-1].tolist()
     ['', 'no trace file for this run', ' only 1 data rows; a decay trace needs many cycles']
+    >>> tmp.cleanup()
     """
     items = _items(traces, match)
     sheet, id_col = _run_sheet(runs, run_column)

@@ -40,26 +40,32 @@ class Mode:
 
     @property
     def omega_d(self) -> float:
+        """Damped angular frequency ω_d = 2π f_d (rad/s)."""
         return 2 * math.pi * self.f_d
 
     @property
     def omega_n(self) -> float:
+        """Natural angular frequency ω_n = √(ω_d² + σ²) (rad/s)."""
         return math.hypot(self.omega_d, self.sigma)
 
     @property
     def f_n(self) -> float:
+        """Natural frequency (Hz)."""
         return self.omega_n / (2 * math.pi)
 
     @property
     def zeta(self) -> float:
+        """Damping ratio ζ = σ/ω_n (a fraction; NaN if ω_n = 0)."""
         return self.sigma / self.omega_n if self.omega_n > 0 else math.nan
 
     @property
     def delta(self) -> float:
+        """Logarithmic decrement δ = σ/f_d per period (NaN if f_d = 0)."""
         return self.sigma / self.f_d if self.f_d > 0 else math.nan
 
     @property
     def zeta_stderr(self) -> float:
+        """Standard error of ζ from those of σ and f_d (delta method)."""
         # dζ/dσ = ω_d²/ω_n³ and dζ/dω_d = -σω_d/ω_n³ (delta method).
         wn3 = self.omega_n**3
         if not wn3:

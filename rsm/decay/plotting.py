@@ -4,16 +4,22 @@ from __future__ import annotations
 
 import math
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rsm.decay.result import DecayResult
 from rsm.errors import RsmError
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
 
 def plot(
-    result: DecayResult, save: str | os.PathLike | None = None, ax=None, force: bool = False
-):
+    result: DecayResult, save: str | os.PathLike | None = None,
+    ax: tuple[Axes, Axes] | None = None, force: bool = False,
+) -> Figure:
     """Two panels: the trace with the fitted model, peaks and envelope; the residual.
 
     Returns the matplotlib Figure; with ``save`` it is also written as PNG

@@ -38,4 +38,5 @@ class Estimate:
 
     @property
     def primary(self) -> Mode:
+        """The first (dominant) mode."""
         return self.modes[0]

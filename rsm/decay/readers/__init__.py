@@ -52,11 +52,13 @@ def read(
     Examples
     --------
     >>> import tempfile, pathlib
-    >>> p = pathlib.Path(tempfile.mkdtemp()) / "probe.csv"
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> p = pathlib.Path(tmp.name) / "probe.csv"
     >>> _ = p.write_text("time [s];x [mm]\\n0,0;1,5\\n0,1;-1,2\\n0,2;0,9\\n")
     >>> tr = read(p)
     >>> [round(float(v), 9) for v in tr.x], tr.unit, tr.meta["original_unit"]
     ([0.0015, -0.0012, 0.0009], 'm', 'mm')
+    >>> tmp.cleanup()
     """
     name = os.fspath(path)
     if format != "auto" and format not in _PARSERS:

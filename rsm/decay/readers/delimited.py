@@ -127,7 +127,8 @@ def value_columns(names: list[str], ti: int) -> list[int]:
     return [i for i, n in enumerate(names) if i != ti and n.strip().lower() not in INDEX_NAMES]
 
 
-def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Trace:
+def parse(path: str, lines: list[str], time: str | int | None = None,
+          signal: str | int | None = None, unit: str | None = None) -> Trace:
     """Read a generic delimited file; see the module docstring."""
     tab = read_table(path, lines)
     ti = pick_column(path, tab.names, time, "time", default_time(tab.names))
@@ -136,7 +137,8 @@ def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Tra
     return trace_from_table(path, tab, ti, xi, unit, "delimited", {})
 
 
-def trace_from_table(path, tab: Table, ti: int, xi: int, unit, fmt: str, meta: dict,
+def trace_from_table(path: str, tab: Table, ti: int, xi: int, unit: str | None, fmt: str,
+                     meta: dict,
                      keep: np.ndarray | None = None, x: np.ndarray | None = None) -> Trace:
     """Build the SI trace from table columns ``ti`` (time) and ``xi`` (signal)."""
     keep = np.ones(tab.data.shape[0], dtype=bool) if keep is None else keep

@@ -39,7 +39,8 @@ def looks_like(lines: list[str]) -> bool:
             and '"' in head[2])
 
 
-def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Trace:
+def parse(path: str, lines: list[str], time: str | int | None = None,
+          signal: str | int | None = None, unit: str | None = None) -> Trace:
     """Read a transient report file; see the module docstring for the layout."""
     if len(lines) < 3 or not looks_like(lines):
         raise located(path, 1, None, 'not a Fluent report file (expected a quoted name, an '

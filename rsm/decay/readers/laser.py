@@ -29,6 +29,7 @@ _HINT = re.compile(r"laser|acuity|ar ?[12]00|accurange|distance", re.I)
 
 
 def looks_like(lines: list[str]) -> bool:
+    """A laser-sensor name (Acuity AR100/AR200, AccuRange) or "distance" in the first 20 lines."""
     return any(_HINT.search(ln) for ln in lines[:20])
 
 
@@ -50,7 +51,8 @@ def dropouts(x: np.ndarray, run: int = STUCK_RUN) -> np.ndarray:
     return bad
 
 
-def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Trace:
+def parse(path: str, lines: list[str], time: str | int | None = None,
+          signal: str | int | None = None, unit: str | None = None) -> Trace:
     """Read a laser log; see the module docstring."""
     tab = read_table(path, lines)
     ti = pick_column(path, tab.names, time, "time", default_time(tab.names))

@@ -22,10 +22,12 @@ _TIME_HEADER = re.compile(r"(^|[\t;,])\s*Time\s*\[\s*\w+\s*\]")
 
 
 def looks_like(lines: list[str]) -> bool:
+    """A ``Time [unit]`` column header in the first 20 lines."""
     return any(_TIME_HEADER.search(ln) for ln in lines[:20])
 
 
-def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Trace:
+def parse(path: str, lines: list[str], time: str | int | None = None,
+          signal: str | int | None = None, unit: str | None = None) -> Trace:
     """Read a Mechanical export; see the module docstring."""
     tab = read_table(path, lines)
     ti = pick_column(path, tab.names, time, "time", default_time(tab.names))

@@ -25,11 +25,13 @@ _CONVERGENCE = "Data Transfer Convergence"
 
 
 def looks_like(lines: list[str]) -> bool:
+    """The first non-blank line starts ``Iteration,Step``."""
     first = next((ln for ln in lines if ln.strip()), "")
     return first.replace(" ", "").lower().startswith("iteration,step")
 
 
-def parse(path: str, lines: list[str], time=None, signal=None, unit=None) -> Trace:
+def parse(path: str, lines: list[str], time: str | int | None = None,
+          signal: str | int | None = None, unit: str | None = None) -> Trace:
     """Read a transient chart CSV; see the module docstring."""
     start = next((i for i, ln in enumerate(lines) if ln.strip()), None)
     if start is None or not looks_like(lines):
