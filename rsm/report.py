@@ -46,7 +46,7 @@ figure { display: inline-block; margin: 0.5em; } figcaption { text-align: center
 """
 
 
-def esc(text) -> str:
+def esc(text: object) -> str:
     """HTML-escape any user-supplied string (names, titles, notes)."""
     return _html.escape(str(text), quote=True)
 
@@ -105,6 +105,16 @@ def html(result: FitResult, path: str | os.PathLike, title: str | None = None, f
     Sections: model summary, ANOVA, fit statistics, coefficients (coded and actual),
     equations, the fit summary and the diagnostic, contour and surface plots (these
     need the runs, so a result loaded from a model file gets the tables only).
+
+    Examples
+    --------
+    >>> import pathlib, re, tempfile, rsm
+    >>> data = rsm.datasets.load("montgomery_11_2")
+    >>> res = rsm.fit(data, "Yield", [rsm.Factor("Time", 80, 90), rsm.Factor("Temp", 170, 180)])
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     doc = html(res, pathlib.Path(tmp) / "yield.html", plots=False).read_text()
+    >>> re.findall("<h2>(.*?)</h2>", doc)[:3]
+    ['Model', 'ANOVA (Type III partial sum of squares)', 'Fit statistics']
     """
     from rsm.fit.result import format_stats
 

@@ -17,7 +17,8 @@ examples:
 """
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``decay`` subcommand and its options to the dispatcher's subparsers."""
     p = subparsers.add_parser(
         "decay",
         help="decay traces → damping ratio and natural frequency",
@@ -67,6 +68,7 @@ def expand(patterns: list[str]) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Analyse the traces into a responses table; exit code 1 if any trace failed, else 0."""
     from rsm.decay.batching import batch
 
     read_options = {k: getattr(args, k) for k in ("time", "signal", "unit")

@@ -16,13 +16,18 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from rsm.fit.result import FitResult
 
 MODELS = ("mean", "linear", "2fi", "quadratic", "cubic", "reduced-cubic")
 SELECT = ("backward", "forward", "stepwise", "aicc", "bic")
 TRANSFORMS = ("none", "sqrt", "ln", "log10", "inverse-sqrt", "inverse", "power")
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``fit`` subcommand and its options to the dispatcher's subparsers."""
     parser = subparsers.add_parser(
         "fit",
         help="fit a response surface (ANOVA, backward elimination) and write the model JSON",
@@ -106,7 +111,7 @@ def _clean(obj):
     return obj
 
 
-def as_json(result) -> dict:
+def as_json(result: FitResult) -> dict:
     """The ``--json`` document: ANOVA, fit statistics, coefficients (coded and actual)."""
     from rsm.fit.result import records
 
@@ -126,7 +131,8 @@ def as_json(result) -> dict:
     })
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
+    """Fit, print the tables (or JSON), write the model and report; 0 (errors raise RsmError)."""
     import sys
     import warnings
     from pathlib import Path
