@@ -54,7 +54,7 @@ def esc(text: object) -> str:
 def table_html(frame: pd.DataFrame, float_format: str = "{:.6g}", index: bool = True) -> str:
     """A DataFrame as an HTML table (cells and headers escaped, NaN/None shown empty)."""
 
-    def fmt(v) -> str:
+    def fmt(v: object) -> str:
         if v is None or (isinstance(v, float) and v != v):
             return ""
         if isinstance(v, float):

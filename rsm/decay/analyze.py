@@ -151,7 +151,8 @@ def _noise(x: np.ndarray, ref: Estimate) -> float:
 
 
 def _peak_method(fit_fn: Callable[..., Estimate]):
-    def run(t, x, f0, ref, n_peaks, refine):
+    def run(t: np.ndarray, x: np.ndarray, f0: float, ref: Estimate, n_peaks: int | None,
+            refine: Refine) -> Estimate:
         kw = {"n_peaks": n_peaks} if fit_fn is logdec.fit else {}
         est = fit_fn(t, _main_mode_signal(t, x, ref), f0, refine=refine,
                      floor=_peak_floor(x, ref), **kw)
@@ -239,7 +240,7 @@ def _diagnose(unit, t, x, y, ref, main, noise, amp0, peak_pairs, spc, snr, n_cyc
     span = float(t[-1] - t[0])
     flags, notes = [], []
 
-    def flag(name, note=None):
+    def flag(name: str, note: str | None = None) -> None:
         flags.append(name)
         if note:
             notes.append(note)

@@ -57,7 +57,7 @@ def fit(
     p0 += [lin[-2], lin[-1]] if drift else [lin[-2]]
     p0 = np.array(p0)
 
-    def parts(p):
+    def parts(p: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]:
         e, c, s = [], [], []
         for k in range(m):
             sig, w = p[4 * k], p[4 * k + 1]
@@ -67,14 +67,14 @@ def fit(
             s.append(np.sin(w * tau))
         return e, c, s
 
-    def residual(p):
+    def residual(p: np.ndarray) -> np.ndarray:
         e, c, s = parts(p)
         y = p[4 * m] + (p[4 * m + 1] * tau if drift else 0.0)
         for k in range(m):
             y = y + e[k] * (p[4 * k + 2] * c[k] + p[4 * k + 3] * s[k])
         return y - x
 
-    def jacobian(p):
+    def jacobian(p: np.ndarray) -> np.ndarray:
         e, c, s = parts(p)
         cols = []
         for k in range(m):
