@@ -185,12 +185,13 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
                 yn[i] += m_t[s] * us[i]
                 err[i] += e_t[s] * us[i]
         en = 0.0
-        for i in range(n):
-            sc = atol + rtol * max(abs(y[i]), abs(yn[i]))
-            en += (err[i] / sc) ** 2
-        en = math.sqrt(en / n)
-        if not math.isfinite(en):
-            en = 1.0e10
+        if adaptive:
+            for i in range(n):
+                sc = atol + rtol * max(abs(y[i]), abs(yn[i]))
+                en += (err[i] / sc) ** 2
+            en = math.sqrt(en / n)
+            if not math.isfinite(en):
+                en = 1.0e10
         if adaptive and en > 1.0:
             st[ST_REJECT] += 1
             h = hstep * max(0.2, 0.9 * en ** (-1.0 / 3.0))
