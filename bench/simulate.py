@@ -29,7 +29,7 @@ import os
 import statistics
 import time
 
-from drillstring import presets, simulate
+from drillstring import SimulationError, presets, simulate
 
 #: Case-study metrics compared between the fast scheme and the reference (SimulationResult.metrics).
 METRICS = ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std", "bending_moment_j10_std",
@@ -117,12 +117,18 @@ def main() -> None:
     else:
         wall_short = wall
     start = time.perf_counter()
-    base = simulate(cfg, t_end=span, method="bdf-dense")
-    wall_base = time.perf_counter() - start
-    print(f"baseline scipy BDF dense-FD Jacobian over {span:g} s: wall {wall_base:.2f} s, "
-          f"real-time factor {span / wall_base:.2f}, {base.stats['rhs_evaluations']} rhs calls;"
-          f" reference over the same span {wall_short:.2f} s -> speed-up "
-          f"{wall_base / wall_short:.1f}x")
+    try:
+        base = simulate(cfg, t_end=span, method="bdf-dense")
+    except SimulationError as exc:
+        print(f"baseline scipy BDF dense-FD Jacobian over {span:g} s FAILED after "
+              f"{time.perf_counter() - start:.1f} s wall: {exc}; no ratio (try a shorter "
+              "--baseline-t-end)")
+    else:
+        wall_base = time.perf_counter() - start
+        print(f"baseline scipy BDF dense-FD Jacobian over {span:g} s: wall {wall_base:.2f} s, "
+              f"real-time factor {span / wall_base:.2f}, {base.stats['rhs_evaluations']} rhs "
+              f"calls; reference over the same span {wall_short:.2f} s -> speed-up "
+              f"{wall_base / wall_short:.1f}x")
     for h in (float(x) for x in args.steps.split(",")):
         wall_fast, median_fast, fast = timed(cfg, args.t_end, args.repeat, method="rosw-fixed",
                                              h=h)

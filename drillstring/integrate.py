@@ -461,8 +461,12 @@ def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
     nsteps = 0
     for a, b in zip(edges[:-1], edges[1:]):
         mask = (t_out >= a) & ((t_out < b) if b < t_end else (t_out <= b))
-        res = solve_ivp(fun, (a, b), y, method="BDF", rtol=rtol, atol=atol, jac=jac,
-                        t_eval=np.union1d(t_out[mask], [b]))
+        try:
+            res = solve_ivp(fun, (a, b), y, method="BDF", rtol=rtol, atol=atol, jac=jac,
+                            t_eval=np.union1d(t_out[mask], [b]))
+        except ValueError as exc:  # its finite-difference Jacobian overflowed to inf/NaN
+            message = f"scipy BDF failed between t = {a:.6g} and {b:.6g} s: {exc}"
+            break
         keep = res.t < b if b < t_end else res.t <= b
         ts.append(res.t[keep])
         ys.append(res.y.T[keep])
@@ -473,5 +477,7 @@ def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
         y = res.y[:, -1]
         nsteps += res.nfev
     stats = {"rhs_evaluations": calls[0], "scipy_nfev": nsteps}
+    if not ts:
+        return Solution(t_out[:0], np.zeros((0, n)), stats, message)
     return Solution(np.concatenate(ts), np.vstack(ys), stats, message)
 
