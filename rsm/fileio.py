@@ -3,11 +3,16 @@ an overwrite of something a user made unless they asked for it (``force``)."""
 
 from __future__ import annotations
 
+import io
 import os
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rsm.errors import RsmError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 def write_text_atomic(path: str | os.PathLike, text: str, force: bool = False) -> Path:
@@ -43,3 +48,26 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def figure_png(fig: Figure, dpi: int = 110, tight: bool = False) -> bytes:
+    """A matplotlib figure rendered to PNG bytes (for embedding or writing)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight" if tight else None)
+    return buf.getvalue()
+
+
+def write_figure(fig: Figure, path: str | os.PathLike, force: bool = False, dpi: int = 110,
+                 tight: bool = False) -> Path:
+    """Save a figure as PNG atomically; refuses to replace a file unless ``force``.
+
+    >>> import tempfile
+    >>> from matplotlib.figure import Figure
+    >>> fig = Figure()
+    >>> _ = fig.add_subplot().plot([0, 1], [1, 0])
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     p = write_figure(fig, f"{d}/line.png")
+    ...     p.read_bytes()[:4]
+    b'\\x89PNG'
+    """
+    return write_bytes_atomic(path, figure_png(fig, dpi=dpi, tight=tight), force=force)

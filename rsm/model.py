@@ -302,6 +302,10 @@ class ResponseModel:
             d = json.loads(p.read_text(encoding="utf-8"))
         except FileNotFoundError as exc:
             raise RsmError(f"{p}: model file not found") from exc
+        except UnicodeDecodeError as exc:
+            raise RsmError(f"{p}: not a text file; a model file is UTF-8 JSON") from exc
+        except OSError as exc:
+            raise RsmError(f"{p}: cannot read the model file ({exc.strerror or exc})") from exc
         except json.JSONDecodeError as exc:
             raise RsmError(f"{p}: not valid JSON (line {exc.lineno}, column {exc.colno})") from exc
         return cls.from_dict(d, source=str(p))

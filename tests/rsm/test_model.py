@@ -124,3 +124,12 @@ def test_random_cubic_conversion_matches_coded_evaluation(k, seed):
     a_beta = np.array(list(actual_only.coefficients_actual.values()))
     scale = np.abs(model_matrix(x, a_terms) * a_beta).sum(axis=1)
     assert np.all(np.abs(actual_only.predict(x) - expected) <= 1e-12 * scale)
+
+
+def test_unreadable_model_files_are_clear_errors(tmp_path):
+    binary = tmp_path / "bin.json"
+    binary.write_bytes(bytes(range(256)))
+    with pytest.raises(RsmError, match="not a text file"):
+        ResponseModel.load(binary)
+    with pytest.raises(RsmError, match="cannot read"):
+        ResponseModel.load(tmp_path)  # a directory
