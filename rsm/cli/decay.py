@@ -47,10 +47,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--time", help="time column (name or 0-based index)")
     p.add_argument("--signal", help="signal column (name, unique part of a name, or index)")
     p.add_argument("--unit", help="unit of the signal when the file has none (e.g. mm → m)")
+    p.add_argument("--start", type=float, metavar="S",
+                   help="analysis window start in s (default: the largest excursion)")
+    p.add_argument("--end", type=float, metavar="S", help="analysis window end in s")
+    p.add_argument("--n-peaks", type=int, metavar="N",
+                   help="logdec: number of periods n in Eq. 1 (default: all usable peaks)")
     p.add_argument("--plots", metavar="DIR", help="write one diagnostic PNG per trace here")
     p.add_argument("--json", action="store_true", help="print the table as JSON records")
     p.add_argument("--resume", action="store_true",
-                   help="continue an interrupted batch: skip traces already in the journal")
+                   help="continue an interrupted batch: skip traces already in the journal "
+                   "(a trace whose file or options changed is analysed again)")
     p.add_argument("--force", action="store_true", help="replace an existing output file")
     p.add_argument("-j", "--jobs", type=int, default=1,
                    help="worker processes (default 1; 2 on a 2-core machine is fastest)")
@@ -75,11 +81,13 @@ def run(args: argparse.Namespace) -> int:
                     if getattr(args, k) is not None}
     if args.format != "auto":
         read_options["format"] = args.format
+    analyze_options = {k: getattr(args, k) for k in ("start", "end", "n_peaks")
+                       if getattr(args, k) is not None}
     table = batch(
         expand(args.traces), method=args.method, output=args.output, runs=args.runs,
         match=args.match, run_column=args.run_column, resume=args.resume, force=args.force,
         plots=args.plots, progress=not args.no_progress and sys.stderr.isatty(),
-        read_options=read_options, jobs=args.jobs,
+        read_options=read_options, jobs=args.jobs, analyze_options=analyze_options,
     )
     if args.json:
         print(json.dumps(json.loads(table.to_json(orient="records")), indent=1))
@@ -89,5 +97,10 @@ def run(args: argparse.Namespace) -> int:
     for _, row in failed.iterrows():
         print(f"drillrsm decay: run {row.iloc[0]}: {row['error']}", file=sys.stderr)
     if args.output:
-        print(f"wrote {args.output}: {len(table)} rows, {len(failed)} failed", file=sys.stderr)
+        notes = [f"{len(failed)} failed"]
+        if args.resume:
+            notes.append(f"{table.attrs.get('resumed', 0)} from the journal")
+        if table.attrs.get("reanalysed"):
+            notes.append(f"{table.attrs['reanalysed']} re-analysed: options or file changed")
+        print(f"wrote {args.output}: {len(table)} rows, {', '.join(notes)}", file=sys.stderr)
     return 1 if len(failed) else 0

@@ -2,9 +2,11 @@
 
 Each finished trace is appended to a journal (``<output>.jsonl``, flushed and
 synced) before the next starts, so an interrupted batch loses nothing; with
-``resume=True`` the traces already in the journal are not analysed again. The
-final table is written atomically. A file that cannot be read or analysed
-becomes a row with its ``error`` and the batch goes on.
+``resume=True`` the traces already in the journal are not analysed again —
+unless the file (size, modification time) or the analysis options (method,
+read options, window, peak count) differ from the journalled run, in which
+case the trace is analysed again. The final table is written atomically. A
+file that cannot be read or analysed becomes a row with its ``error`` and the batch goes on.
 
 Run ids. With a mapping ``{run_id: path}`` the keys are the ids. With paths,
 the id is taken from the path by ``match`` (a regex; its group ``run`` or its
@@ -83,6 +85,7 @@ def batch(
     progress: bool = False,
     read_options: Mapping | None = None,
     jobs: int = 1,
+    analyze_options: Mapping | None = None,
 ) -> pd.DataFrame:
     """Analyse every trace; one row per trace (and per run-sheet run without a trace).
 
@@ -94,19 +97,24 @@ def batch(
     runs : run sheet (DataFrame or CSV path) to join on run id; its columns
         (factors, run order, ...) come first in the output.
     match, run_column : how run ids are found (module docstring).
-    resume : skip traces already in the journal; allows replacing ``output``.
+    resume : skip traces already in the journal with the same file size,
+        modification time and options; allows replacing ``output``.
     force : replace an existing ``output``.
     plots : folder for one diagnostic PNG per trace.
     read_options : ``format``, ``time``, ``signal``, ``unit`` for :func:`rsm.decay.read`.
     jobs : worker processes; with ``jobs > 1`` traces are analysed in parallel by
         fresh interpreters with single-threaded BLAS (many small matrix
         factorisations on a shared machine are slower with BLAS threads).
+    analyze_options : ``start``, ``end`` (s), ``n_peaks``, ``refine`` for
+        :func:`rsm.decay.analyze`.
 
     Returns
     -------
     DataFrame: run id, run-sheet columns, ``zeta`` (fraction), ``f_n`` (Hz), the
     other :class:`DecayResult` columns, ``flags``, ``warnings``, ``error``, ``path``.
-    Rows with a non-empty ``error`` failed.
+    Rows with a non-empty ``error`` failed. ``attrs["resumed"]`` counts traces
+    taken from the journal, ``attrs["reanalysed"]`` journalled traces analysed
+    again because their file or the options changed.
 
     Examples
     --------
@@ -140,22 +148,46 @@ def batch(
     done = _load_journal(journal) if (resume and journal is not None) else {}
     if journal is not None and not resume:
         journal.unlink(missing_ok=True)
+    options = {"method": method, "read": dict(read_options or {}),
+               "analyze": dict(analyze_options or {})}
     keys = [f"{rid}\t{path}" for rid, path in items]
-    rows = {k: done[k] for k in keys if k in done}
+    prints = {k: fingerprint(path, options) for k, (_, path) in zip(keys, items, strict=True)}
+    rows = {k: done[k][1] for k in keys if k in done and done[k][0] == prints[k]}
+    reanalysed = sum(1 for k in keys if k in done and k not in rows)
     todo = [(k, item) for k, item in zip(keys, items, strict=True) if k not in rows]
-    task = (method, dict(read_options or {}), plots, force or resume)
+    task = (method, options["read"], options["analyze"], plots, force or resume)
     bar = _progress(len(items), progress)
     bar.update(len(rows))
     for key, row in _run_all(todo, task, jobs):
         if journal is not None:
-            _append(journal, key, row)
+            _append(journal, key, prints[key], row)
         rows[key] = row
         bar.update(1)
     bar.close()
     table = _join(pd.DataFrame([rows[k] for k in keys]), sheet, id_col)
+    table.attrs.update(resumed=len(keys) - len(todo), reanalysed=reanalysed)
     if out is not None:
         write_text_atomic(out, table.to_csv(index=False), force=True)
     return table
+
+
+def fingerprint(path: str, options: Mapping) -> dict:
+    """What a journalled result depends on: the file's size and mtime (ns) and the options.
+
+    A missing file has size and mtime ``None``, so it is re-tried once it appears.
+
+    Examples
+    --------
+    >>> fingerprint("/no/such/file.csv", {"method": "auto"})
+    {'size': None, 'mtime_ns': None, 'options': {'method': 'auto'}}
+    """
+    try:
+        st = os.stat(path.split("\0")[0])
+        size, mtime = st.st_size, st.st_mtime_ns
+    except (OSError, ValueError):
+        size = mtime = None
+    return json.loads(json.dumps({"size": size, "mtime_ns": mtime, "options": options},
+                                 default=str))
 
 
 def _items(traces, match) -> list[tuple[str, str]]:
@@ -225,7 +257,8 @@ def _run_all(todo, task, jobs):
 _BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
-def _one(rid: str, path: str, method: str, read_options: Mapping, plots, force: bool) -> dict:
+def _one(rid: str, path: str, method: str, read_options: Mapping, analyze_options: Mapping,
+         plots, force: bool) -> dict:
     row = {"run": rid, "path": path.split("\0")[0], "error": "", "warnings": ""}
     if "\0" in path:
         row["error"] = path.split("\0", 1)[1]
@@ -233,7 +266,7 @@ def _one(rid: str, path: str, method: str, read_options: Mapping, plots, force: 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            res = analyze(read(path, **read_options), method=method)
+            res = analyze(read(path, **read_options), method=method, **analyze_options)
             row.update(res.to_dict())
             if plots is not None:
                 from rsm.decay.plotting import plot
@@ -246,16 +279,17 @@ def _one(rid: str, path: str, method: str, read_options: Mapping, plots, force: 
     return row
 
 
-def _append(journal: Path, key: str, row: dict) -> None:
+def _append(journal: Path, key: str, stamp: dict, row: dict) -> None:
     clean = {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in row.items()}
     journal.parent.mkdir(parents=True, exist_ok=True)
     with open(journal, "a", encoding="utf-8") as fh:
-        fh.write(json.dumps({"key": key, "row": clean}) + "\n")
+        fh.write(json.dumps({"key": key, "fingerprint": stamp, "row": clean}) + "\n")
         fh.flush()
         os.fsync(fh.fileno())
 
 
-def _load_journal(journal: Path) -> dict:
+def _load_journal(journal: Path) -> dict[str, tuple[dict | None, dict]]:
+    """Key → (fingerprint, row); the last entry of a key wins (a re-analysis)."""
     done = {}
     if not journal.exists():
         return done
@@ -265,7 +299,7 @@ def _load_journal(journal: Path) -> dict:
         except json.JSONDecodeError:
             continue  # a line cut by the interruption: that trace is analysed again
         row = {k: (math.nan if v is None else v) for k, v in entry["row"].items()}
-        done[entry["key"]] = row
+        done[entry["key"]] = (entry.get("fingerprint"), row)
     return done
 
 

@@ -129,3 +129,29 @@ def test_integer_run_sheet_columns_stay_integers(runs):
         assert table["run_order"].head(4).tolist() == [3, 1, 2, 4]
         first = table.to_csv(index=False).splitlines()[1].split(",")
         assert first[:5] == ["1", "3", "1", "1.0", "1000"]  # std, run, block, tau, rho
+
+
+def test_resume_reanalyses_when_options_or_file_change(runs, capsys):
+    # Issue 4: a journalled row is reused only for the same file (size, mtime) and options.
+    out = runs / "responses.csv"
+    files = [str(runs / "run_001-rfile.out"), str(runs / "run_002-rfile.out")]
+    assert main(["decay", *files, "-o", str(out), "--no-progress"]) == 0
+    assert set(pd.read_csv(out)["method"]) != {"logdec"}
+    capsys.readouterr()
+    assert main(["decay", *files, "-o", str(out), "--resume", "--method", "logdec",
+                 "--no-progress"]) == 0
+    assert "2 re-analysed: options or file changed" in capsys.readouterr().err
+    table = pd.read_csv(out)
+    assert set(table["method"]) == {"logdec"}
+    # Same options again: both rows come from the journal.
+    again = batch(files, output=out, method="logdec", resume=True)
+    assert again.attrs == {"resumed": 2, "reanalysed": 0}
+    # A rewritten file (ζ 0.02 → 0.08) is analysed again; the other is not.
+    _fluent(runs / "run_001-rfile.out", 0.08)
+    changed = batch(files, output=out, method="logdec", resume=True)
+    assert changed.attrs == {"resumed": 1, "reanalysed": 1}
+    # Truth from the generator: synthetic(zeta=0.08) (logdec within 3 %, issue 4).
+    assert changed["zeta"].tolist() == pytest.approx([0.08, 0.05], rel=0.03)
+    window = batch(files, output=out, method="logdec", resume=True,
+                   analyze_options={"n_peaks": 5})
+    assert window.attrs == {"resumed": 0, "reanalysed": 2}
