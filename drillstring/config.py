@@ -21,10 +21,35 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields, is_dataclass, replace
+from dataclasses import dataclass, field, fields, is_dataclass
 from typing import Any
 
 from drillstring.errors import SimulationError
+
+
+def _check(section: str, obj: Any, name: str, unit: str, low: float = 0.0,
+           high: float = math.inf, *, positive: bool = False, integer: bool = False,
+           why: str = "") -> None:
+    """Raise :class:`SimulationError` unless ``obj.name`` is a finite number in the range.
+
+    The range is ``value > low`` (``positive``) or ``value >= low``, and ``value <= high``.
+    """
+    value = getattr(obj, name)
+    if low == -math.inf:
+        allowed = ""
+    elif high == math.inf:
+        allowed = f" > {low:g}" if positive else f" >= {low:g}"
+    else:
+        allowed = f" {low:g} {'<' if positive else '<='} value <= {high:g}"
+    allowed = f"{'an integer' if integer else 'a finite number'}{allowed}" + (
+        f" {unit}" if unit and allowed else "")
+    number = isinstance(value, int | float) and not isinstance(value, bool)
+    if number and integer:
+        number = float(value).is_integer()
+    if not number or not (math.isfinite(value) and (value > low if positive else value >= low)
+                          and value <= high):
+        raise SimulationError(f"{section}.{name} = {value!r}{' ' + unit if unit else ''} is "
+                              f"not physical: allowed {allowed}" + (f" ({why})" if why else ""))
 
 
 @dataclass(frozen=True)
@@ -42,6 +67,20 @@ class Geometry:
     volume: float = 0.0252
     gravity: float = 9.8066
 
+    def __post_init__(self) -> None:
+        _check("geometry", self, "n_elements", "", 2, integer=True,
+               why="joints sit between elements; the string needs at least 2")
+        for name in ("mass", "length", "r_pipe_outer"):
+            _check("geometry", self, name, "kg" if name == "mass" else "m", positive=True)
+        _check("geometry", self, "r_pipe_inner", "m", 0.0, self.r_pipe_outer,
+               why="the bore is inside the pipe: 0 <= r_pipe_inner < r_pipe_outer")
+        _check("geometry", self, "r_upset_outer", "m", self.r_pipe_outer,
+               why="the tool-joint upset is at least the pipe radius")
+        _check("geometry", self, "r_well", "m", self.r_upset_outer, positive=True,
+               why="the string must fit in the well: r_well > r_upset_outer")
+        _check("geometry", self, "volume", "m³")
+        _check("geometry", self, "gravity", "m/s²")
+
 
 @dataclass(frozen=True)
 class Compliance:
@@ -53,6 +92,14 @@ class Compliance:
     #: the file's value is L/(E·J) with E used for G (spec §12-13)
     torsion: float = 1.20e-5
     joint_damping: float = 1.0e4
+
+    def __post_init__(self) -> None:
+        for name, unit in (("axial", "m/N"), ("bending", "rad/(N·m)"), ("shear", "m/N"),
+                           ("torsion", "rad/(N·m)")):
+            _check("compliance", self, name, unit, positive=True,
+                   why="a joint's stiffness is 1/compliance")
+        _check("compliance", self, "joint_damping", "N·m·s/rad",
+               why="a negative damper is an energy source")
 
 
 @dataclass(frozen=True)
@@ -71,6 +118,11 @@ class Contact:
     clearance: str = "pipe"
     wall_damping_always: bool = True
 
+    def __post_init__(self) -> None:
+        _check("contact", self, "stiffness", "N/m", positive=True)
+        _check("contact", self, "wall_damping", "N·s/m",
+               why="a negative damper is an energy source")
+
 
 @dataclass(frozen=True)
 class Supports:
@@ -85,6 +137,12 @@ class Supports:
     bottom_stiffness: float = 1.0e6
     bottom_damping: float = 1.0e6
     bottom_frame: str = "body"
+
+    def __post_init__(self) -> None:
+        for end in ("top", "bottom"):
+            _check("supports", self, f"{end}_stiffness", "N/m", positive=True)
+            _check("supports", self, f"{end}_damping", "N·s/m",
+                   why="a negative damper is an energy source")
 
 
 @dataclass(frozen=True)
@@ -102,6 +160,13 @@ class TopDrive:
     beta: float = 0.01
     tau_i: float = 0.1
 
+    def __post_init__(self) -> None:
+        _check("top_drive", self, "speed", "rad/s", -math.inf)
+        _check("top_drive", self, "ramp", "s")
+        _check("top_drive", self, "kp", "")
+        for name in ("tau_d", "beta", "tau_i"):
+            _check("top_drive", self, name, "s" if name != "beta" else "", positive=True)
+
     @property
     def rpm(self) -> float:
         return self.speed * 60.0 / (2.0 * math.pi)
@@ -116,6 +181,15 @@ class Pulse:
     stop: float = 0.2
     force: tuple[float, float, float] = (1.0e4, 1.0e4, 0.0)
 
+    def __post_init__(self) -> None:
+        _check("pulse", self, "element", "", integer=True, why="1-based, 0 = none")
+        _check("pulse", self, "start", "s")
+        _check("pulse", self, "stop", "s", self.start, why="the pulse ends after it starts")
+        if len(self.force) != 3 or not all(isinstance(f, int | float) and math.isfinite(f)
+                                           for f in self.force):
+            raise SimulationError(f"pulse.force = {self.force!r}: give three finite "
+                                  "components (Fx, Fy, Fz) in N")
+
 
 @dataclass(frozen=True)
 class Unbalance:
@@ -129,6 +203,20 @@ class Unbalance:
     radius: float = 0.1
     stiffness: float = 1.0e7
     damping: float = 1.0e5
+
+    def __post_init__(self) -> None:
+        _check("unbalance", self, "element", "", integer=True, why="1-based, 0 = none")
+        _check("unbalance", self, "mass", "kg")
+        _check("unbalance", self, "radius", "m")
+        _check("unbalance", self, "stiffness", "N/m", positive=True)
+        _check("unbalance", self, "damping", "N·s/m", why="a negative damper is an energy source")
+
+
+#: SI unit of each fluid input (τ_y, κ, ρ, v).
+FLUID_UNITS = {"tau": "Pa", "kappa": "Pa·s^n", "rho": "kg/m³", "v": "m/s"}
+FLUID_WHY = "yield stress, consistency, density and flow speed are non-negative"
+#: Upper bound of a fixed damping ratio ζ, percent of critical.
+ZETA_MAX = 100.0
 
 
 @dataclass(frozen=True)
@@ -153,6 +241,19 @@ class FluidInputs:
     frequencies: tuple[float, float, float, float] = (0.75, 1.5, 1.0, 2.0)
     seeds: tuple[int, int, int, int] = (5, 1, 1000, 1)
     series: tuple[tuple[float, float, float, float, float], ...] | None = None
+
+    def __post_init__(self) -> None:
+        for name, unit in FLUID_UNITS.items():
+            _check("fluid", self, name, unit, why=FLUID_WHY)
+        for i, row in enumerate(self.series or ()):
+            values = dict(zip(FLUID_UNITS, tuple(row)[1:]))
+            for name, unit in FLUID_UNITS.items():
+                value = values.get(name)
+                if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+                    raise SimulationError(
+                        f"fluid.series row {i} (t = {row[0] if len(row) else '?'}): {name} = "
+                        f"{value!r} is not physical: allowed a finite number >= 0 {unit} "
+                        f"({FLUID_WHY})")
 
 
 @dataclass(frozen=True)
@@ -180,6 +281,18 @@ class FluidModels:
     dmin: str = "signed"
     drag_guard: float | None = None
 
+    def __post_init__(self) -> None:
+        if self.damping == "fixed":
+            _check("models", self, "damping_value", "N·s/m",
+                   why="fixed R; a negative damper is an energy source")
+        elif self.damping == "zeta":
+            _check("models", self, "damping_value", "%", 0.0, ZETA_MAX,
+                   why="fixed ζ in percent of critical damping; above 100 % the lateral "
+                   "mode would be over-damped, beyond what a fluid film gives")
+        if self.drag_guard is not None:
+            _check("models", self, "drag_guard", "N", positive=True,
+                   why="cap on |F_a|; None for no guard")
+
 
 @dataclass(frozen=True)
 class StringConfig:
@@ -201,6 +314,10 @@ class StringConfig:
     t_end: float = 100.0
     output_rate: float = 100.0
     preset: str = "custom"
+
+    def __post_init__(self) -> None:
+        _check("config", self, "t_end", "s", positive=True)
+        _check("config", self, "output_rate", "Hz", positive=True)
 
     def to_dict(self) -> dict:
         """Canonical JSON-able form (models as their JSON dict, path or name)."""
@@ -243,6 +360,7 @@ SHORT_NAMES: dict[str, tuple[str, Any]] = {
     "pulse_element": ("pulse.element", int),
 }
 _FLUID_SHORT = {"tau", "kappa", "rho", "v"}
+_DAMPING_SHORT = {"zeta": "zeta", "damping_r": "fixed"}
 
 
 def apply_overrides(config: StringConfig, mapping: Mapping[str, Any]) -> StringConfig:
@@ -269,13 +387,15 @@ def apply_overrides(config: StringConfig, mapping: Mapping[str, Any]) -> StringC
                 raise SimulationError(
                     f"override {key!r}: cannot convert {value!r} ({exc}); give a number"
                 ) from exc
+            if key in _DAMPING_SHORT:
+                # kind and value change together: R = 5e4 N·s/m is no valid ζ in percent
+                models = _replace(config.models, key, damping=_DAMPING_SHORT[key],
+                                  damping_value=value)
+                config = _replace(config, key, models=models)
+                continue
             config = _set(config, path.split("."), value, key)
             if key in _FLUID_SHORT:
                 config = _set(config, ["fluid", "kind"], "constant", key)
-            elif key == "zeta":
-                config = _set(config, ["models", "damping"], "zeta", key)
-            elif key == "damping_r":
-                config = _set(config, ["models", "damping"], "fixed", key)
         else:
             config = _set(config, key.split("."), value, key)
     return config
@@ -292,7 +412,7 @@ def _set(obj: Any, path: list[str], value: Any, key: str) -> Any:
             f"{sorted(names)}; short names: {sorted(SHORT_NAMES)}"
         )
     if len(path) > 1:
-        return replace(obj, **{head: _set(getattr(obj, head), path[1:], value, key)})
+        return _replace(obj, key, **{head: _set(getattr(obj, head), path[1:], value, key)})
     current = getattr(obj, head)
     if is_dataclass(current) and not isinstance(value, type(current)):
         raise SimulationError(f"override {key!r}: {head!r} is a section; set its fields")
@@ -301,4 +421,12 @@ def _set(obj: Any, path: list[str], value: Any, key: str) -> Any:
         value = float(value)
     elif isinstance(current, tuple) and isinstance(value, list):
         value = tuple(value)
-    return dataclasses.replace(obj, **{head: value})
+    return _replace(obj, key, **{head: value})
+
+
+def _replace(obj: Any, key: str, **changes: Any) -> Any:
+    """``dataclasses.replace`` whose range errors name the override that caused them."""
+    try:
+        return dataclasses.replace(obj, **changes)
+    except SimulationError as exc:
+        raise SimulationError(f"override {key!r}: {exc}") from exc

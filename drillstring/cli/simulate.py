@@ -121,15 +121,16 @@ def run(args) -> int:
     cfg = make(damping=_model_source(args.damping), drag=_model_source(args.drag),
                buoyancy=args.buoyancy, fluid=fluid)
     overrides = dict(args.fluid or {})
-    if args.rpm is not None:
-        overrides["rpm"] = args.rpm
+    # t_end and the output rate go through the config so its range checks apply
+    for name in ("rpm", "t_end", "output_rate"):
+        if getattr(args, name) is not None:
+            overrides[name] = getattr(args, name)
     cfg = apply_overrides(cfg, overrides)
     if args.output.exists() and not args.force:
         print(f"drillrsm simulate: {args.output} exists; pass --force to overwrite",
               file=sys.stderr)
         return 2
-    result = simulate(cfg, t_end=args.t_end, method=args.method, rtol=args.rtol,
-                      progress=not args.no_progress, output_rate=args.output_rate)
+    result = simulate(cfg, method=args.method, rtol=args.rtol, progress=not args.no_progress)
     result.save(args.output, force=args.force)
     if args.plot is not None:
         args.plot.mkdir(parents=True, exist_ok=True)

@@ -63,3 +63,46 @@ def test_presets_and_switches():
     assert keep.models.drag_guard is None
     with pytest.raises(SimulationError, match="fluid"):
         presets.reference_2022(fluid="wavy")
+
+
+@pytest.mark.parametrize(("override", "parameter", "allowed"), [
+    # a density, yield stress, consistency or flow speed below zero has no meaning
+    ({"rho": -5}, "fluid.rho", ">= 0 kg/m³"),
+    ({"tau": float("nan")}, "fluid.tau", ">= 0 Pa"),
+    ({"v": float("inf")}, "fluid.v", ">= 0 m/s"),
+    # a negative damper feeds energy into the string (passivity of a resistor)
+    ({"damping_r": -10}, "models.damping_value", ">= 0 N·s/m"),
+    ({"zeta": 1e9}, "models.damping_value", "0 <= value <= 100 %"),
+    ({"supports.top_damping": -1.0}, "supports.top_damping", ">= 0 N·s/m"),
+    ({"contact.stiffness": 0.0}, "contact.stiffness", "> 0 N/m"),
+    ({"geometry.mass": -196.8}, "geometry.mass", "> 0 kg"),
+    ({"geometry.r_well": 0.05}, "geometry.r_well", "> 0.06354 m"),
+    ({"compliance.shear": 0.0}, "compliance.shear", "> 0 m/N"),
+    ({"n_elements": 1}, "geometry.n_elements", "integer >= 2"),
+    ({"t_end": 0}, "config.t_end", "> 0 s"),
+    ({"output_rate": -100}, "config.output_rate", "> 0 Hz"),
+])
+def test_unphysical_values_are_refused(override, parameter, allowed):
+    with pytest.raises(SimulationError) as exc:
+        apply_overrides(presets.reference_2022(), override)
+    message = str(exc.value)
+    key = next(iter(override))
+    assert f"override {key!r}" in message and parameter in message and allowed in message
+    assert repr(float(override[key])) in message or repr(override[key]) in message
+
+
+def test_range_checks_at_construction_and_in_series():
+    from drillstring.config import FluidInputs, FluidModels
+
+    with pytest.raises(SimulationError, match=r"models.damping_value = -10.0 N·s/m"):
+        FluidModels(damping="fixed", damping_value=-10.0)
+    with pytest.raises(SimulationError, match=r"fluid.series row 1 .*rho = -1.0"):
+        FluidInputs(kind="series", series=((0, 5, 1, 1000, 0.75), (1, 5, 1, -1.0, 0.75)))
+    # the ends of the allowed ranges are accepted: no fluid, ζ = 100 % (critical), R = 0
+    assert FluidInputs(tau=0, kappa=0, rho=0, v=0).rho == 0
+    assert FluidModels(damping="zeta", damping_value=100.0).damping_value == 100.0
+    # changing the damping kind and value together: R = 5e4 N·s/m is no valid ζ
+    c = apply_overrides(presets.reference_2022(damping="zeta:17.35"), {"damping_r": 5e4})
+    assert (c.models.damping, c.models.damping_value) == ("fixed", 5e4)
+    # a reversed spin is physical
+    assert apply_overrides(c, {"rpm": -30}).top_drive.speed < 0
