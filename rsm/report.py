@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import base64
 import html as _html
-import io
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -26,7 +25,7 @@ from typing import TYPE_CHECKING
 
 import pandas as pd
 
-from rsm.fileio import write_text_atomic
+from rsm.fileio import figure_png, write_text_atomic
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -67,9 +66,7 @@ def table_html(frame: pd.DataFrame, float_format: str = "{:.6g}", index: bool = 
 
 def figure_html(fig: Figure, caption: str = "", dpi: int = 110) -> str:
     """A matplotlib figure as an embedded PNG (base64 data URI) with an escaped caption."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
-    data = base64.b64encode(buf.getvalue()).decode("ascii")
+    data = base64.b64encode(figure_png(fig, dpi=dpi)).decode("ascii")
     cap = f"<figcaption>{esc(caption)}</figcaption>" if caption else ""
     return f'<figure><img alt="{esc(caption)}" src="data:image/png;base64,{data}">{cap}</figure>'
 

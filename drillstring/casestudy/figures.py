@@ -10,13 +10,12 @@ functions here draw the same comparison for every simulated speed.
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from rsm.fileio import write_bytes_atomic
+from rsm.fileio import write_figure
 
 COLORS = {"fixed": "tab:red", "model": "tab:blue"}
 LABELS = {"fixed": "fixed damping R = 10,000 N·s/m", "model": "refitted ζ model + drag + buoyancy"}
@@ -33,9 +32,7 @@ def _plt():
 
 def save_png(fig, path: Path):
     """PNG written atomically (the report stage checks for existing output before it starts)."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    write_bytes_atomic(path, buf.getvalue(), force=True)
+    write_figure(fig, path, force=True)
     return fig
 
 

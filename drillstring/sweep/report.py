@@ -7,12 +7,13 @@ against each numeric swept parameter, one line per combination of the other
 parameters; for an uncertainty run, the median over coefficient samples with
 the central interval as a band (or, with no swept parameter, a histogram
 with the interval marked). Tables: the points (or the intervals) and the
-failed points with their errors.
+failed points with their errors. Figures are bare :class:`matplotlib.figure.Figure`
+objects (no pyplot, the user's backend untouched). Nothing is written when the
+page or any of its PNGs exists, unless ``force``.
 """
 
 from __future__ import annotations
 
-import io
 import os
 from pathlib import Path
 from typing import Any
@@ -21,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from drillstring.errors import SimulationError
-from rsm.fileio import write_bytes_atomic
+from rsm.fileio import write_figure
 
 #: Above this many combinations of the other parameters a plot shows their median.
 MAX_LINES = 8
@@ -32,10 +33,11 @@ def _numeric(frame: pd.DataFrame, columns) -> list[str]:
             and not pd.api.types.is_bool_dtype(frame[c]) and frame[c].nunique() > 1]
 
 
-def _save_png(fig, path: Path) -> Path:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    return write_bytes_atomic(path, buf.getvalue(), force=True)
+def _axes():
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6.0, 4.0))
+    return fig, fig.add_subplot()
 
 
 def _lines(frame: pd.DataFrame, x: str, others: list[str]):
@@ -54,14 +56,9 @@ def _lines(frame: pd.DataFrame, x: str, others: list[str]):
 
 def plot_sweep(frame: pd.DataFrame, x: str, metric: str, params: list[str]):
     """Figure of ``metric`` against ``x`` for succeeded points; one line per other-parameter set."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     ok = frame[frame["status"] == "ok"]
     others = [p for p in params if p != x]
-    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    fig, ax = _axes()
     for label, group in _lines(ok, x, others):
         if group is None:
             stats = ok.groupby(x)[metric].agg(["median", "min", "max"]).sort_index()
@@ -80,14 +77,9 @@ def plot_sweep(frame: pd.DataFrame, x: str, metric: str, params: list[str]):
 
 def plot_intervals(intervals: pd.DataFrame, x: str, metric: str, params: list[str], level: float):
     """Median and central interval of ``metric`` over coefficient samples against ``x``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     rows = intervals[intervals["metric"] == metric]
     others = [p for p in params if p != x]
-    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    fig, ax = _axes()
     for label, group in _lines(rows, x, others):
         if group is None:
             group = rows.groupby(x)[["median", "lower", "upper"]].median().reset_index()
@@ -104,13 +96,8 @@ def plot_intervals(intervals: pd.DataFrame, x: str, metric: str, params: list[st
 
 def plot_distribution(frame: pd.DataFrame, metric: str, interval: pd.Series, level: float):
     """Histogram of ``metric`` over the coefficient samples with its central interval."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     values = frame.loc[frame["status"] == "ok", metric].to_numpy(dtype=float)
-    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    fig, ax = _axes()
     ax.hist(values, bins=max(5, int(np.sqrt(values.size))), alpha=0.7)
     for edge in (interval["lower"], interval["upper"]):
         ax.axvline(edge, color="k", linestyle="--")
@@ -139,7 +126,7 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
     frame = sweep_result.frame
     params = list(result.parameters)
     metrics = sweep_result.metrics
-    figures: list[str] = []
+    plots: list[tuple[Any, str, str]] = []  # (figure, title, PNG name part)
     if uncertain:
         level = result.level
         intervals = result.intervals()
@@ -147,19 +134,26 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
         for metric in metrics:
             for x in xs:
                 fig = plot_intervals(intervals, x, metric, params, level)
-                figures.append(_figure(fig, out, f"{metric} vs {x}", f"{metric}_vs_{x}"))
+                plots.append((fig, f"{metric} vs {x}", f"{metric}_vs_{x}"))
             if not xs:
                 fig = plot_distribution(frame, metric,
                                         intervals[intervals["metric"] == metric].iloc[0], level)
-                figures.append(_figure(fig, out, f"{metric} distribution", metric))
+                plots.append((fig, f"{metric} distribution", metric))
         table_title, table = f"{level:.0%} intervals over coefficient samples", intervals
     else:
         ok = frame[frame["status"] == "ok"]
         for metric in metrics:
             for x in _numeric(ok, params) if len(ok) else []:
                 fig = plot_sweep(frame, x, metric, params)
-                figures.append(_figure(fig, out, f"{metric} vs {x}", f"{metric}_vs_{x}"))
+                plots.append((fig, f"{metric} vs {x}", f"{metric}_vs_{x}"))
         table_title, table = "Points", frame[["status", *params, *metrics]]
+    pngs = [out.with_name(f"{out.stem}_{name}.png") for _, _, name in plots]
+    existing = [p.name for p in pngs if p.exists()]
+    if existing and not force:
+        raise SimulationError(f"{out.parent}: figures {existing} exist; pass force=True "
+                              "(CLI: --force) to overwrite them or choose another report path")
+    figures = [_figure(fig, png, title, force)
+               for (fig, title, _), png in zip(plots, pngs, strict=True)]
     failed = frame.loc[frame["status"] == "failed", [*params, "error"]]
     sections = [section("Figures", "\n".join(figures))] if figures else []
     sections.append(section(table_title, table_html(table, index=False)))
@@ -169,14 +163,9 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
     return write_page(out, page("Sweep report", sections, subtitle=subtitle), force=True)
 
 
-def _figure(fig, out: Path, title: str, name: str) -> str:
-    """Save ``fig`` as ``<stem>_<name>.png`` beside the report; return it as embedded HTML."""
-    import matplotlib.pyplot as plt
-
+def _figure(fig, png: Path, title: str, force: bool) -> str:
+    """Save ``fig`` as the PNG ``png`` beside the report; return it as embedded HTML."""
     from rsm.report import figure_html
 
-    png = out.with_name(f"{out.stem}_{name}.png")
-    _save_png(fig, png)
-    embedded = figure_html(fig, caption=f"{title} ({png.name})")
-    plt.close(fig)
-    return embedded
+    write_figure(fig, png, force=force, tight=True)
+    return figure_html(fig, caption=f"{title} ({png.name})")

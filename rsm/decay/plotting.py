@@ -24,6 +24,9 @@ def plot(
 
     Returns the matplotlib Figure; with ``save`` it is also written as PNG
     (an existing file only with ``force``). ``ax``: a pair of Axes to draw into.
+    Without ``ax`` and ``save`` the figure comes from pyplot (shown by the user's
+    backend); with ``save`` it is a bare :class:`matplotlib.figure.Figure`, so
+    saving never touches pyplot or the backend.
 
     Examples
     --------
@@ -32,18 +35,19 @@ def plot(
     >>> len(fig.axes)
     2
     """
-    import matplotlib
-
-    if save is not None:
-        matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
     tr = result.trace
     if tr is None:
         raise RsmError("plot: this result carries no trace")
     if ax is None:
-        fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 5),
-                                          gridspec_kw={"height_ratios": [3, 1]})
+        if save is None:
+            import matplotlib.pyplot as plt
+
+            fig = plt.figure(figsize=(8, 5))
+        else:
+            from matplotlib.figure import Figure
+
+            fig = Figure(figsize=(8, 5))
+        top, bottom = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 1]})
     else:
         top, bottom = ax
         fig = top.figure
@@ -70,12 +74,7 @@ def plot(
     top.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
     if save is not None:
-        import io
+        from rsm.fileio import write_figure
 
-        from rsm.fileio import write_bytes_atomic
-
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=110)
-        plt.close(fig)
-        write_bytes_atomic(save, buf.getvalue(), force=force)
+        write_figure(fig, save, force=force)
     return fig

@@ -53,3 +53,26 @@ def test_report_of_an_uncertainty_run_shows_intervals(tmp_path):
                        point=fluid_damped_rotor, scheduler="serial", progress=False)
     write_report(single, tmp_path / "one.html")
     assert (tmp_path / "one_zeta.png").exists()
+
+
+def test_report_refuses_to_overwrite_figures_without_force(tmp_path):
+    res = sweep(BASE, grid="rpm=60,120", point=imbalance_response, store=tmp_path / "s",
+                scheduler="serial", progress=False)
+    page = write_report(res, tmp_path / "r.html")
+    png = tmp_path / "r_amplitude_m_vs_rpm.png"
+    before = png.read_bytes()
+    page.unlink()  # the page is gone, its figures are not: still the user's files
+    with pytest.raises(SimulationError, match=r"r_amplitude_m_vs_rpm\.png.*force"):
+        write_report(res, page)
+    assert not page.exists() and png.read_bytes() == before
+    write_report(res, page, force=True)
+    assert page.exists() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_sweep_figures_do_not_use_pyplot(tmp_path):
+    from drillstring.sweep.report import plot_sweep
+
+    res = sweep(BASE, grid="rpm=60,120", point=imbalance_response, store=tmp_path / "s",
+                scheduler="serial", progress=False)
+    fig = plot_sweep(res.frame, "rpm", "amplitude_m", ["rpm"])
+    assert fig.canvas.manager is None  # not registered with pyplot: no backend switch needed

@@ -155,3 +155,14 @@ def test_resume_reanalyses_when_options_or_file_change(runs, capsys):
     window = batch(files, output=out, method="logdec", resume=True,
                    analyze_options={"n_peaks": 5})
     assert window.attrs == {"resumed": 0, "reanalysed": 2}
+
+
+def test_saved_plot_is_a_bare_figure_written_once(tmp_path):
+    from rsm.decay import analyze, plot
+
+    res = analyze(synthetic(zeta=0.05, f_n=4.5, dt=0.01, duration=4.0))
+    fig = plot(res, save=tmp_path / "a.png")
+    assert fig.canvas.manager is None  # no pyplot figure, the user's backend is untouched
+    assert (tmp_path / "a.png").read_bytes()[:4] == b"\x89PNG"
+    with pytest.raises(RsmError, match="exists"):
+        plot(res, save=tmp_path / "a.png")
