@@ -39,6 +39,7 @@ import os
 import sys
 from collections.abc import Mapping
 from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -90,7 +91,8 @@ PUBLISHED = {"eq6": "models/zeta_eq6", "eq7": "models/drag_eq7"}
 def resolve_model(source: Any):
     """An ``rsm.ResponseModel`` from a model, a FitResult/module with ``.model``, or a path.
 
-    ``"eq6"`` / ``"eq7"`` name the published models in the bundled datasets.
+    ``"eq6"`` / ``"eq7"`` name the published models in the bundled datasets; a path
+    ending in ``.py`` is a generated module (:func:`load_module`).
     """
     from rsm.errors import RsmError
     from rsm.model import ResponseModel
@@ -122,6 +124,8 @@ def resolve_model(source: Any):
                 f"published model {source!r} is not available ({exc}); pass the model "
                 "object or a model JSON path instead"
             ) from exc
+    if isinstance(source, str | os.PathLike) and Path(source).suffix == ".py":
+        return resolve_model(load_module(source))
     if isinstance(source, str | os.PathLike):
         try:
             return ResponseModel.load(Path(source))
@@ -132,6 +136,35 @@ def resolve_model(source: Any):
         "generated module, a closure from rsm.codegen.compile, a model JSON path, or "
         "'eq6'/'eq7'"
     )
+
+
+def load_module(path: str | os.PathLike) -> ModuleType:
+    """Import a generated model module (``rsm.codegen.write_module``) from its file.
+
+    Any error the module raises while importing becomes a
+    :class:`~drillstring.SimulationError` naming the file and the error.
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     bad = Path(d, "bad.py")
+    ...     _ = bad.write_text("raise ValueError('broken')")
+    ...     try:
+    ...         load_module(bad)
+    ...     except SimulationError as exc:
+    ...         print(str(exc).replace(str(bad), "bad.py"))
+    bad.py: importing the model module raised ValueError: broken; fix or regenerate it
+    """
+    from rsm.codegen.compile import load_module as import_file
+
+    p = Path(path)
+    if not p.is_file():
+        raise SimulationError(f"{p}: generated model module not found")
+    try:
+        return import_file(p)
+    except Exception as exc:  # any import-time failure of user code is reported, not raised
+        raise SimulationError(
+            f"{p}: importing the model module raised {type(exc).__name__}: {exc}; fix or "
+            "regenerate it") from exc
 
 
 def _from_dict(data: Mapping, source: str):

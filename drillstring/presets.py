@@ -74,7 +74,11 @@ def _damping(damping: Any) -> dict:
         return {"damping": "fixed", "damping_value": float(damping)}
     if isinstance(damping, str):
         kind, _, value = damping.partition(":")
-        if kind in ("fixed", "zeta") and value:
+        if kind in ("fixed", "zeta") and not value.strip():
+            example = "fixed:10000 (R in N·s/m)" if kind == "fixed" else \
+                "zeta:17.35 (ζ in percent of critical)"
+            raise SimulationError(f"damping {damping!r} has no value; write e.g. {example}")
+        if kind in ("fixed", "zeta"):
             try:
                 return {"damping": kind, "damping_value": float(value)}
             except ValueError as exc:

@@ -18,45 +18,38 @@ from pathlib import Path
 
 PRESETS = ("reference-2022", "corrected")
 FLUID_NAMES = ("tau", "kappa", "rho", "v")
+FLUID_UNITS = {"tau": "Pa", "kappa": "Pa*s^n", "rho": "kg/m^3", "v": "m/s"}
+EXAMPLE = {"tau": 5, "kappa": 1, "rho": 1000, "v": 0.75}
 
 
 def parse_fluid(text: str) -> dict[str, float]:
     """``tau=5,kappa=1,rho=1000,v=0.75`` → constant fluid inputs (SI units)."""
     out = {}
     for part in text.split(","):
-        name, sep, value = part.partition("=")
-        name = name.strip()
-        try:
-            number = float(value)
-        except ValueError:
-            sep = ""
+        name, sep, value = (x.strip() for x in part.partition("="))
         if not sep or name not in FLUID_NAMES:
             raise argparse.ArgumentTypeError(
                 f"{part!r}: write NAME=VALUE with NAME one of {list(FLUID_NAMES)}, "
                 "e.g. tau=5,kappa=1,rho=1000,v=0.75")
-        out[name] = number
+        try:
+            out[name] = float(value)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{part!r}: {value!r} is not a number; give {name} in {FLUID_UNITS[name]}, "
+                f"e.g. {name}={EXAMPLE[name]}") from None
     return out
 
 
 def _model_source(text: str):
-    """``fixed:R``, ``zeta:PERCENT``, ``eq6``/``eq7``, ``none``, MODEL.json or MODULE.py."""
-    if text in ("none", "fixed", "zeta") or text.startswith(("fixed:", "zeta:")):
-        return None if text == "none" else text
-    if text in ("eq6", "eq7"):
+    """``fixed:R``, ``zeta:PERCENT``, ``eq6``/``eq7``, ``none``, MODEL.json or MODULE.py.
+
+    Model files are loaded when the run is set up (:func:`drillstring.fluid.resolve_model`).
+    """
+    if text == "none":
+        return None
+    if text in ("fixed", "zeta", "eq6", "eq7") or text.startswith(("fixed:", "zeta:")):
         return text
-    path = Path(text)
-    if path.suffix == ".py":
-        import importlib.util
-
-        from drillstring.errors import SimulationError
-
-        if not path.exists():
-            raise SimulationError(f"{path}: generated model module not found")
-        spec = importlib.util.spec_from_file_location(path.stem, path)
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-        return module
-    return path
+    return Path(text)
 
 
 def register(subparsers) -> argparse.ArgumentParser:

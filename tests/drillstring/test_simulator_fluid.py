@@ -200,3 +200,28 @@ def test_undeclared_units_are_refused_not_guessed(factor_unit, response_unit, ma
                       coefficients_actual={"Intercept": 12.0, "dmin": -0.1})
     with pytest.raises(SimulationError, match=match):
         model_arrays(m, units="declared", role="damping")
+
+
+def test_model_modules_load_by_path_and_import_errors_are_reported(tmp_path):
+    from drillstring.fluid import load_module
+    from rsm.codegen import write_module
+
+    good = write_module(ZETA, tmp_path / "zeta_gen.py")
+    # a generated module carries its model (MODEL): the same Eq. 6 terms and coefficients
+    assert resolve_model(good).coefficients_actual == ZETA.coefficients_actual
+    bad = tmp_path / "badmod.py"
+    bad.write_text("raise ImportError('no numba here')\n")
+    with pytest.raises(SimulationError, match=r"badmod\.py: importing the model module raised "
+                                              r"ImportError: no numba here"):
+        resolve_model(bad)
+    with pytest.raises(SimulationError, match="not found"):
+        load_module(tmp_path / "missing.py")
+
+
+@pytest.mark.parametrize(("spec", "hint"), [("zeta:", "zeta:17.35"), ("fixed:", "fixed:10000"),
+                                             ("zeta", "zeta:17.35"), ("fixed: ", "fixed:10000")])
+def test_damping_spec_without_a_value_says_so(spec, hint):
+    with pytest.raises(SimulationError, match=f"{spec!r} has no value; write e.g. {hint}"):
+        presets.reference_2022(damping=spec)
+    with pytest.raises(SimulationError, match="'zeta:x': 'x' is not a number"):
+        presets.reference_2022(damping="zeta:x")
