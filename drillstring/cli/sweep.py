@@ -90,6 +90,9 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="tcp://host:8786 to use an existing Dask cluster (connecting to another "
                    "machine happens only with this option), 'processes' for a local cluster "
                    "(the default: workers bound to 127.0.0.1), 'serial' to run in this process")
+    p.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
+                   help="longest wait in s for the scheduler given by --scheduler (default 10); "
+                   "the address is checked and connected to before the store is created")
     p.add_argument("--workers", type=int, metavar="N",
                    help="worker processes of the local cluster (default: the machine's cores)")
     p.add_argument("--uncertainty", type=int, metavar="N",
@@ -163,7 +166,8 @@ def run(args: argparse.Namespace) -> int:
     common = dict(store=args.store, points=points,
                   scheduler=args.scheduler or run_opts.get("scheduler"),
                   workers=args.workers if args.workers is not None else run_opts.get("workers"),
-                  resume=args.resume, force=args.force, progress=not args.no_progress)
+                  resume=args.resume, force=args.force, progress=not args.no_progress,
+                  connect_timeout=args.connect_timeout)
     n_unc = args.uncertainty if args.uncertainty is not None else unc.get("n")
     if n_unc:
         if not models:

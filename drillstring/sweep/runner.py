@@ -6,9 +6,11 @@ Schedulers
     A :class:`distributed.LocalCluster` of worker processes (one thread each,
     as many as this machine has cores unless ``workers`` says otherwise),
     bound to 127.0.0.1 only — nothing listens on another interface.
-``"tcp://host:8786"`` (any ``scheme://`` address)
+``"tcp://host:8786"`` (``tcp``, ``tls``, ``ws``, ``wss`` or ``ucx``)
     An existing cluster. Connecting to another machine is only ever done
-    when its address is given explicitly.
+    when its address is given explicitly. The address is checked and the
+    connection made (waiting at most ``connect_timeout`` s) before the store
+    is created, so a wrong address leaves nothing behind.
 ``"serial"``
     Every point in this process, one after the other (no Dask): for debugging
     and as the baseline of ``bench/sweep.py``.
@@ -36,6 +38,10 @@ if TYPE_CHECKING:  # pandas and the store load when a sweep runs, not on `import
     from drillstring.sweep.store import SweepStore
 
 LOOPBACK = "127.0.0.1"
+#: Address schemes of dask.distributed's comms.
+SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+#: Default wait for an existing scheduler, s.
+CONNECT_TIMEOUT = 10.0
 
 
 @dataclass(frozen=True)
@@ -90,8 +96,65 @@ def default_workers() -> int:
         return os.cpu_count() or 1
 
 
+def check_address(scheduler: str) -> str:
+    """``scheduler`` if it is a ``scheme://host[:port]`` Dask address, else a SimulationError.
+
+    Examples
+    --------
+    >>> check_address("tcp://127.0.0.1:8786")
+    'tcp://127.0.0.1:8786'
+    >>> check_address("notaurl")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    drillstring.errors.SimulationError: scheduler 'notaurl' is not understood; ...
+    """
+    from urllib.parse import urlsplit
+
+    usage = (f"scheduler {scheduler!r} is not understood; use None/'processes' (local "
+             "cluster), 'serial', or a scheduler address such as tcp://127.0.0.1:8786")
+    if not (isinstance(scheduler, str) and "://" in scheduler):
+        raise SimulationError(usage)
+    parts = urlsplit(scheduler)
+    try:
+        port = parts.port
+    except ValueError:
+        port = -1
+    if parts.scheme not in SCHEMES or not parts.hostname or port == -1 or parts.path \
+            or parts.query or parts.fragment:
+        raise SimulationError(f"{usage} (scheme one of {', '.join(SCHEMES)}, a host, an "
+                              "optional port 0-65535, nothing after it)")
+    return scheduler
+
+
+def open_client(scheduler: str, workers: int | None = None,
+                timeout: float = CONNECT_TIMEOUT) -> Any:
+    """A ``distributed.Client`` connected to the scheduler at ``scheduler`` (the caller closes it).
+
+    Waits at most ``timeout`` s; any failure is a SimulationError naming the address.
+    """
+    from distributed import Client
+
+    check_address(scheduler)
+    if workers is not None:
+        raise SimulationError(
+            f"workers={workers} applies to a local cluster only; the cluster at {scheduler} "
+            "has its own workers"
+        )
+    if not timeout > 0:
+        raise SimulationError(f"connect timeout must be positive (s), got {timeout}")
+    try:
+        return Client(scheduler, timeout=timeout)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise SimulationError(
+            f"could not connect to the Dask scheduler at {scheduler} within {timeout:g} s: "
+            f"{exc}; check the address and that `dask scheduler` is running there, or omit "
+            "it for a local cluster"
+        ) from exc
+
+
 @contextlib.contextmanager
-def connect(scheduler: Any = None, workers: int | None = None) -> Iterator[Any]:
+def connect(scheduler: Any = None, workers: int | None = None,
+            timeout: float = CONNECT_TIMEOUT) -> Iterator[Any]:
     """A ``distributed.Client`` for ``scheduler`` (see the module docs), closed afterwards."""
     from distributed import Client, LocalCluster
 
@@ -107,25 +170,7 @@ def connect(scheduler: Any = None, workers: int | None = None) -> Iterator[Any]:
             with Client(cluster) as client:
                 yield client
         return
-    if not (isinstance(scheduler, str) and "://" in scheduler):
-        raise SimulationError(
-            f"scheduler {scheduler!r} is not understood; use None/'processes' (local cluster), "
-            "'serial', or a scheduler address such as tcp://127.0.0.1:8786"
-        )
-    if workers is not None:
-        raise SimulationError(
-            f"workers={workers} applies to a local cluster only; the cluster at {scheduler} "
-            "has its own workers"
-        )
-    try:
-        # The wait is Dask's own setting, distributed.comm.timeouts.connect.
-        client = Client(scheduler)
-    except (OSError, TimeoutError) as exc:
-        raise SimulationError(
-            f"could not connect to the Dask scheduler at {scheduler}: {exc}; check the address "
-            "and that `dask scheduler` is running there, or omit it for a local cluster"
-        ) from exc
-    with client:
+    with open_client(scheduler, workers, timeout) as client:
         yield client
 
 
@@ -266,6 +311,7 @@ def sweep(
     series: bool = False,
     apply: Callable[[Any, Mapping[str, Any]], Any] | None = None,
     progress: bool = True,
+    connect_timeout: float = CONNECT_TIMEOUT,
 ) -> SweepResult:
     """Run ``config`` at many parameter points on Dask and keep every result in ``store``.
 
@@ -288,6 +334,9 @@ def sweep(
         ``config -> metrics`` (picklable); default :func:`simulate_point`.
     scheduler, workers:
         Where to run (see :mod:`drillstring.sweep.runner`); ``workers`` sizes a local cluster.
+        An address is checked and connected to before ``store`` is created.
+    connect_timeout:
+        Longest wait for the scheduler at an address, s (default 10).
     resume:
         Skip points already stored as succeeded (failed ones run again). With
         ``resume=False`` every point runs again; stored results are then only
@@ -318,7 +367,8 @@ def sweep(
     apply = default_apply(config) if apply is None else apply
     planned = [(params, apply(config, params)) for params in plan_points(grid, samples, points)]
     return run_planned(planned, store=store, point=point, scheduler=scheduler, workers=workers,
-                       resume=resume, force=force, series=series, progress=progress)
+                       resume=resume, force=force, series=series, progress=progress,
+                       connect_timeout=connect_timeout)
 
 
 def run_planned(
@@ -332,6 +382,7 @@ def run_planned(
     force: bool = False,
     series: bool = False,
     progress: bool = True,
+    connect_timeout: float = CONNECT_TIMEOUT,
 ) -> SweepResult:
     """Run ``(params, config)`` pairs (``params`` is what the store records about each point).
 
@@ -339,9 +390,33 @@ def run_planned(
     the keyword arguments mean what they mean there.
     """
     from drillstring.sweep.points import point_identity
+
+    remote = None
+    if isinstance(scheduler, str) and scheduler not in ("serial", "processes"):
+        remote = open_client(scheduler, workers, connect_timeout)  # before the store exists
+    elif not (scheduler is None or isinstance(scheduler, str) or _is_client(scheduler)):
+        check_address(scheduler)
+    try:
+        return _run_in_store(planned, store, point_identity(point), point,
+                             scheduler if remote is None else remote,
+                             None if remote is not None else workers, resume, force, series,
+                             progress)
+    finally:
+        if remote is not None:
+            remote.close()
+
+
+def _is_client(obj: Any) -> bool:
+    from distributed import Client
+
+    return isinstance(obj, Client)
+
+
+def _run_in_store(planned, store, identity, point, scheduler, workers, resume, force, series,
+                  progress) -> SweepResult:
     from drillstring.sweep.store import SweepStore, config_key
 
-    the_store = SweepStore(store, point_identity(point))
+    the_store = SweepStore(store, identity)
     wanted: dict[str, tuple[Point, Any]] = {}
     for params, cfg in planned:
         wanted.setdefault(config_key(cfg), (params, cfg))

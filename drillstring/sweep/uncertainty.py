@@ -34,6 +34,7 @@ import pandas as pd
 
 from drillstring.errors import SimulationError
 from drillstring.sweep.runner import (
+    CONNECT_TIMEOUT,
     SweepResult,
     default_apply,
     plan_points,
@@ -188,6 +189,7 @@ def propagate(
     force: bool = False,
     apply: Callable[[Any, Mapping[str, Any]], Any] | None = None,
     progress: bool = True,
+    connect_timeout: float = CONNECT_TIMEOUT,
 ) -> UncertaintyResult:
     """Simulate ``n`` coefficient samples of each model at every grid point.
 
@@ -220,5 +222,5 @@ def propagate(
                for g in grid_pts for i in range(n)]
     result = run_planned(planned, store=store, point=simulate_point if point is None else point,
                          scheduler=scheduler, workers=workers, resume=resume, force=force,
-                         progress=progress)
+                         progress=progress, connect_timeout=connect_timeout)
     return UncertaintyResult(result, level)

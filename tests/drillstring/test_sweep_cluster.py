@@ -9,7 +9,6 @@ import sys
 import time
 from pathlib import Path
 
-import dask
 import pytest
 from sweep_physics import BASE, imbalance_response
 
@@ -83,12 +82,27 @@ def test_sweep_on_a_separately_started_scheduler(tmp_path, external_scheduler):
               scheduler=external_scheduler, workers=2, progress=False)
 
 
-def test_unreachable_scheduler_is_a_clear_error(tmp_path):
-    # Port 9 (discard) on loopback: nothing listens there.
-    with dask.config.set({"distributed.comm.timeouts.connect": "2s"}), \
-            pytest.raises(SimulationError, match="could not connect to the Dask scheduler"):
+@pytest.mark.parametrize("address", ["tcp://127.0.0.1:9", "tcp://127.0.0.1:1"])
+def test_unreachable_scheduler_is_a_clear_error_and_creates_no_store(tmp_path, address):
+    # Ports 9 (discard) and 1 on loopback: nothing listens there.
+    with pytest.raises(SimulationError, match="could not connect to the Dask scheduler.*2 s"):
         sweep(BASE, grid={"rpm": [60]}, point=imbalance_response, store=tmp_path / "s",
-              scheduler="tcp://127.0.0.1:9", progress=False)
+              scheduler=address, progress=False, connect_timeout=2)
+    assert not (tmp_path / "s").exists()  # checked before the store is created (issue 8)
+
+
+@pytest.mark.parametrize("address", ["notaurl", "tcp//127.0.0.1:8786", "http://127.0.0.1:8786",
+                                     "tcp://:8786", "tcp://127.0.0.1:99999", "tcp://h:1/x"])
+def test_malformed_scheduler_address_creates_no_store(tmp_path, address, capsys):
+    from rsm.cli.main import main
+
+    with pytest.raises(SimulationError, match="is not understood"):
+        sweep(BASE, grid={"rpm": [60]}, point=imbalance_response, store=tmp_path / "s",
+              scheduler=address, progress=False)
+    rc = main(["sweep", "--grid", "rpm=60", "--scheduler", address, "-o", str(tmp_path / "c"),
+               "--no-progress"])
+    assert rc == 2 and "is not understood" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
 
 
 class Unshippable:
