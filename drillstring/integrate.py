@@ -53,6 +53,11 @@ from drillstring.kernel.rhs import rhs
 METHODS = ("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense")
 #: Default step (s) of the fixed-step fast scheme.
 FAST_STEP = 4.0e-3
+#: Steps between Jacobian refreshes of the error-controlled method.
+JAC_EVERY = 60
+#: The same at fixed steps: 120 instead of 60 saves ~1900 rhs calls per 30 s of the DM case
+#: and its metrics stay as close to the reference (worst 0.22 % instead of 0.51 %, wob_std).
+FAST_JAC_EVERY = 120
 
 # ROS34PW2 (Rang & Angermann, BIT 45 (2005) 761–787): α_ij, γ_ij, b, b̂.
 _GAMMA = 0.435866521508459
@@ -68,15 +73,23 @@ _GAMMA_IJ = np.array([
     [0.24212380706095346, -1.2232505839045147, 0.54526025533510214, 0.0]])
 _B = np.array([0.24212380706095346, -1.2232505839045147, 1.5452602553351020, _GAMMA])
 _BHAT = np.array([0.37810903145819369, -0.096042292212423178, 0.5, 0.2179332607542295])
-_C = _ALPHA.sum(axis=1)
-# transformed coefficients for u = Γ·k (Γ = γ_ij with γ on the diagonal): stage inputs
-# y + Σ (αΓ⁻¹)_ij u_j, right-hand sides γ·(h f − Σ (Γ⁻¹)_ij u_j) for j < i, solution
-# y + Σ (bΓ⁻¹)_i u_i, error estimate Σ ((b − b̂)Γ⁻¹)_i u_i
-_GINV = np.linalg.inv(_GAMMA_IJ + _GAMMA * np.eye(4))
-_A_T = _ALPHA @ _GINV
-_C_T = np.tril(_GINV, -1)
-_M_T = _B @ _GINV
-_E_T = (_B - _BHAT) @ _GINV
+
+
+def transformed_tableau(alpha, gamma_ij, gamma: float, b, bhat) -> tuple:
+    """Coefficients of the stepper for a Rosenbrock-W method in the variables u = Γ·k.
+
+    Γ = γ_ij with γ on the diagonal (Hairer & Wanner IV.7): stage inputs
+    y + Σ (αΓ⁻¹)_ij u_j, right-hand sides γ·(h f − Σ (Γ⁻¹)_ij u_j) for j < i, solution
+    y + Σ (bΓ⁻¹)_i u_i, error estimate Σ ((b − b̂)Γ⁻¹)_i u_i; returns
+    (αΓ⁻¹, strictly lower Γ⁻¹, bΓ⁻¹, (b − b̂)Γ⁻¹, c = Σ_j α_ij, γ).
+    """
+    alpha, b, bhat = np.asarray(alpha), np.asarray(b), np.asarray(bhat)
+    ginv = np.linalg.inv(np.asarray(gamma_ij) + gamma * np.eye(b.size))
+    return (alpha @ ginv, np.tril(ginv, -1), b @ ginv, (b - bhat) @ ginv, alpha.sum(axis=1),
+            gamma)
+
+
+ROS34PW2 = transformed_tableau(_ALPHA, _GAMMA_IJ, _GAMMA, _B, _BHAT)
 
 # integrator state vector ``st``
 (ST_T, ST_H, ST_HW, ST_AGE, ST_STEPS, ST_REJECT, ST_JAC, ST_LU, ST_RHS, ST_STATUS, ST_BAD,
@@ -124,6 +137,7 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
                gamma, facmax, rej_jac, pairs, spin):
     """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k."""
     n = y.shape[0]
+    ns = a_t.shape[0]
     empty = np.zeros(0)
     t = st[ST_T]
     h = st[ST_H]
@@ -153,7 +167,7 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
         rot_c = math.cos(y[spin] - st[ST_PSI_J])
         rot_s = math.sin(y[spin] - st[ST_PSI_J])
         # transformed stages u = Γ·k (Hairer & Wanner IV.7): no products with T needed
-        for s in range(4):
+        for s in range(ns):
             ys, fs, us = buf[_Y], buf[_F], buf[_K0 + s]
             for i in range(n):
                 ys[i] = y[i]
@@ -179,7 +193,7 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
         for i in range(n):
             yn[i] = y[i]
             err[i] = 0.0
-        for s in range(4):
+        for s in range(ns):
             us = buf[_K0 + s]
             for i in range(n):
                 yn[i] += m_t[s] * us[i]
@@ -336,12 +350,14 @@ def _state_message(km, index: int, t: float, what: str) -> str:
 
 def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
               atol: float | None = None, output_rate: float = 100.0, progress: bool = False,
-              y0: np.ndarray | None = None, h: float | None = None, jac_every: int = 60,
+              y0: np.ndarray | None = None, h: float | None = None, jac_every: int | None = None,
               hmax: float = 0.05, facmax: float = 2.0, rej_jac: int = 2) -> Solution:
     """Integrate the kernel model ``km`` from rest (or ``y0``) to ``t_end`` s.
 
     ``atol`` defaults to ``rtol`` (20-sim's absolute = relative tolerance);
-    ``h`` is the fixed step of ``"rosw-fixed"`` (s). On a blow-up the returned
+    ``h`` is the fixed step of ``"rosw-fixed"`` (s); ``jac_every`` the steps between
+    Jacobian refreshes (default :data:`JAC_EVERY` for the error-controlled method,
+    :data:`FAST_JAC_EVERY` at fixed steps). On a blow-up the returned
     :class:`Solution` holds the samples up to it and ``message`` says what
     happened (:func:`drillstring.simulate` turns that into a SimulationError).
     """
@@ -359,6 +375,8 @@ def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
         sol = _scipy_bdf(km, y, t_out, t_end, rtol, atol, method == "bdf")
     else:
         fixed = 0.0 if method in ("auto", "rosw") else (FAST_STEP if h is None else float(h))
+        if jac_every is None:
+            jac_every = FAST_JAC_EVERY if fixed > 0.0 else JAC_EVERY
         sol = _rosw(km, y, t_out, t_end, rtol, atol, fixed, jac_every, hmax, progress, facmax,
                     rej_jac)
     sol.stats["wall_time"] = time.perf_counter() - start
@@ -367,7 +385,7 @@ def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
 
 
 def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, facmax,
-          rej_jac) -> Solution:
+          rej_jac, tab=ROS34PW2) -> Solution:
     n = km.n_states
     kl, ku = band_structure(km)
     jb = np.zeros((n, kl + ku + 1))
@@ -402,7 +420,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
                 t_stop = min(t_end, math.ceil(t_stop / fixed_h - 1e-9) * fixed_h)
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
                                fixed_h, jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks,
-                               st, _A_T, _C_T, _M_T, _E_T, _C, _GAMMA, facmax, rej_jac, pairs,
+                               st, *tab, facmax, rej_jac, pairs,
                                int(km.lay[5]) + 2)
             if bar is not None:
                 bar.update(st[ST_T] - bar.n)
