@@ -75,7 +75,7 @@ def reference_cases(folder) -> None:
             wall = time.perf_counter() - start
             stem = f"{case}_{fluid}_{t_end:g}s"
             res.save(out / f"{stem}.parquet", force=True)
-            res.plot(PLOTS, path=out / f"{stem}.png")
+            res.plot(PLOTS, path=out / f"{stem}.png", force=True)
             m = res.metrics(after=5.0)
             print(f"{stem}: wall {wall:.1f} s (real-time factor {t_end / wall:.1f}); hook load "
                   f"mean {m['hook_load_mean']:.0f} N, std {m['hook_load_std']:.0f} N; joint-13 "

@@ -33,13 +33,18 @@ from __future__ import annotations
 import json
 import os
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
 from drillstring.errors import SimulationError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: Signals :meth:`SimulationResult.plot` draws by default (the file's plots, spec §10.3).
 DEFAULT_PLOTS = ("bending_moment_j13_x", "hook_load", "contact_force_e11_a_x", "dmin_e13",
@@ -178,18 +183,25 @@ class SimulationResult:
             return _wrap(lambda: write_bytes_atomic(p, buf.getvalue(), force=force))
         raise SimulationError(f"{p}: unknown result format {p.suffix!r}; use .parquet or .csv")
 
-    def plot(self, signals=None, path: str | os.PathLike | None = None, after: float = 0.0):
-        """One panel per signal against time (default: the file's plots); PNG if ``path``."""
-        import matplotlib
+    def plot(self, signals: Sequence[str] | None = None, path: str | os.PathLike | None = None,
+             after: float = 0.0, force: bool = False) -> Figure:
+        """One panel per signal against time (default: the file's plots, spec §10.3).
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        The figure is a plain :class:`matplotlib.figure.Figure` (no pyplot, the
+        session's backend is left alone). With ``path`` it is also written as PNG
+        atomically; an existing file is replaced only with ``force``.
+        ``after`` (s) hides the start-up transient.
+        """
+        from matplotlib.figure import Figure
+
+        from rsm.fileio import write_figure
 
         names = [s for s in (signals or DEFAULT_PLOTS) if s in self.signals]
         if not names:
-            raise SimulationError(f"none of the signals {signals} are in this result")
-        fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.2 * len(names)), sharex=True,
-                                 squeeze=False)
+            raise SimulationError(f"none of the signals {signals} are in this result; see "
+                                  "SimulationResult.signals.columns")
+        fig = Figure(figsize=(8, 2.2 * len(names)))
+        axes = fig.subplots(len(names), 1, sharex=True, squeeze=False)
         mask = self.t >= after
         for ax, name in zip(axes[:, 0], names):
             ax.plot(self.t[mask], self.signals[name].to_numpy()[mask], lw=0.8)
@@ -198,9 +210,7 @@ class SimulationResult:
         axes[-1, 0].set_xlabel("t [s]")
         fig.tight_layout()
         if path is not None:
-            Path(path).parent.mkdir(parents=True, exist_ok=True)
-            fig.savefig(path, dpi=110)
-            plt.close(fig)
+            _wrap(lambda: write_figure(fig, path, force=force))
         return fig
 
 

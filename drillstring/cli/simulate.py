@@ -99,7 +99,8 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--plot", type=Path, metavar="DIR",
                    help="also write PNG plots of the file's signals (joint-13 bending moment, "
                    "hook load, element-11 contact, d_min and R of element 13, top speed)")
-    p.add_argument("--force", action="store_true", help="overwrite an existing output file")
+    p.add_argument("--force", action="store_true",
+                   help="overwrite an existing output file (and its plot PNG)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
     return p
@@ -126,8 +127,7 @@ def run(args) -> int:
     result = simulate(cfg, method=args.method, rtol=args.rtol, progress=not args.no_progress)
     result.save(args.output, force=args.force)
     if args.plot is not None:
-        args.plot.mkdir(parents=True, exist_ok=True)
-        result.plot(path=args.plot / f"{args.output.stem}.png")
+        result.plot(path=args.plot / f"{args.output.stem}.png", force=args.force)
     s = result.stats
     print(f"simulated {result.t[-1]:g} s in {s['wall_time']:.1f} s wall "
           f"({result.t[-1] / s['wall_time']:.1f}x real time, {s.get('steps', '?')} steps) "
