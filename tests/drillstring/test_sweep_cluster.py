@@ -127,3 +127,15 @@ def test_local_cluster_gives_the_serial_results(tmp_path):
     bad = local.frame[local.frame["status"] == "failed"]
     assert bad["error"].str.startswith("not sent to Dask: TypeError").all()
     assert bad["error"].str.contains("ResponseModel or JSON paths").all()
+
+
+def test_default_local_cluster_binds_to_loopback_only():
+    # Issue 8: "a local cluster binds to loopback only".
+    from drillstring.sweep.runner import connect
+
+    with connect(None, workers=1) as client:
+        info = client.scheduler_info()
+        assert client.scheduler.address.startswith("tcp://127.0.0.1:")
+        assert info["workers"] and all(a.startswith("tcp://127.0.0.1:") for a in info["workers"])
+        assert all(w["nanny"].startswith("tcp://127.0.0.1:") for w in info["workers"].values())
+        assert "//127.0.0.1:" in client.dashboard_link

@@ -107,28 +107,35 @@ if __name__ == "__main__":
 """
 
 
+def _kill_after(source: str, script: Path, store: Path, n: int) -> int:
+    """Run ``source`` as a script; SIGTERM its session once ``n`` points are stored.
+
+    Returns how many points were stored when it died.
+    """
+    script.write_text(textwrap.dedent(source))
+    proc = subprocess.Popen([sys.executable, str(script)], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 90
+        while len(list((store / "points").glob("*.parquet"))) < n:
+            assert proc.poll() is None, proc.stderr.read().decode()
+            assert time.monotonic() < deadline, f"the sweep wrote fewer than {n} points in 90 s"
+            time.sleep(0.02)
+    finally:
+        # The whole session: the sweep and the Dask worker processes it started.
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=30)
+    return len(list((store / "points").glob("*.parquet")))
+
+
 def test_killed_sweep_resumes_without_losing_or_duplicating_points(tmp_path):
     rpms = [30, 50, 70, 90, 110, 130, 150, 170]
     base = dict(BASE, periods=250)
     reference = sweep(base, grid={"rpm": rpms}, point=imbalance_response,
                       store=tmp_path / "reference", scheduler="serial", progress=False)
     store = tmp_path / "killed"
-    script = tmp_path / "run.py"
-    script.write_text(textwrap.dedent(KILLED_RUN.format(here=str(HERE), rpms=rpms,
-                                                        store=str(store))))
-    proc = subprocess.Popen([sys.executable, str(script)], start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    try:
-        deadline = time.monotonic() + 90
-        while len(list((store / "points").glob("*.parquet"))) < 3:
-            assert proc.poll() is None, proc.stderr.read().decode()
-            assert time.monotonic() < deadline, "the sweep wrote no points in 90 s"
-            time.sleep(0.02)
-    finally:
-        # The whole session: the sweep and the Dask worker processes it started.
-        os.killpg(proc.pid, signal.SIGTERM)
-        proc.wait(timeout=30)
-    finished = len(list((store / "points").glob("*.parquet")))
+    finished = _kill_after(KILLED_RUN.format(here=str(HERE), rpms=rpms, store=str(store)),
+                           tmp_path / "run.py", store, 3)
     assert 3 <= finished < len(rpms), "kill the sweep while points are still to run"
 
     resumed = sweep(base, grid={"rpm": rpms}, point=imbalance_response, store=store,
@@ -143,3 +150,37 @@ def test_killed_sweep_resumes_without_losing_or_duplicating_points(tmp_path):
     pd.testing.assert_frame_equal(resumed.frame[columns], reference.frame[columns])
     assert sweep_physics.analytic_amplitude(dict(base, rpm=130)) == pytest.approx(
         float(resumed.frame.loc[rpms.index(130), "amplitude_m"]), rel=1e-4)
+
+
+KILLED_SIMULATION = """
+from drillstring import presets
+from drillstring.sweep import sweep
+if __name__ == "__main__":
+    sweep(presets.corrected(t_end=0.05, fluid="constant"), points={points!r},
+          store={store!r}, scheduler="processes", workers=1, progress=False)
+"""
+
+
+def test_killed_simulator_sweep_resumes_to_the_uninterrupted_results(tmp_path):
+    # The real point function (drillstring.simulate of a StringConfig): three 0.05 s runs,
+    # then a 2 s one (~1 s of wall time) that is still running when the sweep is killed.
+    from drillstring import presets
+
+    points = [{"rpm": 30.0}, {"rpm": 60.0}, {"rpm": 90.0}, {"rpm": 120.0, "t_end": 2.0}]
+    base = presets.corrected(t_end=0.05, fluid="constant")
+    reference = sweep(base, points=points, store=tmp_path / "reference", scheduler="serial",
+                      progress=False)
+    assert reference.summary.succeeded == len(points)
+    store = tmp_path / "killed"
+    finished = _kill_after(KILLED_SIMULATION.format(points=points, store=str(store)),
+                           tmp_path / "run.py", store, 3)
+    assert finished == 3, "the long point must still be running when the sweep is killed"
+    resumed = sweep(base, points=points, store=store, scheduler="serial", progress=False)
+    assert (resumed.summary.skipped, resumed.summary.succeeded) == (3, 1)
+    files = sorted(p.stem for p in (store / "points").glob("*.parquet"))
+    assert files == sorted(resumed.frame["point_id"]) and len(set(files)) == len(points)
+    metrics = reference.metrics
+    assert "bending_moment_j11_std" in metrics
+    # Each point equals the uninterrupted run's, whichever process computed it.
+    pd.testing.assert_frame_equal(resumed.frame[["point_id", *metrics]],
+                                  reference.frame[["point_id", *metrics]], rtol=1e-12)
