@@ -40,6 +40,8 @@ if TYPE_CHECKING:  # pandas and the store load when a sweep runs, not on `import
 LOOPBACK = "127.0.0.1"
 #: Address schemes of dask.distributed's comms.
 SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+#: Rows of ``frame`` that ``print(SweepResult)`` shows.
+ROWS_SHOWN = 5
 #: Default wait for an existing scheduler, s.
 CONNECT_TIMEOUT = 10.0
 
@@ -61,7 +63,7 @@ class SweepSummary:
                 f"{self.skipped} skipped (already in the store)")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class SweepResult:
     """The outcome of :func:`sweep`.
 
@@ -69,6 +71,8 @@ class SweepResult:
     ``status`` (``ok``/``failed``), the swept parameters, the metrics, ``error``,
     ``elapsed_s`` (s) and ``worker``. ``store`` is the :class:`SweepStore`;
     ``parameters`` names the swept parameters (columns of ``frame``).
+    ``print(result)`` shows the store, the counts, the parameters, the metric
+    names and the first rows; ``repr`` is one line.
     """
 
     frame: pd.DataFrame
@@ -84,8 +88,24 @@ class SweepResult:
         return [c for c in self.frame.columns if c not in RECORD_COLUMNS
                 and c not in self.parameters]
 
+    def __repr__(self) -> str:
+        s = self.summary
+        return (f"<SweepResult {str(self.store.path)!r}: {s.succeeded} succeeded, {s.failed} "
+                f"failed, {s.skipped} skipped; parameters {list(self.parameters)}>")
+
     def __str__(self) -> str:
-        return f"sweep in {self.store.path}: {self.summary}"
+        metrics = self.metrics
+        shown = [c for c in ("status", *self.parameters, *metrics[:4]) if c in self.frame]
+        more = f", first 4 of {len(metrics)} metrics" if len(metrics) > 4 else ""
+        head = self.frame[shown].head(ROWS_SHOWN).to_string(
+            index=False, float_format=lambda v: f"{v:.6g}")
+        lines = [f"Sweep store {self.store.path}", f"  {self.summary}",
+                 f"  parameters: {', '.join(self.parameters) or '(none)'}",
+                 f"  metrics ({len(metrics)}): {', '.join(metrics[:8])}"
+                 + (", ..." if len(metrics) > 8 else ""),
+                 f"first {min(ROWS_SHOWN, len(self.frame))} of {len(self.frame)} rows{more}:",
+                 head]
+        return "\n".join(lines)
 
 
 def default_workers() -> int:

@@ -184,3 +184,20 @@ def test_killed_simulator_sweep_resumes_to_the_uninterrupted_results(tmp_path):
     # Each point equals the uninterrupted run's, whichever process computed it.
     pd.testing.assert_frame_equal(resumed.frame[["point_id", *metrics]],
                                   reference.frame[["point_id", *metrics]], rtol=1e-12)
+
+
+def test_sweep_result_prints_readably(tmp_path):
+    res = sweep(BASE, grid="rpm=60,120,180,zeta=0.05,0.1,0", point=imbalance_response,
+                store=tmp_path / "s", scheduler="serial", progress=False)
+    assert repr(res) == (f"<SweepResult {str(tmp_path / 's')!r}: 6 succeeded, 3 failed, "
+                         "0 skipped; parameters ['rpm', 'zeta']>")
+    text = str(res)
+    lines = text.splitlines()
+    assert lines[:5] == [f"Sweep store {tmp_path / 's'}",
+                         "  9 points: 6 succeeded, 3 failed, 0 skipped (already in the store)",
+                         "  parameters: rpm, zeta", "  metrics (2): amplitude_m, analytic_m",
+                         "first 5 of 9 rows:"]
+    assert lines[5].split() == ["status", "rpm", "zeta", "amplitude_m", "analytic_m"]
+    assert len(lines) == 11 and "DataFrame" not in text and " at 0x" not in text
+    # Resonance row: e / (2 zeta) = 10 mm at zeta 0.05 (simulation-notes.md §5.7).
+    assert lines[9].split()[:4] == ["ok", "120", "0.05", "0.01"]
