@@ -71,6 +71,45 @@ def unit_of(signal: str) -> str:
             return unit
     raise SimulationError(f"no signal {signal!r}")
 _CONTACT = re.compile(r"^contact_force_e\d+_[ab]$")
+#: Result file formats by (lower-case) suffix.
+FORMATS = {".parquet": "parquet", ".pq": "parquet", ".csv": "csv"}
+
+
+def check_result_path(path: str | os.PathLike, force: bool = False) -> Path:
+    """``path`` as a :class:`~pathlib.Path` if a result can be written there.
+
+    Raises :class:`SimulationError` for an unknown suffix, or for an existing
+    file unless ``force`` — before any simulation time is spent.
+
+    >>> check_result_path("run.parquet").name
+    'run.parquet'
+    >>> check_result_path("run.txt")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    drillstring.errors.SimulationError: run.txt: unknown result format '.txt'; use .parquet, ...
+    """
+    p = Path(path)
+    _format(p)
+    if p.exists() and not force:
+        raise SimulationError(f"{p} exists; pass force=True (CLI: --force) to overwrite it")
+    return p
+
+
+def _format(p: Path) -> str:
+    """``"parquet"`` or ``"csv"`` by the suffix of ``p``."""
+    if p.suffix.lower() not in FORMATS:
+        raise SimulationError(f"{p}: unknown result format {p.suffix!r}; use "
+                              f"{', '.join(list(FORMATS)[:-1])} or {list(FORMATS)[-1]}")
+    return FORMATS[p.suffix.lower()]
+
+
+def partial_path(path: str | os.PathLike) -> Path:
+    """Where the partial result of a run that should have gone to ``path`` is saved.
+
+    >>> partial_path("out/run.parquet").as_posix()
+    'out/run.partial.parquet'
+    """
+    p = Path(path)
+    return p.with_name(f"{p.stem}.partial{p.suffix}")
 
 
 @dataclass
@@ -163,25 +202,22 @@ class SimulationResult:
         """
         from rsm.fileio import write_bytes_atomic, write_text_atomic
 
-        p = Path(path)
+        p = check_result_path(path, force=force)
         frame = self.frame()
-        suffix = p.suffix.lower()
-        if suffix == ".csv":
+        if _format(p) == "csv":
             return _wrap(lambda: write_text_atomic(p, frame.to_csv(index=False), force=force))
-        if suffix in (".parquet", ".pq"):
-            import io
+        import io
 
-            import pyarrow as pa
-            import pyarrow.parquet as pq
+        import pyarrow as pa
+        import pyarrow.parquet as pq
 
-            table = pa.Table.from_pandas(frame, preserve_index=False)
-            meta = {b"drillstring": json.dumps(
-                {"stats": _jsonable(self.stats), "config": self.config}).encode()}
-            table = table.replace_schema_metadata({**(table.schema.metadata or {}), **meta})
-            buf = io.BytesIO()
-            pq.write_table(table, buf)
-            return _wrap(lambda: write_bytes_atomic(p, buf.getvalue(), force=force))
-        raise SimulationError(f"{p}: unknown result format {p.suffix!r}; use .parquet or .csv")
+        table = pa.Table.from_pandas(frame, preserve_index=False)
+        meta = {b"drillstring": json.dumps(
+            {"stats": _jsonable(self.stats), "config": self.config}).encode()}
+        table = table.replace_schema_metadata({**(table.schema.metadata or {}), **meta})
+        buf = io.BytesIO()
+        pq.write_table(table, buf)
+        return _wrap(lambda: write_bytes_atomic(p, buf.getvalue(), force=force))
 
     def plot(self, signals: Sequence[str] | None = None, path: str | os.PathLike | None = None,
              after: float = 0.0, force: bool = False) -> Figure:
@@ -234,9 +270,9 @@ def load_result(path: str | os.PathLike) -> SimulationResult:
     if not p.exists():
         raise SimulationError(f"{p}: result file not found")
     stats, config = {}, None
-    if p.suffix.lower() == ".csv":
+    if _format(p) == "csv":
         frame = pd.read_csv(p)
-    elif p.suffix.lower() in (".parquet", ".pq"):
+    else:
         import pyarrow.parquet as pq
 
         table = pq.read_table(p)
@@ -245,8 +281,6 @@ def load_result(path: str | os.PathLike) -> SimulationResult:
             info = json.loads(meta)
             stats, config = info.get("stats", {}), info.get("config")
         frame = table.to_pandas()
-    else:
-        raise SimulationError(f"{p}: unknown result format {p.suffix!r}; use .parquet or .csv")
     if "t" not in frame:
         raise SimulationError(f"{p}: no 't' column; not a drillstring result")
     t = frame.pop("t").to_numpy()

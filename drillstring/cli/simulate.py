@@ -95,7 +95,9 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--rtol", type=float, default=1e-5,
                    help="relative (and absolute) tolerance, as in 20-sim. Default: 1e-5")
     p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE",
-                   help="result file, .parquet or .csv")
+                   help="result file, .parquet or .csv (checked before the run starts). If "
+                   "the run blows up, the result up to that time is written to "
+                   "FILE-STEM.partial.EXT and the exit status is 1")
     p.add_argument("--plot", type=Path, metavar="DIR",
                    help="also write PNG plots of the file's signals (joint-13 bending moment, "
                    "hook load, element-11 contact, d_min and R of element 13, top speed)")
@@ -106,10 +108,17 @@ def register(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def run(args) -> int:
-    from drillstring import presets, simulate
+def run(args: argparse.Namespace) -> int:
+    """Simulate, save and plot; 0 on success, 1 when the run blew up (partial result saved)."""
+    from drillstring import SimulationError, presets, simulate
     from drillstring.config import apply_overrides
+    from drillstring.outputs import check_result_path, partial_path
 
+    # every file the run will write is checked before any simulated second is spent
+    check_result_path(args.output, force=args.force)
+    png = None if args.plot is None else args.plot / f"{args.output.stem}.png"
+    if png is not None and png.exists() and not args.force:
+        raise SimulationError(f"{png} exists; pass --force to overwrite it, or another --plot DIR")
     make = presets.reference_2022 if args.preset == "reference-2022" else presets.corrected
     fluid = "noise" if args.fluid is None else "constant"
     cfg = make(damping=_model_source(args.damping), drag=_model_source(args.drag),
@@ -120,14 +129,26 @@ def run(args) -> int:
         if getattr(args, name) is not None:
             overrides[name] = getattr(args, name)
     cfg = apply_overrides(cfg, overrides)
-    if args.output.exists() and not args.force:
-        print(f"drillrsm simulate: {args.output} exists; pass --force to overwrite",
-              file=sys.stderr)
-        return 2
-    result = simulate(cfg, method=args.method, rtol=args.rtol, progress=not args.no_progress)
+    try:
+        result = simulate(cfg, method=args.method, rtol=args.rtol,
+                          progress=not args.no_progress)
+    except SimulationError as exc:
+        if exc.partial is None:
+            raise
+        print(f"drillrsm simulate: error: {exc}", file=sys.stderr)
+        target = partial_path(args.output)
+        try:
+            exc.partial.save(target, force=args.force)
+        except SimulationError as save_error:
+            print(f"drillrsm simulate: the partial result was not saved: {save_error}",
+                  file=sys.stderr)
+        else:
+            print(f"drillrsm simulate: partial result (t = 0 to {exc.partial.t[-1]:g} s, "
+                  f"{exc.partial.t.size} samples) saved to {target}", file=sys.stderr)
+        return 1
     result.save(args.output, force=args.force)
-    if args.plot is not None:
-        result.plot(path=args.plot / f"{args.output.stem}.png", force=args.force)
+    if png is not None:
+        result.plot(path=png, force=args.force)
     s = result.stats
     print(f"simulated {result.t[-1]:g} s in {s['wall_time']:.1f} s wall "
           f"({result.t[-1] / s['wall_time']:.1f}x real time, {s.get('steps', '?')} steps) "

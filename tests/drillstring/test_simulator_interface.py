@@ -49,3 +49,47 @@ def test_plot_writes_png_atomically_without_touching_the_backend(short_run, tmp_
     assert (tmp_path / "run.png").stat().st_mtime_ns == before
     short_run.plot(["hook_load"], path=tmp_path / "run.png", force=True)
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_output_path_is_checked_before_the_run(tmp_path, capsys):
+    from rsm.cli.main import main
+
+    # a .txt output or an existing file without --force stops before any simulation
+    # (a 1000 s run would otherwise be computed and then lost)
+    assert main(["simulate", "--t-end", "1000", "-o", str(tmp_path / "a.txt")]) == 2
+    assert "unknown result format '.txt'" in capsys.readouterr().err
+    kept = tmp_path / "run.csv"
+    kept.write_text("mine\n")
+    assert main(["simulate", "--t-end", "1000", "-o", str(kept)]) == 2
+    assert "exists; pass force=True (CLI: --force)" in capsys.readouterr().err
+    png = tmp_path / "figs" / "new.png"
+    png.parent.mkdir()
+    png.write_bytes(b"mine")
+    assert main(["simulate", "--t-end", "1000", "-o", str(tmp_path / "new.csv"),
+                 "--plot", str(png.parent)]) == 2
+    assert "new.png exists" in capsys.readouterr().err
+    assert kept.read_text() == "mine\n" and png.read_bytes() == b"mine"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["figs", "run.csv"]
+
+
+def test_blow_up_saves_the_partial_result(tmp_path, capsys):
+    from drillstring import load_result
+    from rsm.cli.main import main
+    from rsm.factors import Factor
+    from rsm.model import ResponseModel
+
+    # ζ = −300 % is an energy source (negative damping): the lateral motion grows until
+    # the runaway check stops the run (issue 6: blow-ups keep the result so far)
+    source = ResponseModel(factors=(Factor("dmin", 0, 40, "mm"),), response="zeta",
+                           response_unit="%", terms=("Intercept", "dmin"),
+                           coefficients_actual={"Intercept": -300.0, "dmin": 0.0})
+    model = source.save(tmp_path / "negative.json")
+    out = tmp_path / "run.parquet"
+    code = main(["simulate", "--damping", str(model), "--drag", "none", "--no-buoyancy",
+                 "--fluid", "rho=1000", "--t-end", "1", "--output-rate", "1000",
+                 "--no-progress", "-o", str(out)])
+    err = capsys.readouterr().err
+    assert code == 1 and not out.exists()
+    assert "runaway" in err and "run.partial.parquet" in err
+    partial = load_result(tmp_path / "run.partial.parquet")
+    assert 0 < partial.t[-1] < 1.0 and partial.t.size > 2
