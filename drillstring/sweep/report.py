@@ -26,6 +26,42 @@ from rsm.fileio import write_figure
 
 #: Above this many combinations of the other parameters a plot shows their median.
 MAX_LINES = 8
+#: Units of the swept parameters known by their short names (those of ``--grid``).
+PARAMETER_UNITS = {"rpm": "rev/min", "rho": "kg/m³", "tau": "Pa", "kappa": "Pa·s^n",
+                   "v": "m/s", "t_end": "s"}
+#: Units of the contact metrics of :meth:`drillstring.outputs.SimulationResult.metrics`
+#: (the other simulator metrics are named after a signal, see :func:`unit_of`).
+CONTACT_UNITS = {"contact_count": "1", "contact_duration": "s", "contact_impulse": "N·s",
+                 "contact_peak": "N"}
+
+
+def parameter_label(name: str) -> str:
+    """Axis label of a swept parameter, with its unit when known.
+
+    >>> parameter_label("rpm"), parameter_label("dmin_scale")
+    ('rpm [rev/min]', 'dmin_scale')
+    """
+    unit = PARAMETER_UNITS.get(name)
+    return f"{name} [{unit}]" if unit else name
+
+
+def metric_label(name: str) -> str:
+    """Axis label of a metric: the unit of the signal it summarises, when there is one.
+
+    >>> metric_label("bending_moment_j11_std"), metric_label("contact_impulse")
+    ('bending_moment_j11_std [N·m]', 'contact_impulse [N·s]')
+    >>> metric_label("amplitude_m")  # a custom point function's metric: no unit known
+    'amplitude_m'
+    """
+    from drillstring.outputs import unit_of
+
+    unit = CONTACT_UNITS.get(name)
+    if unit is None:
+        try:
+            unit = unit_of(name)
+        except SimulationError:
+            return name
+    return f"{name} [{unit}]"
 
 
 def _numeric(frame: pd.DataFrame, columns) -> list[str]:
@@ -67,8 +103,8 @@ def plot_sweep(frame: pd.DataFrame, x: str, metric: str, params: list[str]):
             continue
         group = group.sort_values(x)
         ax.plot(group[x], group[metric], "o-", label=label or None)
-    ax.set_xlabel(x)
-    ax.set_ylabel(metric)
+    ax.set_xlabel(parameter_label(x))
+    ax.set_ylabel(metric_label(metric))
     ax.grid(True, alpha=0.3)
     if others:
         ax.legend(fontsize="small")
@@ -87,8 +123,8 @@ def plot_intervals(intervals: pd.DataFrame, x: str, metric: str, params: list[st
         (line,) = ax.plot(group[x], group["median"], "o-", label=label or "median")
         ax.fill_between(group[x], group["lower"], group["upper"], color=line.get_color(),
                         alpha=0.25)
-    ax.set_xlabel(x)
-    ax.set_ylabel(f"{metric} (median, {level:.0%} interval)")
+    ax.set_xlabel(parameter_label(x))
+    ax.set_ylabel(f"{metric_label(metric)} (median, {level:.0%} interval)")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     return fig
@@ -102,7 +138,7 @@ def plot_distribution(frame: pd.DataFrame, metric: str, interval: pd.Series, lev
     for edge in (interval["lower"], interval["upper"]):
         ax.axvline(edge, color="k", linestyle="--")
     ax.axvline(interval["median"], color="k")
-    ax.set_xlabel(metric)
+    ax.set_xlabel(metric_label(metric))
     ax.set_ylabel("samples")
     ax.set_title(f"median and {level:.0%} interval over {values.size} samples")
     return fig

@@ -76,3 +76,26 @@ def test_sweep_figures_do_not_use_pyplot(tmp_path):
                 scheduler="serial", progress=False)
     fig = plot_sweep(res.frame, "rpm", "amplitude_m", ["rpm"])
     assert fig.canvas.manager is None  # not registered with pyplot: no backend switch needed
+
+
+def test_axes_carry_units_of_parameters_and_simulator_metrics():
+    import pandas as pd
+
+    from drillstring import presets, simulate
+    from drillstring.sweep.report import metric_label, plot_intervals, plot_sweep
+
+    names = list(simulate(presets.corrected(t_end=0.05, fluid="constant")).metrics())
+    # Every simulator metric has an SI unit (drillstring.outputs table; contact_* metrics:
+    # count of onsets 1, duration s, impulse ∫|F|dt N·s, peak N).
+    assert all(metric_label(n).endswith("]") for n in names), names
+    assert metric_label("hook_load_mean") == "hook_load_mean [N]"
+    assert metric_label("contact_count") == "contact_count [1]"
+    frame = pd.DataFrame({"status": "ok", "rpm": [30.0, 60.0], "rho": [1000.0, 1000.0],
+                          "bending_moment_j11_std": [1.0, 2.0]})
+    ax = plot_sweep(frame, "rpm", "bending_moment_j11_std", ["rpm", "rho"]).axes[0]
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("rpm [rev/min]", "bending_moment_j11_std [N·m]")
+    intervals = pd.DataFrame({"metric": "contact_impulse", "rho": [1000.0, 1200.0],
+                              "median": 1.0, "lower": 0.5, "upper": 1.5})
+    ax = plot_intervals(intervals, "rho", "contact_impulse", ["rho"], 0.95).axes[0]
+    assert ax.get_xlabel() == "rho [kg/m³]"
+    assert ax.get_ylabel() == "contact_impulse [N·s] (median, 95% interval)"
