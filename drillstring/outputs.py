@@ -26,6 +26,10 @@ drag_e{e}                       N       axial drag F_a per element (§8.4)
 position_e{e}_x/y/z             m       centre of mass (z = depth below the top)
 angle_e{e}_x/y/z                rad     Cardan angles φ, θ, ψ (§2)
 =============================== ======= =============================================
+
+Saved files carry these units: Parquet as each field's ``unit`` metadata, CSV in a
+``<stem>.units.json`` sidecar (:func:`units_path`); :func:`load_result` restores them
+as :attr:`SimulationResult.units`.
 """
 
 from __future__ import annotations
@@ -71,6 +75,8 @@ def unit_of(signal: str) -> str:
             return unit
     raise SimulationError(f"no signal {signal!r}")
 _CONTACT = re.compile(r"^contact_force_e\d+_[ab]$")
+#: Format tag of the CSV units sidecar.
+UNITS_FORMAT = "drillstring.units/1"
 #: Result file formats by (lower-case) suffix.
 FORMATS = {".parquet": "parquet", ".pq": "parquet", ".csv": "csv"}
 
@@ -88,9 +94,11 @@ def check_result_path(path: str | os.PathLike, force: bool = False) -> Path:
     drillstring.errors.SimulationError: run.txt: unknown result format '.txt'; use .parquet, ...
     """
     p = Path(path)
-    _format(p)
-    if p.exists() and not force:
-        raise SimulationError(f"{p} exists; pass force=True (CLI: --force) to overwrite it")
+    written = [p, units_path(p)] if _format(p) == "csv" else [p]
+    for target in written:
+        if target.exists() and not force:
+            raise SimulationError(f"{target} exists; pass force=True (CLI: --force) to "
+                                  "overwrite it")
     return p
 
 
@@ -100,6 +108,16 @@ def _format(p: Path) -> str:
         raise SimulationError(f"{p}: unknown result format {p.suffix!r}; use "
                               f"{', '.join(list(FORMATS)[:-1])} or {list(FORMATS)[-1]}")
     return FORMATS[p.suffix.lower()]
+
+
+def units_path(path: str | os.PathLike) -> Path:
+    """The units sidecar of a CSV result: ``{"format": ..., "units": {column: unit}}``.
+
+    >>> units_path("out/run.csv").as_posix()
+    'out/run.units.json'
+    """
+    p = Path(path)
+    return p.with_name(f"{p.stem}.units.json")
 
 
 def partial_path(path: str | os.PathLike) -> Path:
@@ -117,7 +135,9 @@ class SimulationResult:
     """Signals on the output grid ``t`` (s) plus the raw states and run statistics.
 
     ``signals`` is a DataFrame indexed like ``t``; ``states`` (rows = samples)
-    and ``state_names`` are kept in memory but not saved.
+    and ``state_names`` are kept in memory but not saved. ``units`` maps ``t``
+    and every signal column to its SI unit (default: :func:`unit_of`); saved
+    files carry them and :func:`load_result` restores them.
     """
 
     t: np.ndarray
@@ -126,6 +146,11 @@ class SimulationResult:
     state_names: tuple[str, ...] = ()
     stats: dict = field(default_factory=dict)
     config: dict | None = None
+    units: dict[str, str] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        given = dict(self.units)
+        self.units = {c: given.get(c) or unit_of(c) for c in ("t", *self.signals.columns)}
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "t":
@@ -147,7 +172,9 @@ class SimulationResult:
             raise SimulationError(f"unknown signal(s) {missing}")
         out = self.signals[cols].copy()
         out.insert(0, "t", self.t)
-        return out.reset_index(drop=True)
+        out = out.reset_index(drop=True)
+        out.attrs["units"] = {c: self.units[c] for c in out.columns}
+        return out
 
     def state(self, name: str) -> np.ndarray:
         """One raw state over time (names from :func:`drillstring.kernel.layout.build_layout`)."""
@@ -198,14 +225,21 @@ class SimulationResult:
     def save(self, path: str | os.PathLike, force: bool = False) -> Path:
         """Write ``.parquet`` or ``.csv`` (by extension) atomically; refuses to overwrite.
 
-        Parquet files carry the run statistics and config as JSON metadata.
+        Each column's SI unit is saved with it: as the ``unit`` field metadata
+        in Parquet (which also carries the run statistics and config as JSON
+        metadata), and for CSV in the sidecar :func:`units_path`
+        (``run.csv`` → ``run.units.json``).
         """
         from rsm.fileio import write_bytes_atomic, write_text_atomic
 
         p = check_result_path(path, force=force)
         frame = self.frame()
         if _format(p) == "csv":
-            return _wrap(lambda: write_text_atomic(p, frame.to_csv(index=False), force=force))
+            written = _wrap(lambda: write_text_atomic(p, frame.to_csv(index=False), force=force))
+            units = json.dumps({"format": UNITS_FORMAT, "units": frame.attrs["units"]},
+                               indent=1, ensure_ascii=False)
+            _wrap(lambda: write_text_atomic(units_path(p), units + "\n", force=force))
+            return written
         import io
 
         import pyarrow as pa
@@ -214,7 +248,10 @@ class SimulationResult:
         table = pa.Table.from_pandas(frame, preserve_index=False)
         meta = {b"drillstring": json.dumps(
             {"stats": _jsonable(self.stats), "config": self.config}).encode()}
-        table = table.replace_schema_metadata({**(table.schema.metadata or {}), **meta})
+        schema = pa.schema([f.with_metadata({b"unit": self.units[f.name].encode()})
+                            for f in table.schema],
+                           metadata={**(table.schema.metadata or {}), **meta})
+        table = table.cast(schema)
         buf = io.BytesIO()
         pq.write_table(table, buf)
         return _wrap(lambda: write_bytes_atomic(p, buf.getvalue(), force=force))
@@ -241,7 +278,7 @@ class SimulationResult:
         mask = self.t >= after
         for ax, name in zip(axes[:, 0], names):
             ax.plot(self.t[mask], self.signals[name].to_numpy()[mask], lw=0.8)
-            ax.set_ylabel(f"{name} [{unit_of(name)}]", fontsize=8)
+            ax.set_ylabel(f"{name} [{self.units[name]}]", fontsize=8)
             ax.grid(alpha=0.3)
         axes[-1, 0].set_xlabel("t [s]")
         fig.tight_layout()
@@ -269,9 +306,12 @@ def load_result(path: str | os.PathLike) -> SimulationResult:
     p = Path(path)
     if not p.exists():
         raise SimulationError(f"{p}: result file not found")
-    stats, config = {}, None
+    stats, config, units = {}, None, {}
     if _format(p) == "csv":
         frame = pd.read_csv(p)
+        sidecar = units_path(p)
+        if sidecar.exists():
+            units = _read_units(sidecar)
     else:
         import pyarrow.parquet as pq
 
@@ -280,8 +320,24 @@ def load_result(path: str | os.PathLike) -> SimulationResult:
         if meta:
             info = json.loads(meta)
             stats, config = info.get("stats", {}), info.get("config")
+        units = {f.name: f.metadata[b"unit"].decode() for f in table.schema
+                 if f.metadata and b"unit" in f.metadata}
         frame = table.to_pandas()
     if "t" not in frame:
         raise SimulationError(f"{p}: no 't' column; not a drillstring result")
     t = frame.pop("t").to_numpy()
-    return SimulationResult(t, frame, stats=stats, config=config)
+    frame.attrs.clear()
+    return SimulationResult(t, frame, stats=stats, config=config, units=units)
+
+
+def _read_units(path: Path) -> dict[str, str]:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise SimulationError(f"{path}: unreadable units file ({exc}); delete it to fall back "
+                              "to the documented units") from exc
+    if not isinstance(data, dict) or data.get("format") != UNITS_FORMAT or not isinstance(
+            data.get("units"), dict):
+        raise SimulationError(f"{path}: not a {UNITS_FORMAT} file (an object with 'format' "
+                              "and 'units')")
+    return {str(k): str(v) for k, v in data["units"].items()}

@@ -7,9 +7,14 @@ drillstring-reference-model.md ("spec") §10.3 (the file's plots), §13.2-2.
 from __future__ import annotations
 
 import argparse
+import json
 
+import numpy as np
+import pandas as pd
+import pyarrow.parquet as pq
 import pytest
 
+from drillstring import SimulationError, SimulationResult, load_result
 from drillstring.cli.simulate import parse_fluid
 
 
@@ -34,8 +39,6 @@ def short_run():
 def test_plot_writes_png_atomically_without_touching_the_backend(short_run, tmp_path):
     import matplotlib
     from matplotlib.figure import Figure
-
-    from drillstring import SimulationError
 
     backend = matplotlib.get_backend()
     fig = short_run.plot(["hook_load", "top_speed"], path=tmp_path / "run.png")
@@ -73,7 +76,6 @@ def test_output_path_is_checked_before_the_run(tmp_path, capsys):
 
 
 def test_blow_up_saves_the_partial_result(tmp_path, capsys):
-    from drillstring import load_result
     from rsm.cli.main import main
     from rsm.factors import Factor
     from rsm.model import ResponseModel
@@ -93,3 +95,32 @@ def test_blow_up_saves_the_partial_result(tmp_path, capsys):
     assert "runaway" in err and "run.partial.parquet" in err
     partial = load_result(tmp_path / "run.partial.parquet")
     assert 0 < partial.t[-1] < 1.0 and partial.t.size > 2
+
+
+@pytest.mark.parametrize("suffix", [".parquet", ".csv"])
+def test_units_travel_with_the_saved_table(short_run, tmp_path, suffix):
+    from drillstring.outputs import units_path
+
+    # issue 6: saved tables have a t column (s) and SI units per signal (outputs.py table)
+    expected = {"t": "s", "hook_load": "N", "top_speed": "rad/s", "bending_moment_j13": "N·m",
+                "damping_e13": "N·s/m", "dmin_e13": "m", "rho": "kg/m³", "kappa": "Pa·s^n"}
+    path = short_run.save(tmp_path / f"run{suffix}")
+    if suffix == ".parquet":
+        schema = pq.read_schema(path)
+        stored = {f.name: f.metadata[b"unit"].decode() for f in schema}
+    else:
+        stored = json.loads(units_path(path).read_text(encoding="utf-8"))["units"]
+    assert {k: stored[k] for k in expected} == expected
+    back = load_result(path)
+    assert back.units == short_run.units and back.frame().attrs["units"]["wob"] == "N"
+    np.testing.assert_allclose(back["hook_load"], short_run["hook_load"], rtol=1e-12)
+    # the units come from the file, not from the documented table: a non-SI column survives
+    odd = SimulationResult(np.array([0.0, 1.0]), pd.DataFrame({"hook_load": [1.0, 2.0]}),
+                           units={"hook_load": "kN"})
+    assert load_result(odd.save(tmp_path / f"odd{suffix}")).units == {"t": "s",
+                                                                       "hook_load": "kN"}
+    if suffix == ".csv":
+        # the sidecar is a file the user has too: it is not replaced without force
+        (tmp_path / "odd.csv").unlink()
+        with pytest.raises(SimulationError, match="odd.units.json exists"):
+            odd.save(tmp_path / "odd.csv")
