@@ -37,10 +37,10 @@ from __future__ import annotations
 import json
 import os
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
@@ -164,6 +164,54 @@ class SimulationResult:
         return (f"SimulationResult({span}, {self.t.size} samples, "
                 f"{self.signals.shape[1]} signals)")
 
+    def __str__(self) -> str:
+        """A summary block (run set-up, integration statistics, key signals), as ``print`` shows."""
+        st, cfg = self.stats, self.config or {}
+        span = self.t[-1] - self.t[0] if self.t.size else 0.0
+        wall = st.get("wall_time")
+        steps = st.get("steps")
+        rows = [("Preset", cfg.get("preset", "?")), ("Method", st.get("method", "?")),
+                ("Damping", _damping_label(cfg.get("models") or {})),
+                ("rtol", f"{st['rtol']:g}" if "rtol" in st else "?"),
+                ("Simulated", f"{self.t[0]:g} to {self.t[-1]:g} s" if self.t.size else "empty"),
+                ("Samples", f"{self.t.size} x {self.signals.shape[1]} signals"),
+                ("Steps", "?" if steps is None else
+                 f"{steps} ({st.get('rejected', '?')} rejected)"),
+                ("Wall time", "?" if wall is None else f"{wall:.3g} s"),
+                ("Real-time factor", f"{span / wall:.3g}x" if wall and span > 0 else "?")]
+        pairs = list(zip(rows[0::2], rows[1::2] + [("", "")]))
+        key = max(len(k) for k, _ in rows) + 2
+        left = max(len(str(v)) for (_, v), _ in pairs) + key + 3
+        lines = []
+        for (k1, v1), (k2, v2) in pairs:
+            first = f"{k1 + ':':<{key}}{v1}"
+            lines.append(f"{first:<{left}}{k2 + ':' if k2 else '':<{key}}{v2}".rstrip())
+        width = max(64, *(len(x) for x in lines))
+        lines = ["Drill-string simulation".center(width).rstrip(), "=" * width, *lines,
+                 "-" * width]
+        try:
+            m = self.metrics()
+        except (SimulationError, KeyError):
+            m = {}
+        if m:
+            lines.append(f"{'':<22}{'mean':>12}{'std':>12}{'max |x|':>12}  unit")
+            for name, label in (("hook_load", "Hook load"), ("wob", "Weight on bit")):
+                peak = float(self.signals[name].abs().max())
+                lines.append(f"{label:<22}{m[name + '_mean']:>12.6g}{m[name + '_std']:>12.6g}"
+                             f"{peak:>12.6g}  {self.units[name]}")
+        joints = [c for c in self.signals.columns if _JOINT.match(c)]
+        if joints and self.t.size:
+            peaks = self.signals[joints].abs().max()
+            worst = str(peaks.idxmax())
+            lines.append(f"{'Max |bending moment|':<46}{peaks.max():>12.6g}  "
+                         f"{self.units[worst]} (joint {_JOINT.match(worst).group(1)})")
+        if m:
+            lines.append(f"{'Contact onsets':<22}{m['contact_count']:>12.0f}  (all end points; "
+                         f"{m['contact_duration']:.3g} s in contact, peak "
+                         f"{m['contact_peak']:.4g} N)")
+        lines.append("=" * width)
+        return "\n".join(lines)
+
     def frame(self, signals=None) -> pd.DataFrame:
         """DataFrame with a ``t`` column (s) and the chosen (default: all) signal columns."""
         cols = list(self.signals.columns) if signals is None else list(signals)
@@ -285,6 +333,19 @@ class SimulationResult:
         if path is not None:
             _wrap(lambda: write_figure(fig, path, force=force))
         return fig
+
+
+def _damping_label(models: Mapping[str, Any]) -> str:
+    """``fixed R = 10000 N·s/m``, ``zeta 17.35 %`` or the model's name, from ``config.models``."""
+    kind, value = models.get("damping"), models.get("damping_value")
+    if kind == "fixed":
+        return f"fixed R = {value:g} N·s/m"
+    if kind == "zeta":
+        return f"fixed ζ = {value:g} %"
+    model = models.get("damping_model")
+    if kind == "model":
+        return f"model {model.get('response', '?') if isinstance(model, Mapping) else model}"
+    return "?"
 
 
 def _wrap(write):

@@ -124,3 +124,29 @@ def test_units_travel_with_the_saved_table(short_run, tmp_path, suffix):
         (tmp_path / "odd.csv").unlink()
         with pytest.raises(SimulationError, match="odd.units.json exists"):
             odd.save(tmp_path / "odd.csv")
+
+
+def test_print_shows_a_summary(short_run, tmp_path):
+    text = str(short_run)
+    m = short_run.metrics()
+    lines = {line.split(":")[0].split("  ")[0]: line for line in text.splitlines()}
+    assert "reference-2022" in lines["Preset"] and "rosw" in lines["Preset"]
+    assert "fixed R = 10000 N·s/m" in lines["Damping"]
+    assert "0 to 0.05 s" in lines["Simulated"] and "11 x" in lines["Simulated"]
+    steps = short_run.stats["steps"]
+    assert f"{steps} ({short_run.stats['rejected']} rejected)" in lines["Steps"]
+    assert "Real-time factor" in text and "x" in lines["Real-time factor"]
+    # the table repeats metrics(): hook-load and WOB mean (N), contact onsets
+    assert f"{m['hook_load_mean']:.6g}" in lines["Hook load"]
+    assert f"{m['wob_mean']:.6g}" in lines["Weight on bit"]
+    assert lines["Contact onsets"].split()[2] == f"{m['contact_count']:.0f}"
+    joints = [c for c in short_run.signals if c.startswith("bending_moment_j") and
+              c.count("_") == 2]
+    peak = short_run.signals[joints].abs().max().max()
+    assert f"{peak:.6g}" in lines["Max |bending moment|"]
+    # the statistics travel in Parquet, so a loaded result prints the same block
+    assert str(load_result(short_run.save(tmp_path / "run.parquet"))) == text
+    # a bare result (no stats, one sample) still prints, with '?' for what is unknown
+    bare = str(SimulationResult(np.zeros(1), pd.DataFrame({"hook_load": [3.0]})))
+    assert "Steps:" in bare and "Steps:            ?" in bare and "Hook load" not in bare
+    assert repr(short_run).startswith("SimulationResult(0–0.05 s, 11 samples")
