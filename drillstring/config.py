@@ -319,7 +319,7 @@ class StringConfig:
         _check("config", self, "t_end", "s", positive=True)
         _check("config", self, "output_rate", "Hz", positive=True)
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """Canonical JSON-able form (models as their JSON dict, path or name)."""
         return _to_jsonable(self)
 

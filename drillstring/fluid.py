@@ -40,7 +40,7 @@ import sys
 from collections.abc import Mapping
 from pathlib import Path
 from types import ModuleType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -59,6 +59,12 @@ from drillstring.kernel.layout import (
     OUT_PERCENT,
     TRANSFORM_CODES,
 )
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from drillstring.config import FluidInputs
+    from rsm.model import ResponseModel
 
 #: Factor names understood for each simulator quantity (case-insensitive).
 FACTOR_ALIASES = {
@@ -88,7 +94,7 @@ RESPONSE_KINDS = {
 PUBLISHED = {"eq6": "models/zeta_eq6", "eq7": "models/drag_eq7"}
 
 
-def resolve_model(source: Any):
+def resolve_model(source: Any) -> ResponseModel:
     """An ``rsm.ResponseModel`` from a model, a FitResult/module with ``.model``, or a path.
 
     ``"eq6"`` / ``"eq7"`` name the published models in the bundled datasets; a path
@@ -167,7 +173,7 @@ def load_module(path: str | os.PathLike) -> ModuleType:
             "regenerate it") from exc
 
 
-def _from_dict(data: Mapping, source: str):
+def _from_dict(data: Mapping[str, Any], source: str) -> ResponseModel:
     from rsm.errors import RsmError
     from rsm.model import ResponseModel
 
@@ -283,7 +289,8 @@ def noise_knots(amplitude: float, frequency: float, seed: int, t_end: float
     return times, amplitude * draws
 
 
-def input_knots(fluid, t_end: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def input_knots(fluid: FluidInputs, t_end: float
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``(times (4×K), values (4×K), counts (4), take_abs (4))`` for the kernel (SI units)."""
     if fluid.kind == "constant":
         values = [np.array([float(x)]) for x in (fluid.tau, fluid.kappa, fluid.rho, fluid.v)]
@@ -316,7 +323,7 @@ def input_knots(fluid, t_end: float) -> tuple[np.ndarray, np.ndarray, np.ndarray
     return times, values, counts, np.full(4, absolute, np.int64)
 
 
-def series_inputs(frame, base=None):
+def series_inputs(frame: pd.DataFrame, base: FluidInputs | None = None) -> FluidInputs:
     """:class:`~drillstring.config.FluidInputs` from a DataFrame with columns t, tau, kappa, rho, v.
 
     Units: t in s, tau in Pa, kappa in Pa·s^n, rho in kg/m³, v in m/s.

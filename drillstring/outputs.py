@@ -37,7 +37,7 @@ from __future__ import annotations
 import json
 import os
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -138,14 +138,31 @@ class SimulationResult:
     and ``state_names`` are kept in memory but not saved. ``units`` maps ``t``
     and every signal column to its SI unit (default: :func:`unit_of`); saved
     files carry them and :func:`load_result` restores them.
+
+    Examples
+    --------
+    >>> from drillstring import presets, simulate
+    >>> res = simulate(presets.reference_2022(damping=10000.0, drag=None, buoyancy=False),
+    ...                t_end=0.05, output_rate=200)
+    >>> res.t.size, res.units["hook_load"], res.stats["method"]
+    (11, 'N', 'rosw')
+
+    A result can also be built from arrays (here the static loads of spec
+    §13.2-1: hook load 36,145.6 N, bottom reaction 6,313.1 N):
+
+    >>> static = SimulationResult(np.array([0.0, 0.5, 1.0]),
+    ...                           pd.DataFrame({"hook_load": [36145.6] * 3,
+    ...                                         "wob": [6313.1] * 3}))
+    >>> static["wob"].tolist()
+    [6313.1, 6313.1, 6313.1]
     """
 
     t: np.ndarray
     signals: pd.DataFrame
     states: np.ndarray | None = None
     state_names: tuple[str, ...] = ()
-    stats: dict = field(default_factory=dict)
-    config: dict | None = None
+    stats: dict[str, Any] = field(default_factory=dict)
+    config: dict[str, Any] | None = None
     units: dict[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -212,8 +229,17 @@ class SimulationResult:
         lines.append("=" * width)
         return "\n".join(lines)
 
-    def frame(self, signals=None) -> pd.DataFrame:
-        """DataFrame with a ``t`` column (s) and the chosen (default: all) signal columns."""
+    def frame(self, signals: Sequence[str] | None = None) -> pd.DataFrame:
+        """DataFrame with a ``t`` column (s) and the chosen (default: all) signal columns.
+
+        ``frame.attrs["units"]`` maps each column to its unit.
+
+        >>> res = SimulationResult(np.array([0.0, 1.0]), pd.DataFrame({"hook_load": [1.0, 2.0],
+        ...                                                            "wob": [3.0, 4.0]}))
+        >>> f = res.frame(["wob"])
+        >>> f.columns.tolist(), f.attrs["units"]
+        (['t', 'wob'], {'t': 's', 'wob': 'N'})
+        """
         cols = list(self.signals.columns) if signals is None else list(signals)
         missing = [c for c in cols if c not in self.signals]
         if missing:
@@ -238,6 +264,15 @@ class SimulationResult:
         ``contact_duration`` (s, summed over points), ``contact_impulse``
         (N·s, ∫|F| dt summed), ``contact_peak`` (N); ``hook_load_mean``/``_std``,
         ``wob_mean``/``_std`` (N).
+
+        >>> res = SimulationResult(np.linspace(0.0, 1.0, 5), pd.DataFrame({
+        ...     "hook_load": [36000.0, 36200.0, 36000.0, 36200.0, 36000.0], "wob": [6313.1] * 5,
+        ...     "contact_force_e11_a": [0.0, 50.0, 0.0, 0.0, 20.0]}))
+        >>> m = res.metrics()
+        >>> m["hook_load_mean"], m["wob_std"], m["contact_count"], m["contact_peak"]
+        (36080.0, 0.0, 2.0, 50.0)
+        >>> res.metrics(after=0.5)["contact_count"]
+        1.0
         """
         mask = np.ones(self.t.size, bool) if after is None else self.t >= after
         if mask.sum() < 2:
@@ -276,7 +311,14 @@ class SimulationResult:
         Each column's SI unit is saved with it: as the ``unit`` field metadata
         in Parquet (which also carries the run statistics and config as JSON
         metadata), and for CSV in the sidecar :func:`units_path`
-        (``run.csv`` → ``run.units.json``).
+        (``run.csv`` → ``run.units.json``). Returns the path written.
+
+        >>> import tempfile
+        >>> res = SimulationResult(np.array([0.0, 1.0]), pd.DataFrame({"wob": [6313.1, 6300.0]}))
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     path = res.save(f"{d}/run.csv")
+        ...     sorted(p.name for p in path.parent.iterdir())
+        ['run.csv', 'run.units.json']
         """
         from rsm.fileio import write_bytes_atomic, write_text_atomic
 
@@ -312,6 +354,11 @@ class SimulationResult:
         session's backend is left alone). With ``path`` it is also written as PNG
         atomically; an existing file is replaced only with ``force``.
         ``after`` (s) hides the start-up transient.
+
+        >>> res = SimulationResult(np.array([0.0, 1.0]), pd.DataFrame({"hook_load": [1.0, 2.0]}))
+        >>> fig = res.plot(["hook_load"])
+        >>> [ax.get_ylabel() for ax in fig.axes]
+        ['hook_load [N]']
         """
         from matplotlib.figure import Figure
 
@@ -348,7 +395,7 @@ def _damping_label(models: Mapping[str, Any]) -> str:
     return "?"
 
 
-def _wrap(write):
+def _wrap(write: Callable[[], Path]) -> Path:
     from rsm.errors import RsmError
 
     try:
@@ -357,13 +404,25 @@ def _wrap(write):
         raise SimulationError(str(exc)) from exc
 
 
-def _jsonable(d):
+def _jsonable(d: Any) -> Any:
     return json.loads(json.dumps(d, default=lambda o: o.tolist() if hasattr(o, "tolist")
                                  else str(o)))
 
 
 def load_result(path: str | os.PathLike) -> SimulationResult:
-    """Read a result written by :meth:`SimulationResult.save` (states are not stored)."""
+    """Read a result written by :meth:`SimulationResult.save` (states are not stored).
+
+    Units, run statistics and config come back from the file (the CSV units from
+    its sidecar; without one, the documented units of :func:`unit_of`).
+
+    >>> import tempfile
+    >>> res = SimulationResult(np.array([0.0, 1.0]), pd.DataFrame({"top_speed": [0.0, 10.02]}),
+    ...                        stats={"method": "rosw"})
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     back = load_result(res.save(f"{d}/run.parquet"))
+    >>> back["top_speed"].tolist(), back.units, back.stats
+    ([0.0, 10.02], {'t': 's', 'top_speed': 'rad/s'}, {'method': 'rosw'})
+    """
     p = Path(path)
     if not p.exists():
         raise SimulationError(f"{p}: result file not found")

@@ -40,7 +40,7 @@ def parse_fluid(text: str) -> dict[str, float]:
     return out
 
 
-def _model_source(text: str):
+def _model_source(text: str) -> str | Path | None:
     """``fixed:R``, ``zeta:PERCENT``, ``eq6``/``eq7``, ``none``, MODEL.json or MODULE.py.
 
     Model files are loaded when the run is set up (:func:`drillstring.fluid.resolve_model`).
@@ -52,7 +52,7 @@ def _model_source(text: str):
     return Path(text)
 
 
-def register(subparsers) -> argparse.ArgumentParser:
+def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add the ``simulate`` parser to the ``drillrsm`` subcommands."""
     p = subparsers.add_parser(
         "simulate",
