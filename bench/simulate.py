@@ -32,9 +32,9 @@ import time
 from drillstring import SimulationError, presets, simulate
 
 #: Case-study metrics compared between the fast scheme and the reference (SimulationResult.metrics).
-METRICS = ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std", "bending_moment_j10_std",
-           "bending_moment_j10_p2p", "bending_moment_j13_std", "bending_moment_j13_p2p",
-           "contact_count", "contact_impulse")
+METRICS = ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std", "bending_moment_j5_std",
+           "bending_moment_j10_std", "bending_moment_j10_p2p", "bending_moment_j13_std",
+           "bending_moment_j13_p2p", "bending_moment_j20_std", "contact_count", "contact_impulse")
 
 
 def timed(config, t_end, repeat, **kw):
@@ -138,6 +138,10 @@ def main() -> None:
               f"{args.t_end / median_fast:.1f}), {wall / wall_fast:.1f}x the reference; worst "
               f"metric difference {100 * diff:.2f} % ({name})")
     print("reference metrics:", {k: round(m_ref[k], 3) for k in METRICS})
+    zero = [k for k in METRICS if m_ref[k] == 0.0]
+    if zero:
+        print(f"zero in the reference after {args.after:g} s (compared in absolute terms): "
+              f"{', '.join(zero)}")
     print(f"load average after: {load()}")
 
 

@@ -22,7 +22,15 @@ Methods (``method=``):
 * ``"rosw-fixed"``: the same stepper at a fixed step ``h`` (default 4 ms)
   without error control, the fast scheme: on 30 s of the DampingModel case
   its case-study metrics stay within 2 % of the reference (bench/simulate.py,
-  tests/drillstring/test_simulator_cases.py).
+  tests/drillstring/test_simulator_cases.py). It refreshes the Jacobian every
+  :data:`FAST_JAC_EVERY` steps. Measured against the reference over 30 s
+  (metrics after 5 s; worst of hook-load, WOB and bending-moment statistics):
+  4 ms stays within 0.4 % (DM, constant fluid), 1.1 % (FD) and 1.2 % (DM with
+  the seeded random inputs, which also has contacts); 4.5 ms keeps the first
+  two within 1.3 % but not the third (bending j20 std 2.2 %, contact impulse
+  3.4 %), so the default stays 4 ms. Cheaper W-methods with the same Jacobian
+  treatment are far off: ROS2 (2 stages, L-stable) at 2 ms misses wob_std by
+  +1500 %, ROS3PRw (3 stages, R(∞) = −0.73) at 3 ms by −20 %.
 * ``"bdf"``: ``scipy.integrate.solve_ivp(method="BDF")`` with the compiled
   right-hand side and the compiled band Jacobian as a sparse matrix (an
   independent cross-check).

@@ -81,17 +81,25 @@ def test_cases_differ_in_the_fluid_forces_only(dm30, fd30):
     assert drop == pytest.approx(HOOK_SHARE * 22 * (V * 1000 * G + drag), rel=0.02)
 
 
-def test_fast_scheme_reproduces_the_case_study_metrics(dm30):
-    # the fixed-step fast scheme (default step) against the error-controlled reference, 30 s DM
-    # case: every case-study metric within 2 % (the acceptance bound). Contacts have
+#: case-study statistics compared between the fast scheme and the reference
+FAST_METRICS = ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std", "bending_moment_j5_std",
+                "bending_moment_j10_std", "bending_moment_j10_p2p", "bending_moment_j13_std",
+                "bending_moment_j13_p2p", "bending_moment_j20_std")
+
+
+@pytest.mark.parametrize("case", ["dm30", "fd30"])
+def test_fast_scheme_reproduces_the_case_study_metrics(case, request):
+    # the fixed-step fast scheme (default step) against the error-controlled reference over
+    # 30 s: every case-study metric within 2 % (the acceptance bound). Contacts have
     # died out after 5 s (count and impulse 0 in both), so the check rests on the hook-load,
     # WOB and bending-moment statistics, which must be non-zero for the comparison to mean
     # anything
-    fast = simulate(presets.reference_2022(fluid="constant"), t_end=30.0, method="rosw-fixed")
-    ref_m, fast_m = dm30.metrics(after=5.0), fast.metrics(after=5.0)
-    for key in ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std",
-                "bending_moment_j10_std", "bending_moment_j10_p2p", "bending_moment_j13_std",
-                "bending_moment_j13_p2p", "bending_moment_j5_std", "bending_moment_j20_std"):
+    ref = request.getfixturevalue(case)
+    cfg = presets.reference_2022(fluid="constant") if case == "dm30" else \
+        presets.reference_2022(damping=10000.0, drag=None, buoyancy=False, fluid="constant")
+    fast = simulate(cfg, t_end=30.0, method="rosw-fixed")
+    ref_m, fast_m = ref.metrics(after=5.0), fast.metrics(after=5.0)
+    for key in FAST_METRICS:
         assert ref_m[key] > 0.0, key
         assert fast_m[key] == pytest.approx(ref_m[key], rel=0.02), key
     assert fast_m["contact_count"] == ref_m["contact_count"]
