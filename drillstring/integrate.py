@@ -408,7 +408,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     st[ST_NEED_JAC] = 1.0
     f0 = np.empty(n)
     rhs(0.0, y, f0, km.arrays, np.zeros(0))
-    y_out = np.full((t_out.size, n), np.nan)
+    y_out = np.empty((t_out.size, n))  # only the rows below k_out are returned
     y_out[0] = y
     k_out = 1
     breaks = np.array(km.breakpoints, dtype=float)

@@ -43,8 +43,8 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     sig = np.zeros((sol.t.size, len(km.signal_names)))
     signals_at(sol.t, np.ascontiguousarray(sol.y), km.arrays, sig)
     result = SimulationResult(
-        t=sol.t, signals=pd.DataFrame(sig, columns=list(km.signal_names)), states=sol.y,
-        state_names=km.state_names, stats={**sol.stats, "t_end": t_end, "rtol": rtol},
+        t=sol.t, signals=pd.DataFrame(sig, columns=list(km.signal_names), copy=False),
+        states=sol.y, state_names=km.state_names, stats={**sol.stats, "t_end": t_end, "rtol": rtol},
         config=config.to_dict())
     if sol.message is not None:
         raise SimulationError(f"simulation stopped: {sol.message}; the result up to "
