@@ -2,7 +2,7 @@
 
 Truth is the generator's ζ; the tolerances are the issue's acceptance
 numbers. The pitfall cases and their failure modes are those measured in
-/work/shared/reference/decay-analysis.md §1.3.
+the project reference notes, decay-analysis.md §1.3.
 """
 
 import math
