@@ -181,6 +181,39 @@ def test_undamped_axial_chain_frequencies():
     assert axial.max() == pytest.approx(164.4, rel=2e-3)
 
 
+def axial_chain_eigenvalues(r_top: float, r_bottom: float) -> np.ndarray:
+    """Eigenvalues of the plain 22-mass axial chain of spec §1/§6 (independent of the kernel).
+
+    Masses m = 196.8 kg, joint springs 1/C_A, top and bottom support springs 1e8 and 1e6 N/m
+    with dampers r_top and r_bottom in parallel, and R_WB = 100 N·s/m at both end points of
+    every element (spec §3, always on).
+    """
+    n, m, k_a, k_top, k_bot, r_wb = 22, 196.8, 1 / 1.90e-8, 1e8, 1e6, 100.0
+    k = np.zeros((n, n))
+    for i in range(n - 1):
+        k[i:i + 2, i:i + 2] += k_a * np.array([[1, -1], [-1, 1]])
+    k[0, 0] += k_top
+    k[-1, -1] += k_bot
+    c = np.eye(n) * 2 * r_wb
+    c[0, 0] += r_top
+    c[-1, -1] += r_bottom
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-k / m, -c / m]])
+    return np.linalg.eigvals(a)
+
+
+def test_axial_ring_with_the_file_support_dampers():
+    # Spec §13.2-3 expects the hook load to ring near 6.7 Hz "damped by R1, R2"; but
+    # R2 = 1e6 N·s/m is ten times the string's impedance √(EA·μ) ≈ 1e5 N·s/m, so it
+    # clamps the bottom and the lowest axial pair moves to ≈ −3.9 ± 2π·12.1j (spec
+    # erratum). The kernel's linearisation must have the independent chain's pair.
+    chain = axial_chain_eigenvalues(1e6, 1e6)
+    osc = chain[chain.imag > 1.0]
+    lowest = osc[np.argmin(osc.imag)]
+    assert lowest.imag / (2 * np.pi) == pytest.approx(12.10, rel=0.01)
+    ev = eigenvalues(fd_config())
+    assert np.min(np.abs(ev - lowest)) / abs(lowest) < 0.01
+
+
 def test_band_structure_is_narrow():
     km = build_model(fd_config(), 1.0)
     kl, ku = band_structure(km)

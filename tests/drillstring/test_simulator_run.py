@@ -59,9 +59,11 @@ def ringing_frequency(t, x, t0, t1):
 
 
 def test_hook_load_rings_at_the_axial_frequency():
-    # spec §13.2-3: the gravity drop rings the hook load at the first axial mode, 6.73 Hz
-    # (undamped chain). With the file's 1e6 N·s/m support dampers (10x the string's
-    # impedance) the ends act as clamps, so here they are off; R_WB stays on.
+    # spec §13.2-3: the gravity drop rings the hook load at the first axial mode of the
+    # undamped chain, 6.73 Hz. With the file's 1e6 N·s/m bottom damper (10x the string's
+    # impedance) the bottom is clamped and the ring moves to 12.10 Hz (next test; the
+    # independent chain eigen-solve is in test_simulator_kernel), so the supports' dampers
+    # are off here; R_WB stays on.
     cfg = apply_overrides(FD, {"omega": 0.0, "pulse.element": 0, "unbalance.element": 0,
                                "supports.top_damping": 0.0, "supports.bottom_damping": 0.0})
     res = drillstring.simulate(cfg, t_end=1.5, output_rate=2000)
@@ -69,8 +71,9 @@ def test_hook_load_rings_at_the_axial_frequency():
 
 
 def test_hook_load_ringing_with_the_file_dampers(fd_run):
-    # With R1 = R2 = 1e6 the lowest axial eigenpair of the linearised model (test_simulator_kernel)
-    # is −3.92 ± 2π·12.10j: the simulated hook load must ring at that damped frequency.
+    # With R1 = R2 = 1e6 the lowest axial eigenpair of the kernel's linearisation and of an
+    # independent 22-mass chain (test_simulator_kernel::test_axial_ring_with_the_file_support_
+    # dampers) is −3.92 ± 2π·12.10j: the simulated hook load must ring at that frequency.
     f = ringing_frequency(fd_run.t, fd_run["hook_load"], 0.25, 1.0)
     assert f == pytest.approx(12.10, rel=0.03)
 
