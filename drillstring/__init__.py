@@ -8,32 +8,19 @@ models, with declared input units, so a model from any source plugs in.
 
 from __future__ import annotations
 
-import importlib
-
 from drillstring.errors import SimulationError
+from rsm.lazy import lazy_getattr
 
 _LAZY = {
     "StringConfig": "drillstring.config",
-    "simulate": "drillstring.simulate",
     "SimulationResult": "drillstring.outputs",
     "load_result": "drillstring.outputs",
-    "sweep": "drillstring.sweep",
 }
 _SUBMODULES = ("presets", "config", "fluid", "casestudy")
 
-__all__ = ["SimulationError", *_LAZY, *_SUBMODULES]
+__all__ = ["SimulationError", "simulate", "sweep", *_LAZY, *_SUBMODULES]
 
-
-def __getattr__(name: str):
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-    elif name in _SUBMODULES:
-        value = importlib.import_module(f"drillstring.{name}")
-    else:
-        raise AttributeError(f"module 'drillstring' has no attribute {name!r}")
-    # Bind it: the modules `simulate` and `sweep` share their function's name.
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr("drillstring", globals(), _LAZY, _SUBMODULES)
 
 
 # Eager, so that `drillstring.sweep` is the function even after a submodule such as

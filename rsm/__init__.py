@@ -20,13 +20,13 @@ Examples
 
 from __future__ import annotations
 
-import importlib
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _version
 
 from rsm.errors import RsmError
 from rsm.factors import Factor
 from rsm.fit import FitResult, box_cox, fit, load_model
+from rsm.lazy import lazy_getattr
 from rsm.model import ResponseModel
 from rsm.transform import Transform
 
@@ -52,14 +52,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-    elif name in _SUBMODULES:
-        value = importlib.import_module(f"rsm.{name}")
-    else:
-        raise AttributeError(f"module 'rsm' has no attribute {name!r}")
-    # Bind it: importing the subpackage `rsm.fit` would otherwise leave the
-    # package, not the function, under the name `rsm.fit`.
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr("rsm", globals(), _LAZY, _SUBMODULES)
