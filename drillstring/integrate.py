@@ -54,8 +54,8 @@ import numpy as np
 from numba import njit
 
 from drillstring.errors import SimulationError
-from drillstring.kernel.banded import band_factor, band_jacobian, band_solve
-from drillstring.kernel.layout import P_BOTTOM_FRAME
+from drillstring.kernel.banded import band_jacobian, band_lu, band_solve
+from drillstring.kernel.layout import AUX_CONTACTS, MODEL_AUX, P_BOTTOM_FRAME
 from drillstring.kernel.rhs import rhs
 
 METHODS = ("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense")
@@ -66,6 +66,8 @@ JAC_EVERY = 60
 #: The same at fixed steps: 120 instead of 60 saves ~1900 rhs calls per 30 s of the DM case
 #: and its metrics stay as close to the reference (worst 0.22 % instead of 0.51 %, wob_std).
 FAST_JAC_EVERY = 120
+#: Parts a fixed step is redone in when a contact opens or closes within it.
+FAST_EVENT_SUBSTEPS = 8
 
 # ROS34PW2 (Rang & Angermann, BIT 45 (2005) 761–787): α_ij, γ_ij, b, b̂.
 _GAMMA = 0.435866521508459
@@ -101,20 +103,22 @@ ROS34PW2 = transformed_tableau(_ALPHA, _GAMMA_IJ, _GAMMA, _B, _BHAT)
 
 # integrator state vector ``st``
 (ST_T, ST_H, ST_HW, ST_AGE, ST_STEPS, ST_REJECT, ST_JAC, ST_LU, ST_RHS, ST_STATUS, ST_BAD,
- ST_NEED_JAC, ST_FAILS, ST_PSI_J) = range(14)
-N_ST = 14
+ ST_NEED_JAC, ST_FAILS, ST_PSI_J, ST_PIVOTED, ST_CONTACTS, ST_CONTACT_JAC, ST_SUB_END,
+ ST_EVENTS) = range(19)
+N_ST = 19
 OK, NON_FINITE, STEP_COLLAPSE, SINGULAR, RUNAWAY = 0, 1, 2, 3, 4
 #: Displacement (m) of any centre of mass that counts as a runaway (energy growth).
 RUNAWAY_LIMIT = 1.0
 # buffer rows
-_K0, _Y, _F, _YN, _ERR, _YT, _FT, _F1 = 0, 4, 5, 6, 7, 8, 9, 10
-N_BUF = 11
+_K0, _Y, _F, _YN, _YT, _FT, _F1 = 0, 4, 5, 6, 7, 8, 9
+N_BUF = 10
 
 
 @njit(cache=True)
-def _all_finite(x) -> int:
-    for i in range(x.shape[0]):
-        if not math.isfinite(x[i]):
+def _first_non_finite(a, b) -> int:
+    """First index where ``a`` or ``b`` is NaN/Inf, −1 if none."""
+    for i in range(a.shape[0]):
+        if not (math.isfinite(a[i]) and math.isfinite(b[i])):
             return i
     return -1
 
@@ -142,7 +146,7 @@ def _rotate(x, pairs, c: float, s: float) -> None:
 @njit(cache=True)
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
                jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks, st, a_t, c_t, m_t, e_t, c,
-               gamma, facmax, rej_jac, pairs, spin):
+               gamma, facmax, rej_jac, pairs, spin, substeps):
     """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k."""
     n = y.shape[0]
     ns = a_t.shape[0]
@@ -152,7 +156,16 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
     nout = t_out.shape[0]
     adaptive = fixed_h <= 0.0
     while t_stop - t > 1e-12 * max(1.0, abs(t)) and st[ST_STATUS] == OK:
-        hstep = min(h, hmax, t_stop - t) if adaptive else min(fixed_h, t_stop - t)
+        sub_end = st[ST_SUB_END]
+        in_sub = not adaptive and sub_end - t > 1e-9 * fixed_h
+        if adaptive:
+            hstep = min(h, hmax, t_stop - t)
+        elif in_sub:
+            hstep = min(fixed_h / substeps, sub_end - t)
+            if sub_end - t - hstep < 1e-6 * hstep:
+                hstep = sub_end - t
+        else:
+            hstep = min(fixed_h, t_stop - t)
         for bp in breaks:
             if t + 1e-12 * max(1.0, abs(t)) < bp < t + hstep * (1.0 + 1e-12):
                 hstep = bp - t
@@ -165,52 +178,60 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             st[ST_PSI_J] = y[spin]
         ratio = st[ST_HW] / hstep
         if ratio < 0.8 or ratio > 1.25:
-            if not band_factor(jb, gamma * hstep, kl, ku, ab, piv, lm, uc, ext):
+            lu = band_lu(jb, gamma * hstep, kl, ku, ab, piv, lm, uc, ext, buf[_YT])
+            if lu < 0:
                 st[ST_STATUS] = SINGULAR
                 break
+            st[ST_PIVOTED] += lu
             st[ST_HW] = hstep
             st[ST_LU] += 1
         # the Jacobian of a string spun by Δψ since it was formed, by rotational symmetry
         # about the well axis: T = S·J·Sᵀ, so W⁻¹ = S·W_J⁻¹·Sᵀ (no refactorization)
         rot_c = math.cos(y[spin] - st[ST_PSI_J])
         rot_s = math.sin(y[spin] - st[ST_PSI_J])
-        # transformed stages u = Γ·k (Hairer & Wanner IV.7): no products with T needed
+        # transformed stages u = Γ·k (Hairer & Wanner IV.7): no products with T needed.
+        # One fused pass per stage over the state (the buffer rows may alias as far as
+        # the compiler knows, so separate passes do not vectorise and cost a load and a
+        # store each).
+        gh = gamma * hstep
+        event = False
         for s in range(ns):
             ys, fs, us = buf[_Y], buf[_F], buf[_K0 + s]
-            for i in range(n):
-                ys[i] = y[i]
-                us[i] = 0.0
-            for j in range(s):
-                a, g = a_t[s, j], c_t[s, j]
-                uj = buf[_K0 + j]
-                for i in range(n):
-                    ys[i] += a * uj[i]
-                    us[i] -= g * uj[i]
             if s == 0:
                 for i in range(n):
-                    fs[i] = f0[i]
+                    us[i] = gh * f0[i]
             else:
+                for i in range(n):
+                    yi = y[i]
+                    ui = 0.0
+                    for j in range(s):
+                        uj = buf[_K0 + j, i]
+                        yi += a_t[s, j] * uj
+                        ui -= c_t[s, j] * uj
+                    ys[i] = yi
+                    us[i] = ui
                 rhs(t + c[s] * hstep, ys, fs, model, empty)
                 st[ST_RHS] += 1
-            for i in range(n):
-                us[i] = gamma * (hstep * fs[i] + us[i])
+                if model[MODEL_AUX][AUX_CONTACTS, 0] != st[ST_CONTACTS]:
+                    event = True
+                for i in range(n):
+                    us[i] = gamma * (hstep * fs[i] + us[i])
             _rotate(us, pairs, rot_c, -rot_s)
             band_solve(ab, piv, lm, uc, ext, kl, us)
             _rotate(us, pairs, rot_c, rot_s)
-        yn, err = buf[_YN], buf[_ERR]
-        for i in range(n):
-            yn[i] = y[i]
-            err[i] = 0.0
-        for s in range(ns):
-            us = buf[_K0 + s]
-            for i in range(n):
-                yn[i] += m_t[s] * us[i]
-                err[i] += e_t[s] * us[i]
+        yn = buf[_YN]
         en = 0.0
+        for i in range(n):
+            yi = y[i]
+            ei = 0.0
+            for s in range(ns):
+                ui = buf[_K0 + s, i]
+                yi += m_t[s] * ui
+                ei += e_t[s] * ui
+            yn[i] = yi
+            if adaptive:
+                en += (ei / (atol + rtol * max(abs(y[i]), abs(yi)))) ** 2
         if adaptive:
-            for i in range(n):
-                sc = atol + rtol * max(abs(y[i]), abs(yn[i]))
-                en += (err[i] / sc) ** 2
             en = math.sqrt(en / n)
             if not math.isfinite(en):
                 en = 1.0e10
@@ -226,9 +247,7 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
         f1 = buf[_F1]
         rhs(t + hstep, yn, f1, model, empty)
         st[ST_RHS] += 1
-        bad = _all_finite(f1)
-        if bad < 0:
-            bad = _all_finite(yn)
+        bad = _first_non_finite(f1, yn)
         if bad >= 0:
             if adaptive and hstep > 1e-10:
                 st[ST_REJECT] += 1
@@ -238,7 +257,16 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             st[ST_STATUS] = NON_FINITE
             st[ST_BAD] = bad
             break
+        if model[MODEL_AUX][AUX_CONTACTS, 0] != st[ST_CONTACTS]:
+            event = True
+        if event and not (adaptive or in_sub) and substeps > 1:
+            # a contact opened or closed within the step: redo it in ``substeps`` parts
+            st[ST_SUB_END] = t + hstep
+            st[ST_EVENTS] += 1
+            continue
         tn = t + hstep
+        if in_sub and abs(tn - sub_end) <= 1e-9 * fixed_h:
+            tn = sub_end
         for bp in breaks:
             if abs(tn - bp) <= 1e-12 * max(1.0, abs(bp)):
                 tn = bp
@@ -265,6 +293,13 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             break
         if st[ST_AGE] >= jac_every:
             st[ST_NEED_JAC] = 1.0
+        # a contact that opens or closes changes the Jacobian by the wall stiffness
+        signature = model[MODEL_AUX][AUX_CONTACTS, 0]
+        if signature != st[ST_CONTACTS]:
+            st[ST_CONTACTS] = signature
+            if st[ST_NEED_JAC] == 0.0:
+                st[ST_NEED_JAC] = 1.0
+                st[ST_CONTACT_JAC] += 1
         if adaptive:
             top = 1.0 if st[ST_FAILS] > 0 else facmax
             fac = top if en == 0.0 else min(top, max(0.2, 0.9 * en ** (-1.0 / 3.0)))
@@ -359,7 +394,8 @@ def _state_message(km, index: int, t: float, what: str) -> str:
 def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
               atol: float | None = None, output_rate: float = 100.0, progress: bool = False,
               y0: np.ndarray | None = None, h: float | None = None, jac_every: int | None = None,
-              hmax: float = 0.05, facmax: float = 2.0, rej_jac: int = 2) -> Solution:
+              hmax: float = 0.05, facmax: float = 2.0, rej_jac: int = 2,
+              substeps: int | None = None) -> Solution:
     """Integrate the kernel model ``km`` from rest (or ``y0``) to ``t_end`` s.
 
     ``atol`` defaults to ``rtol`` (20-sim's absolute = relative tolerance);
@@ -386,14 +422,14 @@ def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
         if jac_every is None:
             jac_every = FAST_JAC_EVERY if fixed > 0.0 else JAC_EVERY
         sol = _rosw(km, y, t_out, t_end, rtol, atol, fixed, jac_every, hmax, progress, facmax,
-                    rej_jac)
+                    rej_jac, FAST_EVENT_SUBSTEPS if substeps is None else int(substeps))
     sol.stats["wall_time"] = time.perf_counter() - start
     sol.stats["method"] = "rosw" if method == "auto" else method
     return sol
 
 
 def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, facmax,
-          rej_jac, tab=ROS34PW2) -> Solution:
+          rej_jac, substeps, tab=ROS34PW2) -> Solution:
     n = km.n_states
     kl, ku = band_structure(km)
     jb = np.zeros((n, kl + ku + 1))
@@ -408,6 +444,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     st[ST_NEED_JAC] = 1.0
     f0 = np.empty(n)
     rhs(0.0, y, f0, km.arrays, np.zeros(0))
+    st[ST_CONTACTS] = km.arrays[MODEL_AUX][AUX_CONTACTS, 0]
     y_out = np.empty((t_out.size, n))  # only the rows below k_out are returned
     y_out[0] = y
     k_out = 1
@@ -429,7 +466,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
                                fixed_h, jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks,
                                st, *tab, facmax, rej_jac, pairs,
-                               int(km.lay[5]) + 2)
+                               int(km.lay[5]) + 2, substeps)
             if bar is not None:
                 bar.update(st[ST_T] - bar.n)
             status = int(st[ST_STATUS])
@@ -449,6 +486,9 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
             bar.close()
     stats = {"steps": int(st[ST_STEPS]), "rejected": int(st[ST_REJECT]),
              "jacobians": int(st[ST_JAC]), "factorizations": int(st[ST_LU]),
+             "pivoted_factorizations": int(st[ST_PIVOTED]),
+             "contact_jacobians": int(st[ST_CONTACT_JAC]),
+             "contact_steps_split": int(st[ST_EVENTS]),
              "rhs_evaluations": int(st[ST_RHS]), "bandwidth": (kl, ku)}
     return Solution(t_out[:k_out], y_out[:k_out], stats, message)
 

@@ -138,8 +138,9 @@ def build_model(config, t_end: float) -> KernelModel:
     lay, state_names = L.build_layout(n, ue)
     wk = np.zeros((n, L.N_SLOTS, 3))
     # rows 0-4 scratch of the right-hand side; 5 and 6 the damping and drag models reduced
-    # to polynomials in d_min (coefficients of d_min^0.. up to the highest degree)
-    aux = np.zeros((7, max(5, d_degree(damping[0]) + 1, d_degree(drag[0]) + 1)))
+    # to polynomials in d_min (coefficients of d_min^0.. up to the highest degree); row 7
+    # the contact signature of the last evaluation (L.AUX_CONTACTS)
+    aux = np.zeros((8, max(5, d_degree(damping[0]) + 1, d_degree(drag[0]) + 1)))
     arrays = (par, lay, times, values, counts, take_abs, *damping, *drag, wk, aux)
     edges = (pu.start, pu.stop) if pu.element > 0 else ()
     breaks = sorted({x for x in (*edges, td.ramp) if 0.0 < x < t_end})

@@ -53,6 +53,13 @@ MODEL_INPUTS = ("dmin", "tau", "kappa", "rho", "v")
  W_JR) = (0, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14)
 N_SLOTS = 17
 
+#: Position of the ``aux`` scratch array in the model tuple (build_model).
+MODEL_AUX = 13
+#: Row of the right-hand side's ``aux`` scratch whose first slot holds the contact
+#: signature Σ (2·i + end + 1)² over the end points in contact at the last evaluation
+#: (0 = none): the integrator refreshes its Jacobian when it changes.
+AUX_CONTACTS = 7
+
 # --- output signals ----------------------------------------------------------
 (S_HOOK, S_SUPPORT_Z, S_WOB, S_TOP_SPEED, S_TOP_TORQUE, S_TOP_TORQUE_X, S_TOP_TORQUE_Y,
  S_TAU, S_KAPPA, S_RHO, S_V, S_PULSE_X, S_PULSE_Y, S_TOP_ANGLE) = range(14)

@@ -19,6 +19,7 @@ from drillstring.kernel.fluid import fluid_input, reduce_in_d
 from drillstring.kernel.joints import joint
 from drillstring.kernel.kinematics import cross_add
 from drillstring.kernel.layout import (
+    AUX_CONTACTS,
     N_FIXED_SIGNALS,
     P_BOTTOM_FRAME,
     P_CONTACT_LAW,
@@ -95,6 +96,7 @@ def rhs(t: float, y, dy, model, sig) -> None:
     rwb_always = par[P_RWB_ALWAYS] != 0.0
     pulse_on = par[P_PULSE_T0] <= t < par[P_PULSE_T1]
     diag = aux[2]
+    signature = 0.0
     ebase = N_FIXED_SIGNALS + PER_JOINT * (n - 1)
     for i in range(n):
         eo, ho = lay[5 + i], lay[5 + n + i]
@@ -114,8 +116,11 @@ def rhs(t: float, y, dy, model, sig) -> None:
             vp = wk[i, W_VB] if end == 1 else wk[i, W_VA]
             fc = aux[3 + end]
             contact_effort(s[0], s[1], s[2], kw, cw, law, fc, 0)
+            touching = fc[0] != 0.0 or fc[1] != 0.0
+            if touching:
+                signature += (2 * i + end + 1) ** 2
             # R_WB acts always in the file (spec §12-9); optionally only during contact
-            r = rwb if rwb_always or fc[0] != 0.0 or fc[1] != 0.0 else 0.0
+            r = rwb if rwb_always or touching else 0.0
             point_load(i, -fc[0] - r * vp[0], -fc[1] - r * vp[1], -fc[2] - r * vp[2],
                        end == 1, par, wk, force, moment)
             if want:
@@ -129,6 +134,7 @@ def rhs(t: float, y, dy, model, sig) -> None:
                 sig[so + 13 + c] = y[eo + 6 + c]
                 sig[so + 16 + c] = y[eo + c]
             sig[so + 15] += (i + 0.5) * par[P_L]
+    aux[AUX_CONTACTS, 0] = signature
     for j in range(n - 1):
         joint(j, y, dy, lay[5 + 2 * n + j], par, wk, sig,
               N_FIXED_SIGNALS + PER_JOINT * j if want else -1)
