@@ -21,8 +21,10 @@ import numpy as np
  P_WSET, P_RAMP, P_PULSE_ELEM, P_PULSE_T0, P_PULSE_T1, P_PULSE_FX, P_PULSE_FY, P_PULSE_FZ,
  P_UNB_ELEM, P_MU, P_KU, P_RU, P_RCX, P_RCY, P_RCZ, P_FLUID_CLEARANCE, P_DMIN_MODE, P_VOLUME,
  P_BUOYANCY, P_DAMP_MODE, P_DAMP_VALUE, P_CC, P_DRAG_MODE, P_DRAG_GUARD,
- P_GRAVITY_ON, P_RWB_ALWAYS) = range(51)
-N_PAR = 51
+ P_GRAVITY_ON, P_RWB_ALWAYS, P_DAMP_FLOOR) = range(52)
+#: ``P_DAMP_FLOOR``: lower bound (N·s/m) on the lateral damper R of every element,
+#: −inf for none (the file: a fitted model may return R < 0 and pump energy in).
+N_PAR = 52
 
 #: Contact laws: the file's component-wise sign vector with its axial part, or radial.
 CONTACT_COMPONENTWISE, CONTACT_RADIAL = 0, 1
@@ -48,10 +50,12 @@ MODEL_INPUTS = ("dmin", "tau", "kappa", "rho", "v")
 # --- per-element scratch slots (``wk`` has shape (n, N_SLOTS, 3)) -------------
 #: A (3 rows), ω (body), v_G (inertial), v_G/v_A/v_B (body), force (inertial) and
 #: moment (body) accumulators, s_A and s_B (inertial), v_A and v_B (inertial), and the
-#: joint rotation A_lᵀ·A_u (3 rows, stored at the upper element's index).
+#: joint rotation A_lᵀ·A_u (3 rows, stored at the upper element's index), and per end
+#: point (A, B) the signed penetration force k_w·(δ − c_w) (negative out of contact) and
+#: the contact force magnitude, for the step-wise contact metrics of the integrator.
 (W_A, W_OM, W_VG, W_VGB, W_VAB, W_VBB, W_F, W_M, W_SA, W_SB, W_VA, W_VB,
- W_JR) = (0, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14)
-N_SLOTS = 17
+ W_JR, W_PEN, W_CMAG) = (0, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 17, 18)
+N_SLOTS = 19
 
 #: Position of the ``aux`` scratch array in the model tuple (build_model).
 MODEL_AUX = 13
