@@ -269,7 +269,20 @@ class FluidModels:
     (the file's slip, spec §8.5); ``"declared"`` converts every input to the
     unit the model declares. ``dmin``: ``"signed"`` (the file's x/y
     displacement gap) or ``"radial"``. ``drag_guard``: cap on |F_a| in N
-    (None = no guard, the pole P = 0 can blow the run up).
+    (None = no guard, the pole P = 0 can blow the run up). ``damping_floor``:
+    lower bound on the lateral damper R of every element in N·s/m, for every
+    ``damping`` kind (None = no floor, the file: a fitted model extrapolated
+    outside its data can return R < 0, a damper that pumps energy into the
+    string); stored as a float.
+
+    Examples
+    --------
+    >>> FluidModels(damping_floor=0).damping_floor
+    0.0
+    >>> FluidModels(damping_floor=-1.0)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    drillstring.errors.SimulationError: models.damping_floor = -1.0 N·s/m is not physical: ...
     """
 
     damping: str = "fixed"
@@ -280,6 +293,7 @@ class FluidModels:
     model_units: str = "metres"
     dmin: str = "signed"
     drag_guard: float | None = None
+    damping_floor: float | None = None
 
     def __post_init__(self) -> None:
         if self.damping == "fixed":
@@ -292,6 +306,11 @@ class FluidModels:
         if self.drag_guard is not None:
             _check("models", self, "drag_guard", "N", positive=True,
                    why="cap on |F_a|; None for no guard")
+        if self.damping_floor is not None:
+            _check("models", self, "damping_floor", "N·s/m",
+                   why="lower bound on the lateral damper R; None for no floor")
+            # one canonical form: an override of 0 and the preset's 0.0 hash alike
+            object.__setattr__(self, "damping_floor", float(self.damping_floor))
 
 
 @dataclass(frozen=True)

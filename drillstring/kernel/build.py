@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,6 +20,9 @@ from drillstring import fluid
 from drillstring.errors import SimulationError
 from drillstring.kernel import layout as L
 from drillstring.kernel.fluid import d_degree
+
+if TYPE_CHECKING:
+    from drillstring.config import StringConfig
 
 
 @dataclass(frozen=True)
@@ -55,7 +59,7 @@ def _element(number: int, n: int, name: str) -> int:
     return number - 1
 
 
-def build_model(config, t_end: float) -> KernelModel:
+def build_model(config: StringConfig, t_end: float) -> KernelModel:
     """Flatten ``config`` (fluid inputs generated up to ``t_end`` s)."""
     g, c, ct = config.geometry, config.compliance, config.contact
     s, td, pu, ub, mo = (config.supports, config.top_drive, config.pulse, config.unbalance,
@@ -122,6 +126,7 @@ def build_model(config, t_end: float) -> KernelModel:
     par[L.P_CC] = 2.0 * math.sqrt(g.mass / c.shear)
     par[L.P_DAMP_MODE] = _choice(mo.damping, ("fixed", "zeta", "model"), "models.damping")
     par[L.P_DAMP_VALUE] = mo.damping_value
+    par[L.P_DAMP_FLOOR] = -math.inf if mo.damping_floor is None else float(mo.damping_floor)
     if mo.damping == "model":
         if mo.damping_model is None:
             raise SimulationError("models.damping = 'model' needs models.damping_model")

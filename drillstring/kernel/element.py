@@ -26,6 +26,7 @@ from drillstring.kernel.layout import (
     OUT_PERCENT,
     P_BUOYANCY,
     P_CC,
+    P_DAMP_FLOOR,
     P_DAMP_MODE,
     P_DAMP_VALUE,
     P_DMIN_MODE,
@@ -102,7 +103,10 @@ def gaps(x: float, y: float, par) -> tuple[float, float]:
 
 def damping_coefficient(d: float, tau: float, kappa: float, rho: float, v: float, par,
                         exps, coefs, mpar) -> float:
-    """Lateral damper R (N·s/m) from a fixed value, a fixed ζ or the model (spec §8.3)."""
+    """Lateral damper R (N·s/m) from a fixed value, a fixed ζ or the model (spec §8.3).
+
+    R is raised to the floor ``par[P_DAMP_FLOOR]`` (−inf: none) whatever the kind.
+    """
     red = np.zeros(d_degree(exps) + 1)
     reduce_in_d(exps, coefs, mpar, tau, kappa, rho, v, red)
     return damping_at(d, par, red, mpar)
@@ -118,7 +122,20 @@ def axial_drag(d: float, tau: float, kappa: float, rho: float, v: float, par, ex
 
 @njit(cache=True)
 def damping_at(d: float, par, red, mpar) -> float:
-    """:func:`damping_coefficient` from the model reduced to the current fluid inputs."""
+    """:func:`damping_coefficient` from the model reduced to the current fluid inputs.
+
+    The floor ``par[P_DAMP_FLOOR]`` bounds R from below (a fitted model extrapolated
+    outside its data can give R < 0, an energy source); −inf leaves R as it is and a
+    NaN R stays NaN, so a broken model is still reported, not hidden.
+    """
+    r = _damping_unfloored(d, par, red, mpar)
+    floor = par[P_DAMP_FLOOR]
+    return floor if r < floor else r
+
+
+@njit(cache=True)
+def _damping_unfloored(d: float, par, red, mpar) -> float:
+    """R (N·s/m) as the fixed value, fixed ζ or model gives it, before the floor."""
     mode = int(par[P_DAMP_MODE])
     if mode == DAMP_FIXED_R:
         return par[P_DAMP_VALUE]
