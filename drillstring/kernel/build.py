@@ -64,16 +64,11 @@ def build_model(config: StringConfig, t_end: float) -> KernelModel:
     g, c, ct = config.geometry, config.compliance, config.contact
     s, td, pu, ub, mo = (config.supports, config.top_drive, config.pulse, config.unbalance,
                          config.models)
+    # Ranges are checked once, where the config is built (drillstring.config: n_elements an
+    # integer >= 2; mass, length, the four compliances, beta, tau_d, tau_i finite and > 0;
+    # element numbers >= 0). Only what a single config section cannot know is checked here:
+    # choices, element numbers against n, and the combinations below.
     n = int(g.n_elements)
-    if n < 2:
-        raise SimulationError(f"geometry.n_elements = {n}: the string needs at least 2 elements")
-    for name, value in (("geometry.mass", g.mass), ("geometry.length", g.length),
-                        ("compliance.axial", c.axial), ("compliance.bending", c.bending),
-                        ("compliance.shear", c.shear), ("compliance.torsion", c.torsion),
-                        ("top_drive.beta", td.beta), ("top_drive.tau_d", td.tau_d),
-                        ("top_drive.tau_i", td.tau_i)):
-        if not value > 0:
-            raise SimulationError(f"{name} = {value}: must be > 0")
     if td.kp / td.beta == 1.0:
         raise SimulationError("top_drive: kp/beta = 1 makes the speed-source loop singular")
     par = np.zeros(L.N_PAR)
