@@ -55,7 +55,15 @@ from numba import njit
 
 from drillstring.errors import SimulationError
 from drillstring.kernel.banded import band_jacobian, band_lu, band_solve
-from drillstring.kernel.layout import AUX_CONTACTS, MODEL_AUX, P_BOTTOM_FRAME
+from drillstring.kernel.contact import contact_interval
+from drillstring.kernel.layout import (
+    AUX_CONTACTS,
+    MODEL_AUX,
+    MODEL_WK,
+    P_BOTTOM_FRAME,
+    W_CMAG,
+    W_PEN,
+)
 from drillstring.kernel.rhs import rhs
 
 METHODS = ("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense")
@@ -63,9 +71,12 @@ METHODS = ("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense")
 FAST_STEP = 4.0e-3
 #: Steps between Jacobian refreshes of the error-controlled method.
 JAC_EVERY = 60
-#: The same at fixed steps: 120 instead of 60 saves ~1900 rhs calls per 30 s of the DM case
-#: and its metrics stay as close to the reference (worst 0.22 % instead of 0.51 %, wob_std).
-FAST_JAC_EVERY = 120
+#: The same at fixed steps (and a refresh whenever a contact opens or closes). Over 30 s
+#: (metrics after 5 s, worst of DM, FD and DM with random inputs) 120, 240 and 480 give
+#: 1.39 %, 1.68 % and 1.70 %: the step's truncation error dominates (with a fresh Jacobian
+#: at every step the DM wob_std is still +1.8 % off at 4 ms, −0.3 % at 3 ms). 240 halves
+#: the Jacobian work of 120 (~2.5 % of the run).
+FAST_JAC_EVERY = 240
 #: Parts a fixed step is redone in when a contact opens or closes within it.
 FAST_EVENT_SUBSTEPS = 8
 
@@ -146,8 +157,12 @@ def _rotate(x, pairs, c: float, s: float) -> None:
 @njit(cache=True)
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
                jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks, st, a_t, c_t, m_t, e_t, c,
-               gamma, facmax, rej_jac, pairs, spin, substeps):
-    """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k."""
+               gamma, facmax, rej_jac, pairs, spin, substeps, pen0, mag0, contacts):
+    """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k.
+
+    ``contacts[k]`` accumulates the contact totals (:func:`contact_interval`) of the
+    steps that end in the output interval (t_out[k−1], t_out[k]].
+    """
     n = y.shape[0]
     ns = a_t.shape[0]
     empty = np.zeros(0)
@@ -280,6 +295,9 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
                 y_out[k_out, i] = (h00 * y[i] + h10 * hstep * f0[i] + h01 * yn[i]
                                    + h11 * hstep * f1[i])
             k_out += 1
+        kc = k_out if k_out < nout and t_out[k_out - 1] < tn * (1.0 - 1e-14) - 1e-14 \
+            else k_out - 1
+        contact_interval(model[MODEL_WK], pen0, mag0, tn - t, contacts[kc])
         t = tn
         for i in range(n):
             y[i] = yn[i]
@@ -314,20 +332,47 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
 
 
 @njit(cache=True)
-def signals_at(t_out, y_out, model, sig_out) -> None:
-    """Derived signals at every output sample."""
+def signals_at(t_out, y_out, model, sig_out, contacts) -> None:
+    """Derived signals at every output sample.
+
+    With a non-empty ``contacts`` (samples × 4) the contact totals of each output interval
+    are also accumulated from the samples (for integrators whose steps are not seen).
+    """
     n = y_out.shape[1]
     dy = np.zeros(n)
+    wk = model[MODEL_WK]
+    pen0 = np.zeros(2 * wk.shape[0])
+    mag0 = np.zeros(2 * wk.shape[0])
     for k in range(t_out.shape[0]):
         rhs(t_out[k], y_out[k], dy, model, sig_out[k])
+        if contacts.shape[0] == 0:
+            continue
+        if k == 0:
+            _contact_start(wk, pen0, mag0)
+        else:
+            contact_interval(wk, pen0, mag0, t_out[k] - t_out[k - 1], contacts[k])
+
+
+@njit(cache=True)
+def _contact_start(wk, pen0, mag0) -> None:
+    for i in range(wk.shape[0]):
+        for end in range(2):
+            pen0[2 * i + end] = wk[i, W_PEN, end]
+            mag0[2 * i + end] = wk[i, W_CMAG, end]
 
 
 @dataclass
 class Solution:
-    """Output samples ``t`` (s) and states ``y`` (rows) up to where the run got."""
+    """Output samples ``t`` (s) and states ``y`` (rows) up to where the run got.
+
+    ``contacts`` (rows like ``t``): the contact totals of the steps in each output interval
+    (impulse N·s, time in contact s, onsets, peak N), None if the integrator did not
+    accumulate them (scipy's BDF: :func:`signals_at` does it from the samples).
+    """
 
     t: np.ndarray
     y: np.ndarray
+    contacts: np.ndarray | None = None
     stats: dict = field(default_factory=dict)
     message: str | None = None
 
@@ -445,6 +490,10 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     f0 = np.empty(n)
     rhs(0.0, y, f0, km.arrays, np.zeros(0))
     st[ST_CONTACTS] = km.arrays[MODEL_AUX][AUX_CONTACTS, 0]
+    n_ends = 2 * km.arrays[MODEL_WK].shape[0]
+    pen0, mag0 = np.zeros(n_ends), np.zeros(n_ends)
+    _contact_start(km.arrays[MODEL_WK], pen0, mag0)
+    contacts = np.zeros((t_out.size, 4))
     y_out = np.empty((t_out.size, n))  # only the rows below k_out are returned
     y_out[0] = y
     k_out = 1
@@ -466,7 +515,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
                                fixed_h, jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks,
                                st, *tab, facmax, rej_jac, pairs,
-                               int(km.lay[5]) + 2, substeps)
+                               int(km.lay[5]) + 2, substeps, pen0, mag0, contacts)
             if bar is not None:
                 bar.update(st[ST_T] - bar.n)
             status = int(st[ST_STATUS])
@@ -490,7 +539,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
              "contact_jacobians": int(st[ST_CONTACT_JAC]),
              "contact_steps_split": int(st[ST_EVENTS]),
              "rhs_evaluations": int(st[ST_RHS]), "bandwidth": (kl, ku)}
-    return Solution(t_out[:k_out], y_out[:k_out], stats, message)
+    return Solution(t_out[:k_out], y_out[:k_out], contacts[:k_out], stats=stats, message=message)
 
 
 def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
@@ -544,6 +593,6 @@ def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
         nsteps += res.nfev
     stats = {"rhs_evaluations": calls[0], "scipy_nfev": nsteps}
     if not ts:
-        return Solution(t_out[:0], np.zeros((0, n)), stats, message)
-    return Solution(np.concatenate(ts), np.vstack(ys), stats, message)
+        return Solution(t_out[:0], np.zeros((0, n)), stats=stats, message=message)
+    return Solution(np.concatenate(ts), np.vstack(ys), stats=stats, message=message)
 

@@ -20,6 +20,11 @@ bending_moment_j{j}_x/_y        N·m     elastic bending moment k_b·β (lower e
 bending_moment_j{j}             N·m     its magnitude √(x² + y²)
 contact_force_e{e}_{a|b}        N       magnitude of the wall contact effort at the point
 contact_force_e{e}_{a|b}_x/y/z  N       its components (the file plots ``_x`` of e11 a)
+contact_impulse                 N·s     ∫|F| dt over all end points in the output interval
+                                        ending at t, from the integrator's steps
+contact_time                    s       time in contact in that interval, summed over points
+contact_onsets                  1       end points entering contact in that interval
+contact_peak                    N       largest contact force at a step end in that interval
 dmin_e{e}, dmin_e{e}_y          m       fluid-model gap d_min,x and d_min,y (§8.2)
 damping_e{e}, damping_e{e}_y    N·s/m   lateral fluid damper R_x, R_y (§8.3)
 drag_e{e}                       N       axial drag F_a per element (§8.4)
@@ -58,7 +63,9 @@ _JOINT = re.compile(r"^bending_moment_j(\d+)$")
 UNITS = (("hook_load", "N"), ("support_force", "N"), ("wob", "N"), ("top_speed", "rad/s"),
          ("top_angle", "rad"), ("top_torque", "N·m"), ("tau", "Pa"), ("kappa", "Pa·s^n"),
          ("rho", "kg/m³"), ("v", "m/s"), ("pulse", "N"), ("bending_moment", "N·m"),
-         ("contact_force", "N"), ("dmin", "m"), ("damping", "N·s/m"), ("drag", "N"),
+         ("contact_force", "N"), ("contact_impulse", "N·s"), ("contact_time", "s"),
+         ("contact_onsets", "1"), ("contact_peak", "N"), ("dmin", "m"), ("damping", "N·s/m"),
+         ("drag", "N"),
          ("position", "m"), ("angle", "rad"))
 
 
@@ -75,6 +82,8 @@ def unit_of(signal: str) -> str:
             return unit
     raise SimulationError(f"no signal {signal!r}")
 _CONTACT = re.compile(r"^contact_force_e\d+_[ab]$")
+#: Per-interval contact totals added by :func:`drillstring.simulate` (the table above).
+CONTACT_TOTALS = ("contact_impulse", "contact_time", "contact_onsets", "contact_peak")
 #: Format tag of the CSV units sidecar.
 UNITS_FORMAT = "drillstring.units/1"
 #: Result file formats by (lower-case) suffix.
@@ -128,6 +137,20 @@ def partial_path(path: str | os.PathLike) -> Path:
     """
     p = Path(path)
     return p.with_name(f"{p.stem}.partial{p.suffix}")
+
+
+def _sampled_contacts(sig: pd.DataFrame, dt: np.ndarray) -> tuple[float, float, float, float]:
+    """(onsets, time, impulse, peak) from sampled contact forces (results without totals)."""
+    count = duration = impulse = peak = 0.0
+    for col in sig.columns:
+        if _CONTACT.match(col):
+            f = sig[col].to_numpy()
+            on = f > 0.0
+            count += float(np.count_nonzero(on[1:] & ~on[:-1]) + int(on[0]))
+            duration += float(np.sum(dt[on]))
+            impulse += float(np.sum(f * dt))
+            peak = max(peak, float(f.max()))
+    return count, duration, impulse, peak
 
 
 @dataclass
@@ -263,7 +286,10 @@ class SimulationResult:
         ``_p2p``; contact over all end points: ``contact_count`` (onsets),
         ``contact_duration`` (s, summed over points), ``contact_impulse``
         (N·s, ∫|F| dt summed), ``contact_peak`` (N); ``hook_load_mean``/``_std``,
-        ``wob_mean``/``_std`` (N).
+        ``wob_mean``/``_std`` (N). The contact metrics come from the per-interval
+        totals of :data:`CONTACT_TOTALS` over the intervals after ``after`` when the
+        result has them (simulate() adds them, from every integrator step, so they do
+        not depend on the output rate), else from the sampled contact forces.
 
         >>> res = SimulationResult(np.linspace(0.0, 1.0, 5), pd.DataFrame({
         ...     "hook_load": [36000.0, 36200.0, 36000.0, 36200.0, 36000.0], "wob": [6313.1] * 5,
@@ -280,7 +306,6 @@ class SimulationResult:
                 f"metrics(after={after}): fewer than 2 samples after that time "
                 f"(result ends at {self.t[-1] if self.t.size else 0:g} s)")
         t = self.t[mask]
-        dt = np.gradient(t)
         sig = self.signals.loc[mask]
         out: dict[str, float] = {}
         for col in sig.columns:
@@ -288,15 +313,14 @@ class SimulationResult:
                 x = sig[col].to_numpy()
                 out[f"{col}_std"] = float(np.std(x))
                 out[f"{col}_p2p"] = float(np.ptp(x))
-        count = duration = impulse = peak = 0.0
-        for col in sig.columns:
-            if _CONTACT.match(col):
-                f = sig[col].to_numpy()
-                on = f > 0.0
-                count += float(np.count_nonzero(on[1:] & ~on[:-1]) + int(on[0]))
-                duration += float(np.sum(dt[on]))
-                impulse += float(np.sum(f * dt))
-                peak = max(peak, float(f.max()))
+        if all(c in sig for c in CONTACT_TOTALS):
+            # the intervals (t_k−1, t_k] that lie after ``after``
+            keep = np.append(False, mask[:-1]) if after is not None else np.ones(mask.size, bool)
+            tot = self.signals.loc[keep, list(CONTACT_TOTALS)].to_numpy()
+            impulse, duration, count = (float(x) for x in tot[:, :3].sum(axis=0))
+            peak = float(tot[:, 3].max()) if tot.shape[0] else 0.0
+        else:
+            count, duration, impulse, peak = _sampled_contacts(sig, np.gradient(t))
         out.update(contact_count=count, contact_duration=duration, contact_impulse=impulse,
                    contact_peak=peak)
         for name in ("hook_load", "wob"):

@@ -19,7 +19,7 @@ import pandas as pd
 from drillstring.errors import SimulationError
 from drillstring.integrate import integrate, signals_at
 from drillstring.kernel.build import build_model
-from drillstring.outputs import SimulationResult
+from drillstring.outputs import CONTACT_TOTALS, SimulationResult
 
 
 def simulate(config, t_end: float | None = None, method: str = "auto", rtol: float = 1e-5,
@@ -41,9 +41,17 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
                     progress=progress, y0=y0, h=h)
     sig = np.zeros((sol.t.size, len(km.signal_names)))
-    signals_at(sol.t, np.ascontiguousarray(sol.y), km.arrays, sig)
+    # contact totals per output interval: from the integrator's steps where it kept them,
+    # else from the samples
+    contacts = np.zeros((sol.t.size, len(CONTACT_TOTALS)))
+    signals_at(sol.t, np.ascontiguousarray(sol.y), km.arrays, sig,
+               contacts if sol.contacts is None else contacts[:0])
+    if sol.contacts is not None:
+        contacts[:] = sol.contacts
+    signals = pd.DataFrame(sig, columns=list(km.signal_names), copy=False)
+    signals[list(CONTACT_TOTALS)] = contacts
     result = SimulationResult(
-        t=sol.t, signals=pd.DataFrame(sig, columns=list(km.signal_names), copy=False),
+        t=sol.t, signals=signals,
         states=sol.y, state_names=km.state_names, stats={**sol.stats, "t_end": t_end, "rtol": rtol},
         config=config.to_dict())
     if sol.message is not None:

@@ -14,7 +14,7 @@ import math
 
 from numba import njit
 
-from drillstring.kernel.layout import CONTACT_RADIAL
+from drillstring.kernel.layout import CONTACT_RADIAL, W_CMAG, W_PEN
 
 
 @njit(cache=True)
@@ -28,15 +28,20 @@ def _sign(x: float) -> float:
 
 @njit(cache=True)
 def contact_effort(sx: float, sy: float, sz: float, kw: float, cw: float, law: int,
-                   out, o: int) -> None:
-    """Write the contact effort (N, inertial) for displacement ``s`` to ``out[o:o+3]``."""
+                   out, o: int) -> float:
+    """Write the contact effort (N, inertial) for displacement ``s`` to ``out[o:o+3]``.
+
+    Returns the signed penetration force k_w·(δ − c_w), negative out of contact, which
+    :func:`contact_interval` interpolates to locate contact onsets and ends within a step.
+    """
     delta = math.sqrt(sx * sx + sy * sy)
+    pen = kw * (delta - cw)
     if delta < cw or delta == 0.0:
         out[o] = 0.0
         out[o + 1] = 0.0
         out[o + 2] = 0.0
-        return
-    f = kw * (delta - cw)
+        return pen
+    f = pen
     if law == CONTACT_RADIAL:
         out[o] = f * sx / delta
         out[o + 1] = f * sy / delta
@@ -45,3 +50,39 @@ def contact_effort(sx: float, sy: float, sz: float, kw: float, cw: float, law: i
         out[o] = f * _sign(sx)
         out[o + 1] = f * _sign(sy)
         out[o + 2] = f * _sign(sz)
+    return pen
+
+
+@njit(cache=True)
+def contact_interval(wk, pen0, mag0, h: float, acc) -> None:
+    """Add one step of length ``h`` (s) to the contact totals ``acc`` over all end points.
+
+    ``acc``: impulse ∫|F| dt (N·s), time in contact (s, summed over end points), onsets
+    and peak |F| (N). ``pen0``/``mag0`` hold each end point's signed penetration force
+    and contact force magnitude at the step start (index 2·element + end) and are moved
+    to the step end, read from the right-hand side's scratch slots (``W_PEN``,
+    ``W_CMAG``) of the evaluation at the step end. The penetration is taken as linear
+    over the step, so a contact that opens or closes within it counts for the part of
+    the step it lasts (exact for a linear approach).
+    """
+    for i in range(wk.shape[0]):
+        for end in range(2):
+            e = 2 * i + end
+            a, b = pen0[e], wk[i, W_PEN, end]
+            ma, mb = mag0[e], wk[i, W_CMAG, end]
+            if a > 0.0 and b > 0.0:
+                acc[0] += 0.5 * h * (ma + mb)
+                acc[1] += h
+            elif a > 0.0:
+                part = a / (a - b)
+                acc[0] += 0.5 * part * h * ma
+                acc[1] += part * h
+            elif b > 0.0:
+                part = b / (b - a)
+                acc[0] += 0.5 * part * h * mb
+                acc[1] += part * h
+                acc[2] += 1.0
+            if mb > acc[3]:
+                acc[3] = mb
+            pen0[e] = b
+            mag0[e] = mb

@@ -57,8 +57,8 @@ MODEL_INPUTS = ("dmin", "tau", "kappa", "rho", "v")
  W_JR, W_PEN, W_CMAG) = (0, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 17, 18)
 N_SLOTS = 19
 
-#: Position of the ``aux`` scratch array in the model tuple (build_model).
-MODEL_AUX = 13
+#: Positions of the ``wk`` and ``aux`` scratch arrays in the model tuple (build_model).
+MODEL_WK, MODEL_AUX = 12, 13
 #: Row of the right-hand side's ``aux`` scratch whose first slot holds the contact
 #: signature Σ (2·i + end + 1)² over the end points in contact at the last evaluation
 #: (0 = none): the integrator refreshes its Jacobian when it changes.

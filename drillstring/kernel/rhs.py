@@ -63,9 +63,11 @@ from drillstring.kernel.layout import (
     S_V,
     S_WOB,
     W_A,
+    W_CMAG,
     W_F,
     W_M,
     W_OM,
+    W_PEN,
     W_SA,
     W_SB,
     W_VA,
@@ -115,17 +117,19 @@ def rhs(t: float, y, dy, model, sig) -> None:
             s = wk[i, W_SB] if end == 1 else wk[i, W_SA]
             vp = wk[i, W_VB] if end == 1 else wk[i, W_VA]
             fc = aux[3 + end]
-            contact_effort(s[0], s[1], s[2], kw, cw, law, fc, 0)
+            wk[i, W_PEN, end] = contact_effort(s[0], s[1], s[2], kw, cw, law, fc, 0)
             touching = fc[0] != 0.0 or fc[1] != 0.0
+            wk[i, W_CMAG, end] = 0.0
             if touching:
                 signature += (2 * i + end + 1) ** 2
+                wk[i, W_CMAG, end] = math.sqrt(fc[0] * fc[0] + fc[1] * fc[1] + fc[2] * fc[2])
             # R_WB acts always in the file (spec §12-9); optionally only during contact
             r = rwb if rwb_always or touching else 0.0
             point_load(i, -fc[0] - r * vp[0], -fc[1] - r * vp[1], -fc[2] - r * vp[2],
                        end == 1, par, wk, force, moment)
             if want:
                 o = so + 4 * end
-                sig[o] = math.sqrt(fc[0] * fc[0] + fc[1] * fc[1] + fc[2] * fc[2])
+                sig[o] = wk[i, W_CMAG, end]
                 sig[o + 1], sig[o + 2], sig[o + 3] = fc[0], fc[1], fc[2]
         if want:
             for k in range(5):

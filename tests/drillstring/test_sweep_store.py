@@ -163,10 +163,10 @@ if __name__ == "__main__":
 
 def test_killed_simulator_sweep_resumes_to_the_uninterrupted_results(tmp_path):
     # The real point function (drillstring.simulate of a StringConfig): three 0.05 s runs,
-    # then a 2 s one (~1 s of wall time) that is still running when the sweep is killed.
+    # then a 4 s one (~1.1 s of wall time) that is still running when the sweep is killed.
     from drillstring import presets
 
-    points = [{"rpm": 30.0}, {"rpm": 60.0}, {"rpm": 90.0}, {"rpm": 120.0, "t_end": 2.0}]
+    points = [{"rpm": 30.0}, {"rpm": 60.0}, {"rpm": 90.0}, {"rpm": 120.0, "t_end": 4.0}]
     base = presets.corrected(t_end=0.05, fluid="constant")
     reference = sweep(base, points=points, store=tmp_path / "reference", scheduler="serial",
                       progress=False)
