@@ -15,6 +15,11 @@ Modules: ``layout`` (parameter indices, state and signal layout),
 (band Jacobian by coloured differences and band LU); ``build`` is the
 Python side that flattens a config into the arrays.
 
+The small per-element functions (``kinematics``, ``element``, ``contact``,
+``joints``, ``topdrive``, ``fluid``) are compiled with ``inline="always"``:
+numba then inlines them into ``rhs`` at its IR level, where LLVM alone did
+not, and a right-hand side takes 5.5 µs instead of 7.7 µs (22 elements).
+
 Note: numba's cache is keyed on each function's own source file; after
 editing a kernel module delete ``drillstring/kernel/__pycache__`` so callers
 in other modules recompile.
