@@ -20,17 +20,24 @@ Methods (``method=``):
   output by cubic Hermite interpolation; steps land on the breakpoints
   (pulse edges, end of the set-point ramp). ∂f/∂t is not used (W-method).
 * ``"rosw-fixed"``: the same stepper at a fixed step ``h`` (default 4 ms)
-  without error control, the fast scheme: on 30 s of the DampingModel case
-  its case-study metrics stay within 2 % of the reference (bench/simulate.py,
-  tests/drillstring/test_simulator_cases.py). It refreshes the Jacobian every
-  :data:`FAST_JAC_EVERY` steps. Measured against the reference over 30 s
-  (metrics after 5 s; worst of hook-load, WOB and bending-moment statistics):
-  4 ms stays within 0.4 % (DM, constant fluid), 1.1 % (FD) and 1.2 % (DM with
-  the seeded random inputs, which also has contacts); 4.5 ms keeps the first
-  two within 1.3 % but not the third (bending j20 std 2.2 %, contact impulse
-  3.4 %), so the default stays 4 ms. Cheaper W-methods with the same Jacobian
-  treatment are far off: ROS2 (2 stages, L-stable) at 2 ms misses wob_std by
-  +1500 %, ROS3PRw (3 stages, R(∞) = −0.73) at 3 ms by −20 %.
+  without error control, the fast scheme. It steps at h/4 over the start-up
+  and the force pulse (:func:`fine_windows`), redoes a step in
+  :data:`FAST_EVENT_SUBSTEPS` parts when a contact opens or closes within it,
+  and refreshes the Jacobian every :data:`FAST_JAC_EVERY` steps and whenever
+  the set of end points in contact changes. Measured against the reference
+  over 30 s (metrics after 5 s; worst of the hook-load, WOB, bending-moment and
+  contact statistics; bench/simulate.py and
+  tests/drillstring/test_simulator_cases.py): 4 ms stays within 0.17 % (DM,
+  constant fluid), 0.14 % (FD) and 1.05 % (DM with the seeded random inputs,
+  which has contacts after 5 s); 5 ms within 0.53 %, 0.67 % and 1.73 %. The
+  default stays 4 ms for the margin. Without the start-up windows 4 ms missed
+  the DM wob_std by 1.7 % (the pulse's contacts land ~2 ms early and set the
+  slow lateral creep that dominates it). Cheaper W-methods with the same
+  Jacobian treatment are far off: ROS2 (2 stages, L-stable) at 2 ms misses
+  wob_std by +1500 %, ROS3PRw (3 stages, R(∞) = −0.73) at 3 ms by −20 %.
+  Every step accumulates the contact totals of its output interval (exact for
+  a penetration linear over the step), so the contact metrics do not depend
+  on the output rate.
 * ``"bdf"``: ``scipy.integrate.solve_ivp(method="BDF")`` with the compiled
   right-hand side and the compiled band Jacobian as a sparse matrix (an
   independent cross-check).
@@ -61,6 +68,9 @@ from drillstring.kernel.layout import (
     MODEL_AUX,
     MODEL_WK,
     P_BOTTOM_FRAME,
+    P_PULSE_ELEM,
+    P_PULSE_T0,
+    P_PULSE_T1,
     W_CMAG,
     W_PEN,
 )
@@ -79,6 +89,12 @@ JAC_EVERY = 60
 FAST_JAC_EVERY = 240
 #: Parts a fixed step is redone in when a contact opens or closes within it.
 FAST_EVENT_SUBSTEPS = 8
+#: The fixed step is divided by this over the start-up and the force pulse
+#: (:func:`fine_windows`).
+FAST_REFINE = 4
+#: Length (s) of the start-up window: gravity, the speed step and (in the reference) the
+#: pulse all act from rest at once (spec §12-12).
+FAST_START_UP = 0.1
 
 # ROS34PW2 (Rang & Angermann, BIT 45 (2005) 761–787): α_ij, γ_ij, b, b̂.
 _GAMMA = 0.435866521508459
@@ -157,7 +173,8 @@ def _rotate(x, pairs, c: float, s: float) -> None:
 @njit(cache=True)
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
                jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks, st, a_t, c_t, m_t, e_t, c,
-               gamma, facmax, rej_jac, pairs, spin, substeps, pen0, mag0, contacts):
+               gamma, facmax, rej_jac, pairs, spin, substeps, fine, refine, pen0, mag0,
+               contacts):
     """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k.
 
     ``contacts[k]`` accumulates the contact totals (:func:`contact_interval`) of the
@@ -181,6 +198,12 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
                 hstep = sub_end - t
         else:
             hstep = min(fixed_h, t_stop - t)
+            for w in range(fine.shape[0]):
+                # start-up and pulse windows (:func:`fine_windows`) at fixed_h / refine
+                if fine[w, 0] - 1e-9 * fixed_h <= t < fine[w, 1] - 1e-9 * fixed_h:
+                    hstep = min(fixed_h / refine, fine[w, 1] - t, t_stop - t)
+                    if fine[w, 1] - t - hstep < 1e-6 * hstep:
+                        hstep = fine[w, 1] - t
         for bp in breaks:
             if t + 1e-12 * max(1.0, abs(t)) < bp < t + hstep * (1.0 + 1e-12):
                 hstep = bp - t
@@ -282,6 +305,9 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
         tn = t + hstep
         if in_sub and abs(tn - sub_end) <= 1e-9 * fixed_h:
             tn = sub_end
+        for w in range(fine.shape[0]):
+            if abs(tn - fine[w, 1]) <= 1e-9 * fixed_h:
+                tn = fine[w, 1]
         for bp in breaks:
             if abs(tn - bp) <= 1e-12 * max(1.0, abs(bp)):
                 tn = bp
@@ -413,6 +439,27 @@ def _measure_band(km, rng_seed: int) -> tuple[int, int]:
     return kl, ku
 
 
+def fine_windows(km, h: float, t_end: float) -> np.ndarray:
+    """Windows (rows [start, end), s) where the fast scheme steps at h / :data:`FAST_REFINE`.
+
+    The start-up [0, :data:`FAST_START_UP`) and the force pulse, each widened to whole
+    steps h. They excite every mode at once; at 4 ms throughout, the 30 s DM case misses
+    the reference's wob_std by 1.7 % (the contacts the pulse causes land ~2 ms early), with
+    these windows at 1 ms by 0.2 %, for 150 more steps (2 %).
+
+    >>> from drillstring import presets
+    >>> from drillstring.kernel.build import build_model
+    >>> fine_windows(build_model(presets.reference_2022(), 30.0), 0.004, 30.0).tolist()
+    [[0.0, 0.1], [0.1, 0.2]]
+    """
+    rows = [(0.0, FAST_START_UP)]
+    if km.par[P_PULSE_ELEM] >= 0:
+        rows.append((km.par[P_PULSE_T0], km.par[P_PULSE_T1]))
+    out = [(h * math.floor(a / h + 1e-9), min(t_end, h * math.ceil(b / h - 1e-9)))
+           for a, b in rows if a < t_end]
+    return np.array(out, dtype=float).reshape(-1, 2)
+
+
 def rotation_pairs(km) -> np.ndarray:
     """(x, y) index pairs of the inertial lateral vectors (and tilt angles) of the state.
 
@@ -440,7 +487,7 @@ def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
               atol: float | None = None, output_rate: float = 100.0, progress: bool = False,
               y0: np.ndarray | None = None, h: float | None = None, jac_every: int | None = None,
               hmax: float = 0.05, facmax: float = 2.0, rej_jac: int = 2,
-              substeps: int | None = None) -> Solution:
+              substeps: int | None = None, refine: int | None = None) -> Solution:
     """Integrate the kernel model ``km`` from rest (or ``y0``) to ``t_end`` s.
 
     ``atol`` defaults to ``rtol`` (20-sim's absolute = relative tolerance);
@@ -467,14 +514,15 @@ def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
         if jac_every is None:
             jac_every = FAST_JAC_EVERY if fixed > 0.0 else JAC_EVERY
         sol = _rosw(km, y, t_out, t_end, rtol, atol, fixed, jac_every, hmax, progress, facmax,
-                    rej_jac, FAST_EVENT_SUBSTEPS if substeps is None else int(substeps))
+                    rej_jac, FAST_EVENT_SUBSTEPS if substeps is None else int(substeps),
+                    FAST_REFINE if refine is None else int(refine))
     sol.stats["wall_time"] = time.perf_counter() - start
     sol.stats["method"] = "rosw" if method == "auto" else method
     return sol
 
 
 def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, facmax,
-          rej_jac, substeps, tab=ROS34PW2) -> Solution:
+          rej_jac, substeps, refine, tab=ROS34PW2) -> Solution:
     n = km.n_states
     kl, ku = band_structure(km)
     jb = np.zeros((n, kl + ku + 1))
@@ -498,6 +546,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     y_out[0] = y
     k_out = 1
     breaks = np.array(km.breakpoints, dtype=float)
+    fine = fine_windows(km, fixed_h, t_end) if fixed_h > 0.0 and refine > 1 else np.zeros((0, 2))
     pairs = rotation_pairs(km)
     chunks = max(1, min(200, int(math.ceil(t_end / 0.1))))
     bar = None
@@ -515,7 +564,8 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
                                fixed_h, jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks,
                                st, *tab, facmax, rej_jac, pairs,
-                               int(km.lay[5]) + 2, substeps, pen0, mag0, contacts)
+                               int(km.lay[5]) + 2, substeps, fine, refine, pen0, mag0,
+                               contacts)
             if bar is not None:
                 bar.update(st[ST_T] - bar.n)
             status = int(st[ST_STATUS])

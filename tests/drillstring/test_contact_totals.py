@@ -63,15 +63,6 @@ def test_scipy_bdf_totals_come_from_the_samples_and_agree(fd):
     assert bdf["contact_peak"] == pytest.approx(ref["contact_peak"], rel=0.02)
 
 
-def test_fast_scheme_contact_totals_follow_the_reference(fd):
-    ref = simulate(fd, t_end=0.4).metrics()
-    fast = simulate(fd, t_end=0.4, method="rosw-fixed")
-    assert fast.stats["contact_steps_split"] >= 1
-    m = fast.metrics()
-    for key in ("contact_duration", "contact_impulse", "contact_peak"):
-        assert m[key] == pytest.approx(ref[key], rel=0.03), key
-
-
 def test_metrics_after_a_time_keep_only_the_intervals_after_it(fd):
     res = simulate(fd, t_end=0.4, output_rate=100.0)
     assert res.metrics(after=0.3)["contact_impulse"] == 0.0

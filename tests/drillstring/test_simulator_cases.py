@@ -87,23 +87,37 @@ FAST_METRICS = ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std", "bendi
                 "bending_moment_j13_p2p", "bending_moment_j20_std")
 
 
-@pytest.mark.parametrize("case", ["dm30", "fd30"])
+@pytest.fixture(scope="module")
+def dm30_noise():
+    """DampingModel with the reference's seeded |interpolated uniform noise| inputs (§8.1)."""
+    return simulate(presets.reference_2022(), t_end=30.0)
+
+
+CASE_CONFIGS = {
+    "dm30": lambda: presets.reference_2022(fluid="constant"),
+    "fd30": lambda: presets.reference_2022(damping=10000.0, drag=None, buoyancy=False,
+                                           fluid="constant"),
+    "dm30_noise": presets.reference_2022,
+}
+
+
+@pytest.mark.parametrize("case", list(CASE_CONFIGS))
 def test_fast_scheme_reproduces_the_case_study_metrics(case, request):
     # the fixed-step fast scheme (default step) against the error-controlled reference over
-    # 30 s: every case-study metric within 2 % (the issue's acceptance bound). Contacts have
-    # died out after 5 s (count and impulse 0 in both), so the check rests on the hook-load,
-    # WOB and bending-moment statistics, which must be non-zero for the comparison to mean
-    # anything
+    # 30 s: every case-study metric within 2 % (the issue's acceptance bound). With constant
+    # inputs the contacts have died out after 5 s (count and impulse 0 in both), so there
+    # the check rests on the hook-load, WOB and bending-moment statistics, which must be
+    # non-zero for the comparison to mean anything; the random inputs keep 4 contacts
     ref = request.getfixturevalue(case)
-    cfg = presets.reference_2022(fluid="constant") if case == "dm30" else \
-        presets.reference_2022(damping=10000.0, drag=None, buoyancy=False, fluid="constant")
-    fast = simulate(cfg, t_end=30.0, method="rosw-fixed")
+    fast = simulate(CASE_CONFIGS[case](), t_end=30.0, method="rosw-fixed")
     ref_m, fast_m = ref.metrics(after=5.0), fast.metrics(after=5.0)
     for key in FAST_METRICS:
         assert ref_m[key] > 0.0, key
         assert fast_m[key] == pytest.approx(ref_m[key], rel=0.02), key
     assert fast_m["contact_count"] == ref_m["contact_count"]
-    assert fast_m["contact_impulse"] == pytest.approx(ref_m["contact_impulse"], rel=0.02, abs=1e-9)
+    assert (ref_m["contact_count"] > 0) == (case == "dm30_noise")
+    for key in ("contact_impulse", "contact_duration", "contact_peak"):
+        assert fast_m[key] == pytest.approx(ref_m[key], rel=0.02, abs=1e-9), key
 
 
 @pytest.mark.slow
