@@ -1,8 +1,9 @@
-"""Figures of the case-study report (matplotlib, Agg backend, saved as PNG).
+"""Figures of the case-study report (matplotlib, saved as PNG).
 
 Each function takes the stage files' contents, writes the PNG and returns the
-(still open) matplotlib Figure, which the HTML report embeds; the report
-closes it.
+matplotlib Figure, which the HTML report embeds. The figures are plain
+:class:`matplotlib.figure.Figure` objects built without pyplot, so the user's
+backend and pyplot's figure list are left alone.
 Figs. 19 and 20 of the paper compare the joint bending moment and the
 apparent weight of the string, fixed damping vs the damping model; the
 functions here draw the same comparison for every simulated speed.
@@ -21,13 +22,12 @@ COLORS = {"fixed": "tab:red", "model": "tab:blue"}
 LABELS = {"fixed": "fixed damping R = 10,000 N·s/m", "model": "refitted ζ model + drag + buoyancy"}
 
 
-def _plt():
-    import matplotlib
+def _subplots(nrows: int, ncols: int, figsize: tuple[float, float], **kw):
+    """(figure, axes) like ``pyplot.subplots``, without pyplot."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(nrows, ncols, **kw)
 
 
 def save_png(fig, path: Path):
@@ -38,8 +38,7 @@ def save_png(fig, path: Path):
 
 def design_figure(design: pd.DataFrame, path: Path):
     """Two projections of the design, CCD block vs optimal augmentation."""
-    plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    fig, axes = _subplots(1, 2, figsize=(9, 3.8))
     for block, part in design.groupby("block"):
         label = "CCD" if block == 1 else f"block {block} (D-optimal augmentation)"
         for ax, (x, y) in zip(axes, (("dmin", "tau"), ("rho", "v"))):
@@ -59,9 +58,8 @@ def design_figure(design: pd.DataFrame, path: Path):
 def zeta_fit_figure(responses: pd.DataFrame, predicted: np.ndarray, truth: pd.DataFrame | None,
                     path: Path):
     """Refitted ζ vs the decay estimates (and the estimates vs the lab's truth when known)."""
-    plt = _plt()
     panels = 2 if truth is not None else 1
-    fig, axes = plt.subplots(1, panels, figsize=(4.5 * panels, 4), squeeze=False)
+    fig, axes = _subplots(1, panels, figsize=(4.5 * panels, 4), squeeze=False)
     y = responses["zeta_percent"].to_numpy()
     ax = axes[0, 0]
     ax.scatter(y, predicted, s=14)
@@ -88,9 +86,8 @@ def zeta_fit_figure(responses: pd.DataFrame, predicted: np.ndarray, truth: pd.Da
 def comparison_figure(runs: dict[tuple[str, float], pd.DataFrame], signal: str, ylabel: str,
                       title: str, path: Path):
     """One panel per speed: ``signal`` over time, fixed damping vs the model (Fig. 19/20 style)."""
-    plt = _plt()
     speeds = sorted({rpm for _, rpm in runs})
-    fig, axes = plt.subplots(len(speeds), 1, figsize=(8, 2.3 * len(speeds)), sharex=True,
+    fig, axes = _subplots(len(speeds), 1, figsize=(8, 2.3 * len(speeds)), sharex=True,
                              squeeze=False)
     for ax, rpm in zip(axes[:, 0], speeds):
         for case in ("fixed", "model"):
@@ -109,8 +106,7 @@ def comparison_figure(runs: dict[tuple[str, float], pd.DataFrame], signal: str, 
 
 def metrics_figure(metrics: pd.DataFrame, fluctuation: str, interaction: str, path: Path):
     """Bending-moment fluctuation, contact onsets and WOB against rotary speed."""
-    plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
+    fig, axes = _subplots(1, 3, figsize=(12, 3.6))
     for case, part in metrics.groupby("case"):
         part = part.sort_values("rpm")
         kw = {"color": COLORS.get(case), "marker": "o", "label": LABELS.get(case, case)}

@@ -285,13 +285,6 @@ def write_report(out: str | Path, force: bool = False) -> Path:
                 if p.exists()]
     if existing and not force:
         raise RsmError(f"{existing[0]} exists; pass --force to overwrite the report")
-    import matplotlib.pyplot as plt
-
     blocks = build_blocks(out)
-    try:
-        write_text_atomic(out / "report.md", to_markdown(blocks), force=force)
-        return write_text_atomic(out / "report.html", to_html(blocks), force=force)
-    finally:
-        for block in blocks:
-            if block[0] == "figure":
-                plt.close(block[3])
+    write_text_atomic(out / "report.md", to_markdown(blocks), force=force)
+    return write_text_atomic(out / "report.html", to_html(blocks), force=force)

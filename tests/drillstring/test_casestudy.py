@@ -311,7 +311,9 @@ def test_quick_report_states_that_the_run_is_too_short(quick):
 def test_end_point_reach_is_where_contact_begins():
     # Spec §5: contact where δ = |s_P| (x–y) ≥ c_w = r_w − r_p,o = 0.05555 m, force
     # k_w·(δ − c_w) on each component of the sign vector, so |F| = √3·k_w·(δ − c_w).
-    # At 120 rpm the reference string touches within 2 s; at its peak the two must agree.
+    # At 120 rpm the reference string touches within 2 s; at its peak the two must agree on
+    # the output samples the reach is computed from (the metric's peak comes from every
+    # integrator step, so it is at least the sampled one).
     from drillstring import presets, simulate
     from drillstring.casestudy.simulations import TRANSIENT_S, clearance_m, end_displacement_max
     from drillstring.config import apply_overrides
@@ -321,10 +323,13 @@ def test_end_point_reach_is_where_contact_begins():
     result = simulate(config)
     assert clearance_m(config) == pytest.approx(0.05555, abs=1e-12)
     reach = end_displacement_max(result, config.geometry.length / 2)
-    peak = result.metrics(after=TRANSIENT_S)["contact_peak"]
+    late = result.signals[result.t >= TRANSIENT_S]
+    peak = max(float(late[c].max()) for c in late.columns
+               if c.startswith("contact_force_e") and c.count("_") == 3)
     assert peak > 0
     assert peak == pytest.approx(np.sqrt(3) * config.contact.stiffness
                                  * (reach - clearance_m(config)), rel=1e-3)
+    assert result.metrics(after=TRANSIENT_S)["contact_peak"] >= 0.999 * peak
 
 
 def test_quick_metrics_show_no_contact_short_of_the_clearance(quick):
