@@ -434,9 +434,18 @@ def _is_client(obj: Any) -> bool:
 
 def _run_in_store(planned, store, identity, point, scheduler, workers, resume, force, series,
                   progress) -> SweepResult:
-    from drillstring.sweep.store import SweepStore, config_key
+    from drillstring.sweep.store import SweepStore
 
     the_store = SweepStore(store, identity)
+    with the_store.lock():
+        return _run_locked(the_store, planned, point, scheduler, workers, resume, force, series,
+                           progress)
+
+
+def _run_locked(the_store, planned, point, scheduler, workers, resume, force, series,
+                progress) -> SweepResult:
+    from drillstring.sweep.store import config_key
+
     wanted: dict[str, tuple[Point, Any]] = {}
     for params, cfg in planned:
         wanted.setdefault(config_key(cfg), (params, cfg))

@@ -6,6 +6,7 @@ Layout of a store directory::
     points/<key>.parquet    one row per point: status, error, metrics, parameters, config
     series/<key>.parquet    the point's time series (only when the sweep asked for them)
     index.parquet           all point rows in one table (rebuilt; the point files are the truth)
+    sweep.lock              while a sweep runs: its host and process id (:meth:`SweepStore.lock`)
 
 ``key`` is the SHA-256 of the point's full canonical configuration
 (``StringConfig.to_dict()`` as sorted, compact JSON), so the same
@@ -23,11 +24,14 @@ True
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import io
 import json
 import os
-from collections.abc import Mapping
+import socket
+import time
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -77,6 +81,28 @@ def config_key(config: Any) -> str:
     return hashlib.sha256(canonical_json(config_dict(config)).encode()).hexdigest()
 
 
+def _lock_owner(path: Path) -> dict | None:
+    """The lock file's owner, or None if it is unreadable (being written, or garbage)."""
+    try:
+        owner = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return owner if isinstance(owner, dict) else None
+
+
+def _gone(owner: Mapping[str, Any]) -> bool:
+    """True when the lock's process is known to have ended (same host, no such pid)."""
+    if owner.get("host") != socket.gethostname() or not isinstance(owner.get("pid"), int):
+        return False
+    try:
+        os.kill(owner["pid"], 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        return False
+    return False
+
+
 def _parquet_bytes(frame: pd.DataFrame) -> bytes:
     buf = io.BytesIO()
     frame.to_parquet(buf, index=False)
@@ -122,6 +148,39 @@ class SweepStore:
         else:
             write_text_atomic(meta_path, json.dumps({"schema": SCHEMA_ID, "point": point}) + "\n")
         (self.path / "points").mkdir(exist_ok=True)
+
+    @contextlib.contextmanager
+    def lock(self) -> Iterator[Path]:
+        """Hold ``sweep.lock`` while a sweep runs, so two sweeps never share a store.
+
+        The file is created exclusively and names the host and process; a lock left by a
+        process of this host that no longer runs (a killed sweep) is taken over, any other
+        is refused with a message naming its owner.
+        """
+        path = self.path / "sweep.lock"
+        me = {"host": socket.gethostname(), "pid": os.getpid(), "started": time.time()}
+        for _ in range(2):
+            try:
+                fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                owner = _lock_owner(path)
+                if owner is not None and not _gone(owner):
+                    raise SimulationError(
+                        f"{self.path}: another sweep is using this store (host "
+                        f"{owner.get('host')!r}, pid {owner.get('pid')}, started "
+                        f"{time.ctime(owner.get('started', 0))}); wait for it to finish, or "
+                        f"delete {path} if that process is gone") from None
+                path.unlink(missing_ok=True)
+                continue
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                json.dump(me, fh)
+            break
+        else:
+            raise SimulationError(f"{path}: could not take the store's lock; retry")
+        try:
+            yield path
+        finally:
+            path.unlink(missing_ok=True)
 
     def point_file(self, key: str) -> Path:
         return self.path / "points" / f"{key}.parquet"

@@ -201,3 +201,32 @@ def test_sweep_result_prints_readably(tmp_path):
     assert len(lines) == 11 and "DataFrame" not in text and " at 0x" not in text
     # Resonance row: e / (2 zeta) = 10 mm at zeta 0.05 (simulation-notes.md §5.7).
     assert lines[9].split()[:4] == ["ok", "120", "0.05", "0.01"]
+
+
+def test_two_sweeps_never_share_a_store(tmp_path):
+    store = SweepStore(tmp_path / "s", "sweep_physics:imbalance_response")
+    with store.lock() as lock:
+        assert lock.exists() and str(os.getpid()) in lock.read_text()
+        with pytest.raises(SimulationError, match="another sweep is using this store"):
+            sweep(BASE, grid={"rpm": [60]}, point=imbalance_response, store=tmp_path / "s",
+                  scheduler="serial", progress=False)
+    assert not lock.exists()
+    res = sweep(BASE, grid={"rpm": [60]}, point=imbalance_response, store=tmp_path / "s",
+                scheduler="serial", progress=False)
+    assert res.summary.succeeded == 1 and not lock.exists()
+
+
+def test_lock_of_a_killed_sweep_is_taken_over(tmp_path):
+    import json
+    import socket
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    store = SweepStore(tmp_path / "s", "sweep_physics:imbalance_response")
+    (tmp_path / "s" / "sweep.lock").write_text(
+        json.dumps({"host": socket.gethostname(), "pid": dead.pid, "started": 0.0}))
+    res = sweep(BASE, grid={"rpm": [60]}, point=imbalance_response, store=tmp_path / "s",
+                scheduler="serial", progress=False)
+    assert res.summary.succeeded == 1
+    assert not (tmp_path / "s" / "sweep.lock").exists()
+    assert store.keys() == set(res.frame["point_id"])
