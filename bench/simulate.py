@@ -12,7 +12,8 @@ excluded by a warm-up run) of
 * the fast scheme (the same stepper at fixed steps), with the largest
   relative difference of the case-study metrics against the reference.
 
-Usage: ``python bench/simulate.py [--t-end 30] [--baseline-t-end 30] [--steps 2e-3,4e-3]``.
+Usage: ``python bench/simulate.py [--t-end 30] [--baseline-t-end 30] [--steps 2e-3,4e-3]
+[--fluid constant|noise] [--repeat 5]``.
 Timings depend on the machine's load (printed before and after); the best and the median
 of ``--repeat`` runs are reported.
 
@@ -34,7 +35,8 @@ from drillstring import SimulationError, presets, simulate
 #: Case-study metrics compared between the fast scheme and the reference (SimulationResult.metrics).
 METRICS = ("hook_load_mean", "hook_load_std", "wob_mean", "wob_std", "bending_moment_j5_std",
            "bending_moment_j10_std", "bending_moment_j10_p2p", "bending_moment_j13_std",
-           "bending_moment_j13_p2p", "bending_moment_j20_std", "contact_count", "contact_impulse")
+           "bending_moment_j13_p2p", "bending_moment_j20_std", "contact_count", "contact_impulse",
+           "contact_duration", "contact_peak")
 
 
 def timed(config, t_end, repeat, **kw):
@@ -92,21 +94,25 @@ def main() -> None:
                     help="fixed steps (s) of the fast scheme, comma separated")
     ap.add_argument("--after", type=float, default=5.0, help="metrics from this time on (s)")
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--fluid", choices=("constant", "noise"), default="constant",
+                    help="fluid inputs: the constant case (the benchmark) or the reference's "
+                         "seeded random inputs (contacts after 5 s)")
     ap.add_argument("--cases", metavar="DIR",
                     help="run the four reference cases into DIR instead of the benchmark")
     args = ap.parse_args()
     if args.cases:
         reference_cases(args.cases)
         return
-    cfg = presets.reference_2022(fluid="constant")
+    cfg = presets.reference_2022(fluid=args.fluid)
     simulate(cfg, t_end=0.05)
     simulate(cfg, t_end=0.05, method="rosw-fixed", h=1e-3)
     print(f"load average (1, 5, 15 min) before: {load()}; {os.cpu_count()} cores; "
           f"best and median of {args.repeat} runs")
     wall, median, ref = timed(cfg, args.t_end, args.repeat)
     m_ref = ref.metrics(after=args.after)
-    print(f"case: reference-2022 DampingModel, constant fluid (tau=5 Pa, kappa=1, rho=1000, "
-          f"v=0.75), {args.t_end:g} s")
+    fluid = "constant fluid (tau=5 Pa, kappa=1, rho=1000, v=0.75)" if args.fluid == "constant" \
+        else "the reference's seeded random fluid inputs"
+    print(f"case: reference-2022 DampingModel, {fluid}, {args.t_end:g} s")
     print(f"reference rosw rtol=1e-5: wall {wall:.2f} s (median {median:.2f} s), real-time "
           f"factor {args.t_end / wall:.1f} (median {args.t_end / median:.1f}), "
           f"{ref.stats['steps']} steps, {ref.stats['rejected']} rejected, "
@@ -135,8 +141,10 @@ def main() -> None:
         name, diff = worst_difference(m_ref, fast.metrics(after=args.after))
         print(f"fast rosw-fixed h={h:g} s: wall {wall_fast:.2f} s (median {median_fast:.2f} s), "
               f"real-time factor {args.t_end / wall_fast:.1f} (median "
-              f"{args.t_end / median_fast:.1f}), {wall / wall_fast:.1f}x the reference; worst "
-              f"metric difference {100 * diff:.2f} % ({name})")
+              f"{args.t_end / median_fast:.1f}), {wall / wall_fast:.1f}x the reference, "
+              f"{fast.stats['steps']} steps, {fast.stats['jacobians']} Jacobians, "
+              f"{fast.stats['contact_steps_split']} contact steps split; worst metric "
+              f"difference {100 * diff:.2f} % ({name})")
     print("reference metrics:", {k: round(m_ref[k], 3) for k in METRICS})
     zero = [k for k in METRICS if m_ref[k] == 0.0]
     if zero:
