@@ -141,7 +141,7 @@ _K0, _Y, _F, _YN, _YT, _FT, _F1 = 0, 4, 5, 6, 7, 8, 9
 N_BUF = 10
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _first_non_finite(a, b) -> int:
     """First index where ``a`` or ``b`` is NaN/Inf, −1 if none."""
     for i in range(a.shape[0]):
@@ -150,7 +150,7 @@ def _first_non_finite(a, b) -> int:
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _runaway(lay, y) -> int:
     n = lay[0]
     for i in range(n):
@@ -161,7 +161,7 @@ def _runaway(lay, y) -> int:
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rotate(x, pairs, c: float, s: float) -> None:
     for k in range(pairs.shape[0]):
         i, j = pairs[k, 0], pairs[k, 1]
@@ -170,7 +170,7 @@ def _rotate(x, pairs, c: float, s: float) -> None:
         x[j] = s * xi + c * xj
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
                jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks, st, a_t, c_t, m_t, e_t, c,
                gamma, facmax, rej_jac, pairs, spin, substeps, fine, refine, pen0, mag0,
@@ -357,7 +357,7 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
     return k_out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def signals_at(t_out, y_out, model, sig_out, contacts) -> None:
     """Derived signals at every output sample.
 
@@ -379,7 +379,7 @@ def signals_at(t_out, y_out, model, sig_out, contacts) -> None:
             contact_interval(wk, pen0, mag0, t_out[k] - t_out[k - 1], contacts[k])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _contact_start(wk, pen0, mag0) -> None:
     for i in range(wk.shape[0]):
         for end in range(2):

@@ -56,7 +56,7 @@ from drillstring.kernel.rhs import rhs
 GROWTH_LIMIT = 1.0e4
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_jacobian(t: float, y, f0, model, kl: int, ku: int, jb, ytmp, ftmp, empty) -> int:
     """Fill ``jb`` with ∂f/∂y at (t, y) given f0 = f(t, y); returns the rhs evaluations used."""
     n = y.shape[0]
@@ -75,7 +75,7 @@ def band_jacobian(t: float, y, f0, model, kl: int, ku: int, jb, ytmp, ftmp, empt
     return min(width, n)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext,
                 threshold: float = 1.0) -> bool:
     """LU-factor W = I − scale·J into ``ab``/``piv``; False if W is singular.
@@ -163,7 +163,7 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext,
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_lu(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext, u) -> int:
     """Factor W = I − scale·J (module docstring): 0 with diagonal pivots, 1 with partial
     pivoting, −1 if W is singular. ``u`` is a work vector of length n.
@@ -176,7 +176,7 @@ def band_lu(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext, u) -> int:
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_growth(jb, scale: float, kl: int, ku: int, ab, ext, u) -> float:
     """‖|L|·|U|‖∞/‖W‖∞ of the factors in ``ab`` (inf if not finite; ``u``: work, length n).
 
@@ -205,7 +205,7 @@ def band_growth(jb, scale: float, kl: int, ku: int, ab, ext, u) -> float:
     return growth if math.isfinite(growth) else math.inf
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_solve(ab, piv, lm, uc, ext, kl: int, b) -> None:
     """Solve W·x = b in place with the factors of :func:`band_factor` (column-oriented)."""
     n = b.shape[0]

@@ -17,7 +17,7 @@ from numba import njit
 from drillstring.kernel.layout import CONTACT_RADIAL, W_CMAG, W_PEN
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _sign(x: float) -> float:
     if x > 0.0:
         return 1.0
@@ -26,7 +26,7 @@ def _sign(x: float) -> float:
     return 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def contact_effort(sx: float, sy: float, sz: float, kw: float, cw: float, law: int,
                    out, o: int) -> float:
     """Write the contact effort (N, inertial) for displacement ``s`` to ``out[o:o+3]``.
@@ -53,7 +53,7 @@ def contact_effort(sx: float, sy: float, sz: float, kw: float, cw: float, law: i
     return pen
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def contact_interval(wk, pen0, mag0, h: float, acc) -> None:
     """Add one step of length ``h`` (s) to the contact totals ``acc`` over all end points.
 

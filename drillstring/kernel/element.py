@@ -53,7 +53,7 @@ from drillstring.kernel.layout import (
 )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def kinematics(i: int, y, dy, eo: int, ho: int, par, omega_top, wk) -> None:
     """Fill element ``i``'s scratch slots and write Θ̇ and Ẋ_G into ``dy``."""
     m, half = par[P_M], 0.5 * par[P_L]
@@ -91,7 +91,7 @@ def kinematics(i: int, y, dy, eo: int, ho: int, par, omega_top, wk) -> None:
         dy[eo + 6 + c] = vg[c]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def gaps(x: float, y: float, par) -> tuple[float, float]:
     """(d_min,x, d_min,y) in m: the file's signed gaps or the radial gap twice (spec §8.2)."""
     clearance = par[P_FLUID_CLEARANCE]
@@ -120,7 +120,7 @@ def axial_drag(d: float, tau: float, kappa: float, rho: float, v: float, par, ex
     return drag_at(d, par, red, mpar)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def damping_at(d: float, par, red, mpar) -> float:
     """:func:`damping_coefficient` from the model reduced to the current fluid inputs.
 
@@ -133,7 +133,7 @@ def damping_at(d: float, par, red, mpar) -> float:
     return floor if r < floor else r
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _damping_unfloored(d: float, par, red, mpar) -> float:
     """R (N·s/m) as the fixed value, fixed ζ or model gives it, before the floor."""
     mode = int(par[P_DAMP_MODE])
@@ -152,7 +152,7 @@ def _damping_unfloored(d: float, par, red, mpar) -> float:
     return math.nan
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def drag_at(d: float, par, red, mpar) -> float:
     """:func:`axial_drag` from the model reduced to the current fluid inputs."""
     if int(par[P_DRAG_MODE]) != DRAG_MODEL:
@@ -167,7 +167,7 @@ def drag_at(d: float, par, red, mpar) -> float:
     return f
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def field_forces(y, eo: int, rho: float, par, dm_red, dm_p, dr_red, dr_p, force,
                  diag) -> None:
     """Weight − buoyancy − drag and the lateral fluid damper at G, added to ``force``.
@@ -188,7 +188,7 @@ def field_forces(y, eo: int, rho: float, par, dm_red, dm_p, dr_red, dr_p, force,
     diag[0], diag[1], diag[2], diag[3], diag[4] = dx, dyy, rx, ry, fa
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def point_load(i: int, f0: float, f1: float, f2: float, at_b: bool, par, wk, force,
                moment) -> None:
     """Add an inertial force at end A or B: to ``force`` and its moment (body) to ``moment``."""

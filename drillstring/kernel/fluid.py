@@ -21,7 +21,7 @@ from numba import njit
 from drillstring.kernel.layout import M_K, M_LAM, M_SCALE, M_TRANSFORM
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def fluid_input(t: float, times, values, count, take_abs, k: int) -> float:
     """Input ``k`` (0 τ, 1 κ, 2 ρ, 3 v) at time ``t``, held constant outside its knots."""
     n = count[k]
@@ -44,7 +44,7 @@ def fluid_input(t: float, times, values, count, take_abs, k: int) -> float:
     return x
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def reduce_in_d(exps, coefs, mpar, tau: float, kappa: float, rho: float, v: float,
                 red) -> None:
     """The polynomial as one in d_min: ``red[p]`` = Σ of its terms with d_min^p, d_min = 1.
@@ -72,7 +72,7 @@ def reduce_in_d(exps, coefs, mpar, tau: float, kappa: float, rho: float, v: floa
         red[exps[r, 0]] += term
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def poly_in_d(red, mpar, d: float) -> float:
     """The reduced polynomial of :func:`reduce_in_d` at the SI d_min (Horner)."""
     x0 = d * mpar[M_SCALE]
@@ -87,7 +87,7 @@ def d_degree(exps) -> int:
     return int(exps[:, 0].max()) if exps.shape[0] else 0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def back_transform(w: float, mpar) -> float:
     """Response from the transformed scale (``1/w² − k`` for the inverse square root)."""
     code = int(mpar[M_TRANSFORM])
@@ -110,7 +110,7 @@ def back_transform(w: float, mpar) -> float:
     return z - k
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def beyond_pole(w: float, mpar) -> bool:
     """True when an inverse-type transform's polynomial is at or past its pole (w ≤ 0)."""
     code = int(mpar[M_TRANSFORM])

@@ -33,7 +33,7 @@ from drillstring.kernel.layout import (
 )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def joint(j: int, y, dy, jo: int, par, wk, sig, so: int) -> None:
     """Rates of joint ``j``'s states and its loads on both elements (``so`` < 0: no signals)."""
     u, lo = j, j + 1

@@ -12,7 +12,7 @@ import math
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def rotation(phi: float, theta: float, psi: float, a) -> None:
     """Fill the 3×3 array ``a`` with A(φ, θ, ψ) (body → inertial)."""
     cf, sf = math.cos(phi), math.sin(phi)
@@ -29,7 +29,7 @@ def rotation(phi: float, theta: float, psi: float, a) -> None:
     a[2, 2] = cf * ct
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def angle_rates(theta: float, psi: float, wx: float, wy: float, wz: float, out, o: int) -> None:
     """Θ̇ = B(θ, ψ)·ω written to ``out[o:o+3]`` (singular only at θ = ±90°)."""
     ct, tt = math.cos(theta), math.tan(theta)
@@ -39,7 +39,7 @@ def angle_rates(theta: float, psi: float, wx: float, wy: float, wz: float, out, 
     out[o + 2] = -cp * tt * wx + sp * tt * wy + wz
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def mat_vec(a, x0: float, x1: float, x2: float, out, o: int) -> None:
     """``out[o:o+3] = a @ x``."""
     out[o] = a[0, 0] * x0 + a[0, 1] * x1 + a[0, 2] * x2
@@ -47,7 +47,7 @@ def mat_vec(a, x0: float, x1: float, x2: float, out, o: int) -> None:
     out[o + 2] = a[2, 0] * x0 + a[2, 1] * x1 + a[2, 2] * x2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def mat_t_vec(a, x0: float, x1: float, x2: float, out, o: int) -> None:
     """``out[o:o+3] = a.T @ x`` (inertial → body for a rotation matrix)."""
     out[o] = a[0, 0] * x0 + a[1, 0] * x1 + a[2, 0] * x2
@@ -55,7 +55,7 @@ def mat_t_vec(a, x0: float, x1: float, x2: float, out, o: int) -> None:
     out[o + 2] = a[0, 2] * x0 + a[1, 2] * x1 + a[2, 2] * x2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def cross_add(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float, scale: float,
               out, o: int) -> None:
     """``out[o:o+3] += scale · (a × b)``."""

@@ -78,7 +78,7 @@ from drillstring.kernel.layout import (
 from drillstring.kernel.topdrive import top_drive
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rhs(t: float, y, dy, model, sig) -> None:
     """Write ẏ into ``dy`` (and the signals into ``sig`` when it is not empty)."""
     (par, lay, fl_t, fl_v, fl_n, fl_abs, dm_e, dm_c, dm_p, dr_e, dr_c, dr_p, wk, aux) = model
@@ -160,7 +160,7 @@ def rhs(t: float, y, dy, model, sig) -> None:
         _top_signals(y, t, tau, kappa, rho, v, pulse_on, par, lay, wk, aux, sig)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _supports(y, dy, n: int, bot: int, par, wk, sig, want: bool) -> None:
     """Top support (inertial, at element 1's A) and bottom support (element n's B)."""
     ktop, rtop = par[P_KTOP], par[P_RTOP]
@@ -193,7 +193,7 @@ def _supports(y, dy, n: int, bot: int, par, wk, sig, want: bool) -> None:
         sig[S_WOB] = kbot * y[bot + 2]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _unbalance(y, dy, e: int, unb: int, par, wk) -> None:
     """Point mass on a stiff spring-damper at r_C of element ``e`` (spec §7.2), body frame."""
     mu, ku, ru = par[P_MU], par[P_KU], par[P_RU]
@@ -221,7 +221,7 @@ def _unbalance(y, dy, e: int, unb: int, par, wk) -> None:
     cross_add(rc0, rc1, rc2, e0, e1, e2, -1.0, wk[e, W_M], 0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _top_signals(y, t, tau, kappa, rho, v, pulse_on, par, lay, wk, aux, sig) -> None:
     """Fluid inputs, pulse, top speed/angle and the top-drive torque (MSe1 flow)."""
     sig[S_TAU], sig[S_KAPPA], sig[S_RHO], sig[S_V] = tau, kappa, rho, v

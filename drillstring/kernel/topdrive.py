@@ -15,7 +15,7 @@ from numba import njit
 from drillstring.kernel.layout import P_BETA, P_KP, P_RAMP, P_TD, P_TI, P_WSET
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def set_point(t: float, par) -> tuple[float, float]:
     """(ω_set,z, dω_set,z/dt) at time ``t`` in rad/s and rad/s²."""
     w = par[P_WSET]
@@ -25,7 +25,7 @@ def set_point(t: float, par) -> tuple[float, float]:
     return w, 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def top_drive(t: float, y, dy, pid: int, par, omega, omega_dot) -> None:
     """Imposed ω₁ and dω₁/dt (3 each, body frame) and the PID state rates into ``dy``."""
     kp, beta, td, ti = par[P_KP], par[P_BETA], par[P_TD], par[P_TI]
