@@ -61,7 +61,7 @@ import numpy as np
 from numba import njit
 
 from drillstring.errors import SimulationError
-from drillstring.kernel.banded import band_jacobian, band_lu, band_solve
+from drillstring.kernel.banded import band_jacobian, band_lu, band_solve, band_storage
 from drillstring.kernel.contact import contact_interval
 from drillstring.kernel.layout import (
     AUX_CONTACTS,
@@ -172,7 +172,7 @@ def _rotate(x, pairs, c: float, s: float) -> None:
 
 @njit(cache=True, error_model="numpy")
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
-               jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks, st, a_t, c_t, m_t, e_t, c,
+               jac_every, kl, ku, jb, lu, buf, breaks, st, a_t, c_t, m_t, e_t, c,
                gamma, facmax, rej_jac, pairs, spin, substeps, fine, refine, pen0, mag0,
                contacts):
     """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k.
@@ -216,11 +216,11 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
             st[ST_PSI_J] = y[spin]
         ratio = st[ST_HW] / hstep
         if ratio < 0.8 or ratio > 1.25:
-            lu = band_lu(jb, gamma * hstep, kl, ku, ab, piv, lm, uc, ext, buf[_YT])
-            if lu < 0:
+            how = band_lu(jb, gamma * hstep, lu, buf[_YT])
+            if how < 0:
                 st[ST_STATUS] = SINGULAR
                 break
-            st[ST_PIVOTED] += lu
+            st[ST_PIVOTED] += how
             st[ST_HW] = hstep
             st[ST_LU] += 1
         # the Jacobian of a string spun by Δψ since it was formed, by rotational symmetry
@@ -255,7 +255,7 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
                 for i in range(n):
                     us[i] = gamma * (hstep * fs[i] + us[i])
             _rotate(us, pairs, rot_c, -rot_s)
-            band_solve(ab, piv, lm, uc, ext, kl, us)
+            band_solve(lu, us)
             _rotate(us, pairs, rot_c, rot_s)
         yn = buf[_YN]
         en = 0.0
@@ -526,11 +526,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     n = km.n_states
     kl, ku = band_structure(km)
     jb = np.zeros((n, kl + ku + 1))
-    ab = np.zeros((n, 2 * kl + ku + 1))
-    piv = np.zeros(n, np.int64)
-    lm = np.zeros((n, max(kl, 1)))
-    uc = np.zeros((n, max(kl + ku, 1)))
-    ext = np.zeros((n, 3), np.int64)
+    lu = band_storage(n, kl, ku)
     buf = np.zeros((N_BUF, n))
     st = np.zeros(N_ST)
     st[ST_H] = 1e-5 if fixed_h <= 0 else fixed_h
@@ -562,7 +558,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
                 # chunk ends on the step grid: a clipped step would cost two refactorizations
                 t_stop = min(t_end, math.ceil(t_stop / fixed_h - 1e-9) * fixed_h)
             k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
-                               fixed_h, jac_every, kl, ku, jb, ab, piv, lm, uc, ext, buf, breaks,
+                               fixed_h, jac_every, kl, ku, jb, lu, buf, breaks,
                                st, *tab, facmax, rej_jac, pairs,
                                int(km.lay[5]) + 2, substeps, fine, refine, pen0, mag0,
                                contacts)

@@ -14,13 +14,12 @@ Pivoting: :func:`band_lu` first factors with the diagonal pivots (threshold
 pivoting with threshold 0, as sparse direct solvers do when the matrix allows it)
 and accepts the factors when their growth bounds the backward error well
 (:func:`band_growth` at most :data:`GROWTH_LIMIT`), else refactors with partial
-pivoting. The
-iteration matrix W = I − γh·J of the mechanical model pairs each position with
-its momentum, [[1, −γh/m], [γh·k, 1]], whose elimination without interchanges
-has the Schur complement 1 + γ²h²·k/m ≥ 1: no growth (the DM case at h = 4 ms:
-growth 1.0). Partial pivoting swaps those rows (223 of 402 there) and doubles
-the fill of U; without it a solve takes 7 µs instead of 12 µs with the same
-residual (~1e-16).
+pivoting. The iteration matrix W = I − γh·J of the mechanical model pairs each
+position with its momentum, [[1, −γh/m], [γh·k, 1]], whose elimination without
+interchanges has the Schur complement 1 + γ²h²·k/m ≥ 1: no growth (the DM case
+at h = 4 ms: growth 1.0). Partial pivoting swaps those rows (223 of 402 there)
+and doubles the fill of U; without it, and with no permutation to apply, a
+solve takes ~6.7 µs instead of ~12 µs with the same residual (~1e-16).
 
 Examples
 --------
@@ -32,12 +31,11 @@ Examples
 ...     for d in range(3):
 ...         if 0 <= i + d - kl < 3:
 ...             jb[i, d] = j[i, i + d - kl]
->>> ab, piv = np.zeros((3, 4)), np.zeros(3, np.int64)
->>> lm, uc, ext = np.zeros((3, 1)), np.zeros((3, 2)), np.zeros((3, 3), np.int64)
->>> band_lu(jb, 0.1, kl, ku, ab, piv, lm, uc, ext, np.zeros(3))
+>>> lu = band_storage(3, kl, ku)
+>>> band_lu(jb, 0.1, lu, np.zeros(3))
 0
 >>> b = np.array([1.0, 2.0, 3.0])
->>> band_solve(ab, piv, lm, uc, ext, kl, b)
+>>> band_solve(lu, b)
 >>> bool(np.allclose((np.eye(3) - 0.1 * j) @ b, [1.0, 2.0, 3.0]))
 True
 """
@@ -45,7 +43,9 @@ True
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
+import numpy as np
 from numba import njit
 
 from drillstring.kernel.rhs import rhs
@@ -54,6 +54,26 @@ from drillstring.kernel.rhs import rhs
 #: diagonal pivots before :func:`band_lu` falls back to partial pivoting: a backward error
 #: below ~400·1.1e-16·1e4 ≈ 4e-10 for the 402 states.
 GROWTH_LIMIT = 1.0e4
+
+
+class BandLU(NamedTuple):
+    """Band LU factors and their bookkeeping (:func:`band_factor`); ``info`` = (kl, ku,
+    row interchanges)."""
+
+    ab: np.ndarray
+    piv: np.ndarray
+    lm: np.ndarray
+    uc: np.ndarray
+    ext: np.ndarray
+    dinv: np.ndarray
+    info: np.ndarray
+
+
+def band_storage(n: int, kl: int, ku: int) -> BandLU:
+    """Zeroed :class:`BandLU` arrays for an n × n band matrix with kl/ku off-diagonals."""
+    return BandLU(np.zeros((n, 2 * kl + ku + 1)), np.zeros(n, np.int64),
+                  np.zeros((n, max(kl, 1))), np.zeros((n, max(kl + ku, 1))),
+                  np.zeros((n, 3), np.int64), np.zeros(n), np.array([kl, ku, 0], np.int64))
 
 
 @njit(cache=True, error_model="numpy")
@@ -76,9 +96,8 @@ def band_jacobian(t: float, y, f0, model, kl: int, ku: int, jb, ytmp, ftmp, empt
 
 
 @njit(cache=True, error_model="numpy")
-def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext,
-                threshold: float = 1.0) -> bool:
-    """LU-factor W = I − scale·J into ``ab``/``piv``; False if W is singular.
+def band_factor(jb, scale: float, lu: BandLU, threshold: float = 1.0) -> bool:
+    """LU-factor W = I − scale·J into ``lu`` (:func:`band_storage`); False if W is singular.
 
     Threshold pivoting: the diagonal pivot is kept when it is nonzero and at least
     ``threshold`` times the largest candidate in its column (1 = partial pivoting,
@@ -90,10 +109,15 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext,
     up to its last nonzero, ``ext[k, 1]`` the last nonzero column of row k of U and
     ``ext[k, 2]`` the length of column k of U up to its topmost nonzero: the fill stays
     well inside the band (about half of it), and the elimination and the solves skip the
-    structural zeros beyond these extents (exactly, not approximately).
+    structural zeros beyond these extents (exactly, not approximately). ``dinv`` holds
+    the reciprocals of U's diagonal and ``info[2]`` the number of row interchanges (a
+    solve without any skips the permutation).
     """
+    ab, piv, lm, uc, ext, dinv, info = lu
+    kl, ku = info[0], info[1]
     n = jb.shape[0]
     wide = 2 * kl + ku + 1
+    info[2] = 0
     for i in range(n):
         for d in range(wide):
             ab[i, d] = 0.0
@@ -122,6 +146,7 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext,
         if big == 0.0:
             return False
         if p != k:
+            info[2] += 1
             hi = max(ext[k, 1], ext[p, 1])
             for col in range(k, hi + 1):
                 a = ab[k, col - k + kl]
@@ -133,6 +158,7 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext,
         hi = ext[k, 1]
         rk = ab[k, kl + 1:kl + 1 + hi - k]
         inv = 1.0 / ab[k, kl]
+        dinv[k] = inv
         nl = 0
         for i in range(k + 1, last + 1):
             a = ab[i, k - i + kl]
@@ -164,26 +190,27 @@ def band_factor(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext,
 
 
 @njit(cache=True, error_model="numpy")
-def band_lu(jb, scale: float, kl: int, ku: int, ab, piv, lm, uc, ext, u) -> int:
+def band_lu(jb, scale: float, lu: BandLU, u) -> int:
     """Factor W = I − scale·J (module docstring): 0 with diagonal pivots, 1 with partial
     pivoting, −1 if W is singular. ``u`` is a work vector of length n.
     """
-    if band_factor(jb, scale, kl, ku, ab, piv, lm, uc, ext, 0.0):
-        if band_growth(jb, scale, kl, ku, ab, ext, u) <= GROWTH_LIMIT:
-            return 0
-    if band_factor(jb, scale, kl, ku, ab, piv, lm, uc, ext, 1.0):
+    if band_factor(jb, scale, lu, 0.0) and band_growth(jb, scale, lu, u) <= GROWTH_LIMIT:
+        return 0
+    if band_factor(jb, scale, lu, 1.0):
         return 1
     return -1
 
 
 @njit(cache=True, error_model="numpy")
-def band_growth(jb, scale: float, kl: int, ku: int, ab, ext, u) -> float:
-    """‖|L|·|U|‖∞/‖W‖∞ of the factors in ``ab`` (inf if not finite; ``u``: work, length n).
+def band_growth(jb, scale: float, lu: BandLU, u) -> float:
+    """‖|L|·|U|‖∞/‖W‖∞ of the factors in ``lu`` (inf if not finite; ``u``: work, length n).
 
     The computed factors are exact for W + ΔW with |ΔW| ≤ γ_n·|L|·|U| (Higham, Accuracy
     and Stability of Numerical Algorithms, 2nd ed., Thm. 9.3), so this ratio times about
     n·u bounds the normwise backward error; it is ~1 for a stable factorization.
     """
+    ab, ext, info = lu.ab, lu.ext, lu.info
+    kl, ku = info[0], info[1]
     n = jb.shape[0]
     for i in range(n):
         row = 0.0
@@ -206,22 +233,29 @@ def band_growth(jb, scale: float, kl: int, ku: int, ab, ext, u) -> float:
 
 
 @njit(cache=True, error_model="numpy")
-def band_solve(ab, piv, lm, uc, ext, kl: int, b) -> None:
+def band_solve(lu: BandLU, b) -> None:
     """Solve W·x = b in place with the factors of :func:`band_factor` (column-oriented)."""
+    piv, lm, uc, ext, dinv = lu.piv, lu.lm, lu.uc, lu.ext, lu.dinv
     n = b.shape[0]
-    for k in range(n):
-        p = piv[k]
-        if p != k:
-            tmp = b[k]
-            b[k] = b[p]
-            b[p] = tmp
-        bk = b[k]
-        if bk != 0.0:
+    if lu.info[2] == 0:
+        for k in range(n):
+            bk = b[k]
+            row = lm[k]
+            for i in range(ext[k, 0]):
+                b[k + 1 + i] -= row[i] * bk
+    else:
+        for k in range(n):
+            p = piv[k]
+            if p != k:
+                tmp = b[k]
+                b[k] = b[p]
+                b[p] = tmp
+            bk = b[k]
             row = lm[k]
             for i in range(ext[k, 0]):
                 b[k + 1 + i] -= row[i] * bk
     for k in range(n - 1, -1, -1):
-        xk = b[k] / ab[k, kl]
+        xk = b[k] * dinv[k]
         b[k] = xk
         col = uc[k]
         for m in range(ext[k, 2]):

@@ -7,7 +7,14 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from drillstring.kernel.banded import GROWTH_LIMIT, band_factor, band_growth, band_lu, band_solve
+from drillstring.kernel.banded import (
+    GROWTH_LIMIT,
+    band_factor,
+    band_growth,
+    band_lu,
+    band_solve,
+    band_storage,
+)
 
 
 def _band(j: np.ndarray, kl: int, ku: int) -> np.ndarray:
@@ -20,17 +27,12 @@ def _band(j: np.ndarray, kl: int, ku: int) -> np.ndarray:
     return jb
 
 
-def _work(n: int, kl: int, ku: int):
-    return (np.zeros((n, 2 * kl + ku + 1)), np.zeros(n, np.int64), np.zeros((n, max(kl, 1))),
-            np.zeros((n, max(kl + ku, 1))), np.zeros((n, 3), np.int64))
-
-
 def _solve(j, kl, ku, scale, b):
     n = j.shape[0]
-    ab, piv, lm, uc, ext = work = _work(n, kl, ku)
-    how = band_lu(_band(j, kl, ku), scale, kl, ku, *work, np.zeros(n))
+    lu = band_storage(n, kl, ku)
+    how = band_lu(_band(j, kl, ku), scale, lu, np.zeros(n))
     x = b.copy()
-    band_solve(ab, piv, lm, uc, ext, kl, x)
+    band_solve(lu, x)
     return how, x
 
 
@@ -74,11 +76,11 @@ def test_zero_diagonal_pivot_is_interchanged():
     # W = [[0, 1], [1, 1]] (scale 1, J = I - W): threshold 0 still swaps a zero pivot
     j = np.eye(2) - np.array([[0.0, 1.0], [1.0, 1.0]])
     n, kl, ku = 2, 1, 1
-    ab, piv, lm, uc, ext = work = _work(n, kl, ku)
-    assert band_lu(_band(j, kl, ku), 1.0, kl, ku, *work, np.zeros(n)) == 0
-    assert piv.tolist() == [1, 1]
+    lu = band_storage(n, kl, ku)
+    assert band_lu(_band(j, kl, ku), 1.0, lu, np.zeros(n)) == 0
+    assert lu.piv.tolist() == [1, 1] and lu.info[2] == 1
     x = np.array([1.0, 2.0])
-    band_solve(ab, piv, lm, uc, ext, kl, x)
+    band_solve(lu, x)
     assert np.allclose(x, [1.0, 1.0])
 
 
@@ -88,10 +90,11 @@ def test_growth_without_interchanges_falls_back_to_partial_pivoting():
     w = np.array([[1e-14, 1.0], [1.0, 1.0]])
     j = np.eye(2) - w
     n, kl, ku = 2, 1, 1
-    ab, piv, lm, uc, ext = work = _work(n, kl, ku)
+    lu = band_storage(n, kl, ku)
     jb = _band(j, kl, ku)
-    assert band_factor(jb, 1.0, kl, ku, *work, 0.0)
-    assert band_growth(jb, 1.0, kl, ku, ab, ext, np.zeros(n)) > GROWTH_LIMIT
+    assert band_factor(jb, 1.0, lu, 0.0)
+    assert lu.info[2] == 0
+    assert band_growth(jb, 1.0, lu, np.zeros(n)) > GROWTH_LIMIT
     how, x = _solve(j, kl, ku, 1.0, np.array([1.0, 2.0]))
     assert how == 1
     assert np.allclose(x, np.linalg.solve(w, [1.0, 2.0]), rtol=1e-12)
@@ -100,4 +103,4 @@ def test_growth_without_interchanges_falls_back_to_partial_pivoting():
 def test_singular_matrix_is_reported():
     j = np.eye(3) - np.array([[1.0, 2.0, 0.0], [2.0, 4.0, 0.0], [0.0, 0.0, 1.0]])
     n, kl, ku = 3, 1, 1
-    assert band_lu(_band(j, kl, ku), 1.0, kl, ku, *_work(n, kl, ku), np.zeros(n)) == -1
+    assert band_lu(_band(j, kl, ku), 1.0, band_storage(n, kl, ku), np.zeros(n)) == -1
