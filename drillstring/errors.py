@@ -23,3 +23,11 @@ class SimulationError(RuntimeError):
     def __init__(self, message: str, partial: SimulationResult | None = None):
         super().__init__(message)
         self.partial = partial
+
+
+class AccuracyWarning(UserWarning):
+    """A result was computed outside the regime where its method was validated.
+
+    Issued by :func:`drillstring.simulate` when the fixed-step fast scheme runs with
+    frequent wall contact (its metrics then drift from the error-controlled reference).
+    """

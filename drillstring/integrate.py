@@ -37,7 +37,11 @@ Methods (``method=``):
   wob_std by +1500 %, ROS3PRw (3 stages, R(∞) = −0.73) at 3 ms by −20 %.
   Every step accumulates the contact totals of its output interval (exact for
   a penetration linear over the step), so the contact metrics do not depend
-  on the output rate.
+  on the output rate. Validity: also within 0.3 % at 30 and 60 rpm (DM and
+  FD), but with frequent wall contact (120 rpm, 4–11 onsets per second after
+  the start-up) 10.6 % (FD) and 20.7 % (DM) off at 4 ms and 2.7 % at 2 ms, so
+  :func:`drillstring.simulate` warns when a fast run is contact-rich
+  (``FAST_CONTACT_RATE`` there).
 * ``"bdf"``: ``scipy.integrate.solve_ivp(method="BDF")`` with the compiled
   right-hand side and the compiled band Jacobian as a sparse matrix (an
   independent cross-check).

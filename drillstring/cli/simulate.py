@@ -90,7 +90,8 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--method", default="auto",
                    choices=("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense"),
                    help="integrator: auto/rosw = error-controlled Rosenbrock-W (reference), "
-                   "rosw-fixed = fixed step (fast), bdf = scipy BDF with band Jacobian, "
+                   "rosw-fixed = fixed 4 ms step (fast; for runs with few wall contacts, "
+                   "warns otherwise), bdf = scipy BDF with band Jacobian, "
                    "bdf-dense = scipy BDF with dense differences. Default: auto")
     p.add_argument("--rtol", type=float, default=1e-5,
                    help="relative (and absolute) tolerance, as in 20-sim. Default: 1e-5")

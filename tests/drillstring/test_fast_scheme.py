@@ -49,3 +49,21 @@ def test_pulse_contacts_are_split_and_follow_the_reference():
     assert m["contact_count"] == ref["contact_count"]
     for key in ("contact_duration", "contact_impulse", "contact_peak"):
         assert m[key] == pytest.approx(ref[key], rel=0.01), key
+
+
+def test_contact_rich_fast_runs_warn():
+    # FixedDamping at 120 rpm touches the wall ~4 times a second after the start-up; over
+    # 30 s the fast scheme's metrics are then 10.6 % off the reference (simulate.py)
+    import warnings
+
+    from drillstring.config import apply_overrides
+    from drillstring.errors import AccuracyWarning
+
+    cfg = apply_overrides(presets.reference_2022(damping=1e4, drag=None, buoyancy=False,
+                                                 fluid="constant"), {"rpm": 120.0})
+    with pytest.warns(AccuracyWarning, match="contact onsets per simulated second"):
+        simulate(cfg, t_end=4.0, method="rosw-fixed")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AccuracyWarning)
+        simulate(cfg, t_end=4.0)                      # the error-controlled method: no warning
+        simulate(presets.reference_2022(), t_end=4.0, method="rosw-fixed")  # few contacts
