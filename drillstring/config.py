@@ -309,8 +309,10 @@ class FluidModels:
         if self.damping_floor is not None:
             _check("models", self, "damping_floor", "N·s/m",
                    why="lower bound on the lateral damper R; None for no floor")
-            # one canonical form: an override of 0 and the preset's 0.0 hash alike
-            object.__setattr__(self, "damping_floor", float(self.damping_floor))
+        # one canonical form: an override of 500 and a preset's 500.0 hash alike (sweep keys)
+        for name in ("drag_guard", "damping_floor"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, float(getattr(self, name)))
 
 
 @dataclass(frozen=True)

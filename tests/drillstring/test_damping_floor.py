@@ -42,6 +42,11 @@ def test_field_is_validated_and_canonical():
     assert FluidModels().damping_floor is None
     assert FluidModels(damping_floor=0).damping_floor == 0.0
     assert isinstance(FluidModels(damping_floor=250).damping_floor, float)
+    # the drag guard likewise: an integer override keys a sweep point like the float
+    assert isinstance(FluidModels(drag_guard=500).drag_guard, float)
+    as_int = apply_overrides(presets.reference_2022(), {"models.drag_guard": 500})
+    as_float = apply_overrides(presets.reference_2022(), {"models.drag_guard": 500.0})
+    assert as_int.to_dict() == as_float.to_dict()
     for bad in (-1.0, math.nan, math.inf, True, "0"):
         with pytest.raises(SimulationError, match=r"models\.damping_floor = .* allowed a finite "
                                                   r"number >= 0 N·s/m"):
