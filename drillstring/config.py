@@ -52,6 +52,36 @@ def _check(section: str, obj: Any, name: str, unit: str, low: float = 0.0,
                               f"not physical: allowed {allowed}" + (f" ({why})" if why else ""))
 
 
+#: Allowed values of the string-valued fields, in the kernel's code order
+#: (:mod:`drillstring.kernel.layout`: a choice's code is its index here).
+CHOICES = {
+    ("contact", "law"): ("componentwise", "radial"),
+    ("contact", "clearance"): ("pipe", "upset"),
+    ("supports", "bottom_frame"): ("body", "inertial"),
+    ("fluid", "kind"): ("constant", "series", "noise"),
+    ("models", "damping"): ("fixed", "zeta", "model"),
+    ("models", "dmin"): ("signed", "radial"),
+    ("models", "model_units"): ("metres", "declared"),
+}
+
+
+def _choose(section: str, obj: Any, name: str) -> None:
+    """Raise :class:`SimulationError` unless ``obj.name`` is one of :data:`CHOICES`."""
+    allowed = CHOICES[section, name]
+    value = getattr(obj, name)
+    if value not in allowed:
+        raise SimulationError(f"{section}.{name} = {value!r}: use one of {list(allowed)}")
+
+
+def choice_code(section: str, name: str, value: str) -> int:
+    """The kernel code of a validated choice (its index in :data:`CHOICES`).
+
+    >>> choice_code("contact", "law", "radial")
+    1
+    """
+    return CHOICES[section, name].index(value)
+
+
 @dataclass(frozen=True)
 class Geometry:
     """Elements and wellbore. Lengths in m, mass in kg, volume in m³, gravity in m/s²."""
@@ -119,6 +149,8 @@ class Contact:
     wall_damping_always: bool = True
 
     def __post_init__(self) -> None:
+        _choose("contact", self, "law")
+        _choose("contact", self, "clearance")
         _check("contact", self, "stiffness", "N/m", positive=True)
         _check("contact", self, "wall_damping", "N·s/m",
                why="a negative damper is an energy source")
@@ -139,6 +171,7 @@ class Supports:
     bottom_frame: str = "body"
 
     def __post_init__(self) -> None:
+        _choose("supports", self, "bottom_frame")
         for end in ("top", "bottom"):
             _check("supports", self, f"{end}_stiffness", "N/m", positive=True)
             _check("supports", self, f"{end}_damping", "N·s/m",
@@ -243,6 +276,7 @@ class FluidInputs:
     series: tuple[tuple[float, float, float, float, float], ...] | None = None
 
     def __post_init__(self) -> None:
+        _choose("fluid", self, "kind")
         for name, unit in FLUID_UNITS.items():
             _check("fluid", self, name, unit, why=FLUID_WHY)
         for i, row in enumerate(self.series or ()):
@@ -296,6 +330,8 @@ class FluidModels:
     damping_floor: float | None = None
 
     def __post_init__(self) -> None:
+        for name in ("damping", "dmin", "model_units"):
+            _choose("models", self, name)
         if self.damping == "fixed":
             _check("models", self, "damping_value", "N·s/m",
                    why="fixed R; a negative damper is an energy source")

@@ -306,12 +306,10 @@ def input_knots(fluid: FluidInputs, t_end: float
             )
         tables = [(arr[:, 0], arr[:, 1 + k]) for k in range(4)]
         absolute = 0
-    elif fluid.kind == "noise":
+    else:  # "noise" (FluidInputs checks the kind)
         tables = [noise_knots(a, f, s, t_end)
                   for a, f, s in zip(fluid.amplitudes, fluid.frequencies, fluid.seeds)]
         absolute = 1
-    else:
-        raise SimulationError(f"fluid.kind {fluid.kind!r}: use 'constant', 'series' or 'noise'")
     width = max(len(t) for t, _ in tables)
     times = np.zeros((4, width))
     values = np.zeros((4, width))

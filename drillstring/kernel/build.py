@@ -12,17 +12,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from drillstring import fluid
+from drillstring.config import StringConfig, choice_code
 from drillstring.errors import SimulationError
 from drillstring.kernel import layout as L
 from drillstring.kernel.fluid import d_degree
-
-if TYPE_CHECKING:
-    from drillstring.config import StringConfig
 
 
 @dataclass(frozen=True)
@@ -47,12 +44,6 @@ class KernelModel:
         return self.arrays[1]
 
 
-def _choice(value: str, allowed: tuple[str, ...], name: str) -> int:
-    if value not in allowed:
-        raise SimulationError(f"{name} = {value!r}: use one of {list(allowed)}")
-    return allowed.index(value)
-
-
 def _element(number: int, n: int, name: str) -> int:
     if not 0 <= number <= n:
         raise SimulationError(f"{name} = {number}: give an element 1..{n}, or 0 for none")
@@ -64,10 +55,11 @@ def build_model(config: StringConfig, t_end: float) -> KernelModel:
     g, c, ct = config.geometry, config.compliance, config.contact
     s, td, pu, ub, mo = (config.supports, config.top_drive, config.pulse, config.unbalance,
                          config.models)
-    # Ranges are checked once, where the config is built (drillstring.config: n_elements an
-    # integer >= 2; mass, length, the four compliances, beta, tau_d, tau_i finite and > 0;
-    # element numbers >= 0). Only what a single config section cannot know is checked here:
-    # choices, element numbers against n, and the combinations below.
+    # Ranges and choices are checked once, where the config is built (drillstring.config:
+    # n_elements an integer >= 2; mass, length, the four compliances, beta, tau_d, tau_i
+    # finite and > 0; element numbers >= 0; every string field one of config.CHOICES). Only
+    # what one field cannot know is checked here, because overrides are applied one field
+    # at a time: element numbers against n and the combinations below.
     n = int(g.n_elements)
     if td.kp / td.beta == 1.0:
         raise SimulationError("top_drive: kp/beta = 1 makes the speed-source loop singular")
@@ -88,14 +80,14 @@ def build_model(config: StringConfig, t_end: float) -> KernelModel:
     par[L.P_RWB] = ct.wall_damping
     par[L.P_RWB_ALWAYS] = 1.0 if ct.wall_damping_always else 0.0
     par[L.P_KW] = ct.stiffness
-    clear = _choice(ct.clearance, ("pipe", "upset"), "contact.clearance")
+    clear = choice_code("contact", "clearance", ct.clearance)
     par[L.P_CW] = g.r_well - (g.r_pipe_outer, g.r_upset_outer)[clear]
-    par[L.P_CONTACT_LAW] = _choice(ct.law, ("componentwise", "radial"), "contact.law")
+    par[L.P_CONTACT_LAW] = choice_code("contact", "law", ct.law)
     par[L.P_KTOP] = s.top_stiffness
     par[L.P_RTOP] = s.top_damping
     par[L.P_KBOT] = s.bottom_stiffness
     par[L.P_RBOT] = s.bottom_damping
-    par[L.P_BOTTOM_FRAME] = _choice(s.bottom_frame, ("body", "inertial"), "supports.bottom_frame")
+    par[L.P_BOTTOM_FRAME] = choice_code("supports", "bottom_frame", s.bottom_frame)
     par[L.P_KP], par[L.P_TD], par[L.P_BETA], par[L.P_TI] = td.kp, td.tau_d, td.beta, td.tau_i
     par[L.P_WSET] = td.speed
     par[L.P_RAMP] = td.ramp
@@ -114,12 +106,12 @@ def build_model(config: StringConfig, t_end: float) -> KernelModel:
     fluid_radius = g.r_upset_outer if (ct.clearance == "upset" or mo.dmin == "signed") \
         else g.r_pipe_outer
     par[L.P_FLUID_CLEARANCE] = g.r_well - fluid_radius
-    par[L.P_DMIN_MODE] = _choice(mo.dmin, ("signed", "radial"), "models.dmin")
+    par[L.P_DMIN_MODE] = choice_code("models", "dmin", mo.dmin)
     par[L.P_VOLUME] = g.volume
     par[L.P_BUOYANCY] = 1.0 if mo.buoyancy else 0.0
     # "critical damping" of the file: 2·sqrt(k_shear·m) (spec §1, §12-14)
     par[L.P_CC] = 2.0 * math.sqrt(g.mass / c.shear)
-    par[L.P_DAMP_MODE] = _choice(mo.damping, ("fixed", "zeta", "model"), "models.damping")
+    par[L.P_DAMP_MODE] = choice_code("models", "damping", mo.damping)
     par[L.P_DAMP_VALUE] = mo.damping_value
     par[L.P_DAMP_FLOOR] = -math.inf if mo.damping_floor is None else float(mo.damping_floor)
     if mo.damping == "model":

@@ -46,19 +46,46 @@ def test_ranges_are_refused_where_the_config_is_built(make, message):
     # combinations: a weightless point mass needs a mass; kp/β = 1 makes the loop singular
     ({"unbalance.mass": 0.0}, r"unbalance\.mass = 0\.0: must be > 0 \(or element = 0\)"),
     ({"top_drive.kp": 0.01}, r"kp/beta = 1 makes the speed-source loop singular"),
-    # choices
+    # a model source for damping = 'model' (set together with it, one override at a time)
+    ({"models.damping": "model"}, r"models\.damping = 'model' needs models\.damping_model"),
+])
+def test_what_only_build_model_can_check(override, message):
+    # overrides are applied one field at a time, so rules that tie fields together wait
+    # for build_model
+    cfg = apply_overrides(presets.reference_2022(damping=1e4, drag=None, buoyancy=False),
+                          override)
+    with pytest.raises(SimulationError, match=message):
+        build_model(cfg, 1.0)
+
+
+@pytest.mark.parametrize(("override", "message"), [
     ({"contact.law": "tangential"}, r"contact\.law = 'tangential': use one of "
                                     r"\['componentwise', 'radial'\]"),
     ({"contact.clearance": "bore"}, r"contact\.clearance = 'bore'"),
     ({"supports.bottom_frame": "rotating"}, r"supports\.bottom_frame = 'rotating'"),
     ({"models.dmin": "axial"}, r"models\.dmin = 'axial'"),
-    ({"models.damping": "model"}, r"models\.damping = 'model' needs models\.damping_model"),
+    ({"models.damping": "viscous"}, r"models\.damping = 'viscous': use one of "
+                                    r"\['fixed', 'zeta', 'model'\]"),
+    ({"models.model_units": "mm"}, r"models\.model_units = 'mm'"),
+    ({"fluid.kind": "random"}, r"fluid\.kind = 'random': use one of "
+                               r"\['constant', 'series', 'noise'\]"),
 ])
-def test_what_only_build_model_can_check(override, message):
-    cfg = apply_overrides(presets.reference_2022(damping=1e4, drag=None, buoyancy=False),
-                          override)
+def test_choices_are_refused_where_the_config_is_built(override, message):
     with pytest.raises(SimulationError, match=message):
-        build_model(cfg, 1.0)
+        apply_overrides(presets.reference_2022(), override)
+
+
+def test_choice_codes_are_the_kernel_codes():
+    from drillstring.config import CHOICES
+    from drillstring.kernel import layout as L
+
+    assert CHOICES["contact", "law"].index("radial") == L.CONTACT_RADIAL
+    assert CHOICES["contact", "law"].index("componentwise") == L.CONTACT_COMPONENTWISE
+    assert CHOICES["models", "dmin"].index("radial") == L.DMIN_RADIAL
+    assert [CHOICES["models", "damping"].index(k) for k in ("fixed", "zeta", "model")] == \
+        [L.DAMP_FIXED_R, L.DAMP_FIXED_ZETA, L.DAMP_MODEL]
+    # P_BOTTOM_FRAME: 0 = the file's body frame (kernel rhs._supports)
+    assert CHOICES["supports", "bottom_frame"].index("body") == 0
 
 
 def test_valid_edges_still_build():
