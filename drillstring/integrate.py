@@ -174,6 +174,24 @@ def _rotate(x, pairs, c: float, s: float) -> None:
         x[j] = s * xi + c * xj
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _fixed_step(t: float, t_stop: float, fixed_h: float, sub_end: float, substeps: int,
+                fine, refine: int) -> float:
+    """The fast scheme's next step from ``t``: a part of a split contact step (until
+    ``sub_end`` when it is ≥ 0), h/refine in a start-up or pulse window
+    (:func:`fine_windows`), else h; clipped to ``t_stop``, and snapped to the end of a
+    split or window instead of leaving a sliver.
+    """
+    if sub_end >= 0.0:
+        hstep = min(fixed_h / substeps, sub_end - t)
+        return sub_end - t if sub_end - t - hstep < 1e-6 * hstep else hstep
+    for w in range(fine.shape[0]):
+        if fine[w, 0] - 1e-9 * fixed_h <= t < fine[w, 1] - 1e-9 * fixed_h:
+            hstep = min(fixed_h / refine, fine[w, 1] - t, t_stop - t)
+            return fine[w, 1] - t if fine[w, 1] - t - hstep < 1e-6 * hstep else hstep
+    return min(fixed_h, t_stop - t)
+
+
 @njit(cache=True, error_model="numpy")
 def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
                jac_every, kl, ku, jb, lu, buf, breaks, st, a_t, c_t, m_t, e_t, c,
@@ -196,18 +214,9 @@ def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixe
         in_sub = not adaptive and sub_end - t > 1e-9 * fixed_h
         if adaptive:
             hstep = min(h, hmax, t_stop - t)
-        elif in_sub:
-            hstep = min(fixed_h / substeps, sub_end - t)
-            if sub_end - t - hstep < 1e-6 * hstep:
-                hstep = sub_end - t
         else:
-            hstep = min(fixed_h, t_stop - t)
-            for w in range(fine.shape[0]):
-                # start-up and pulse windows (:func:`fine_windows`) at fixed_h / refine
-                if fine[w, 0] - 1e-9 * fixed_h <= t < fine[w, 1] - 1e-9 * fixed_h:
-                    hstep = min(fixed_h / refine, fine[w, 1] - t, t_stop - t)
-                    if fine[w, 1] - t - hstep < 1e-6 * hstep:
-                        hstep = fine[w, 1] - t
+            hstep = _fixed_step(t, t_stop, fixed_h, sub_end if in_sub else -1.0, substeps,
+                                fine, refine)
         for bp in breaks:
             if t + 1e-12 * max(1.0, abs(t)) < bp < t + hstep * (1.0 + 1e-12):
                 hstep = bp - t
