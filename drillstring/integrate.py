@@ -66,7 +66,7 @@ from numba import njit
 
 from drillstring.errors import SimulationError
 from drillstring.kernel.banded import band_jacobian, band_lu, band_solve, band_storage
-from drillstring.kernel.contact import contact_interval
+from drillstring.kernel.contact import contact_interval, contact_start
 from drillstring.kernel.layout import (
     AUX_CONTACTS,
     MODEL_AUX,
@@ -75,8 +75,6 @@ from drillstring.kernel.layout import (
     P_PULSE_ELEM,
     P_PULSE_T0,
     P_PULSE_T1,
-    W_CMAG,
-    W_PEN,
 )
 from drillstring.kernel.rhs import rhs
 
@@ -387,17 +385,9 @@ def signals_at(t_out, y_out, model, sig_out, contacts) -> None:
         if contacts.shape[0] == 0:
             continue
         if k == 0:
-            _contact_start(wk, pen0, mag0)
+            contact_start(wk, pen0, mag0)
         else:
             contact_interval(wk, pen0, mag0, t_out[k] - t_out[k - 1], contacts[k])
-
-
-@njit(cache=True, error_model="numpy")
-def _contact_start(wk, pen0, mag0) -> None:
-    for i in range(wk.shape[0]):
-        for end in range(2):
-            pen0[2 * i + end] = wk[i, W_PEN, end]
-            mag0[2 * i + end] = wk[i, W_CMAG, end]
 
 
 @dataclass
@@ -549,7 +539,7 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     st[ST_CONTACTS] = km.arrays[MODEL_AUX][AUX_CONTACTS, 0]
     n_ends = 2 * km.arrays[MODEL_WK].shape[0]
     pen0, mag0 = np.zeros(n_ends), np.zeros(n_ends)
-    _contact_start(km.arrays[MODEL_WK], pen0, mag0)
+    contact_start(km.arrays[MODEL_WK], pen0, mag0)
     contacts = np.zeros((t_out.size, 4))
     y_out = np.empty((t_out.size, n))  # only the rows below k_out are returned
     y_out[0] = y

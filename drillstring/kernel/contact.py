@@ -86,3 +86,13 @@ def contact_interval(wk, pen0, mag0, h: float, acc) -> None:
                 acc[3] = mb
             pen0[e] = b
             mag0[e] = mb
+
+
+@njit(cache=True, error_model="numpy")
+def contact_start(wk, pen0, mag0) -> None:
+    """Load :func:`contact_interval`'s start values from the scratch slots of the last
+    right-hand-side evaluation (index 2·element + end)."""
+    for i in range(wk.shape[0]):
+        for end in range(2):
+            pen0[2 * i + end] = wk[i, W_PEN, end]
+            mag0[2 * i + end] = wk[i, W_CMAG, end]
