@@ -51,11 +51,10 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     sig = np.zeros((sol.t.size, len(km.signal_names)))
     # contact totals per output interval: from the integrator's steps where it kept them,
     # else from the samples
-    contacts = np.zeros((sol.t.size, len(CONTACT_TOTALS)))
+    sampled = sol.contacts is None
+    contacts = np.zeros((sol.t.size, len(CONTACT_TOTALS))) if sampled else sol.contacts
     signals_at(sol.t, np.ascontiguousarray(sol.y), km.arrays, sig,
-               contacts if sol.contacts is None else contacts[:0])
-    if sol.contacts is not None:
-        contacts[:] = sol.contacts
+               contacts if sampled else contacts[:0])
     signals = pd.DataFrame(sig, columns=list(km.signal_names), copy=False)
     signals[list(CONTACT_TOTALS)] = contacts
     result = SimulationResult(
