@@ -6,6 +6,7 @@ import argparse
 import glob
 import json
 import sys
+from pathlib import Path
 
 EPILOG = """\
 zeta is a FRACTION (0.02 = 2 % of critical damping); f_n in Hz.
@@ -14,6 +15,8 @@ examples:
   drillrsm decay runs/*.out -o responses.csv
   drillrsm decay 'fsi/run_*-rfile.out' --runs design.csv --match 'run_(\\d+)' -o responses.csv
   drillrsm decay probe.txt --signal "Y Axis" --method logdec --json
+  drillrsm decay campaign/cases --runs campaign/runs.csv --match 'run(\\d+)' -o responses.csv
+      (an OpenFOAM campaign: each case folder's postProcessing motion history is one trace)
 """
 
 
@@ -22,14 +25,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "decay",
         help="decay traces → damping ratio and natural frequency",
-        description="Read free-decay traces (Fluent report files, System Coupling chart CSV, "
-        "Mechanical exports, laser logs, generic CSV), estimate the damping ratio and natural "
+        description="Read free-decay traces (OpenFOAM sixDoFRigidBodyState/force histories or "
+        "case folders, Fluent report files, System Coupling chart CSV, Mechanical exports, "
+        "laser logs, generic CSV), estimate the damping ratio and natural "
         "frequency with flags, and write one table joined to the run sheet by run id.",
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("traces", nargs="+", metavar="FILES_OR_GLOBS",
-                   help="trace files or glob patterns (quoted globs are expanded here)")
+                   help="trace files or glob patterns (quoted globs are expanded here); an "
+                   "OpenFOAM case folder is its trace, a folder of case folders all of them")
     p.add_argument("-o", "--output", help="responses CSV to write (a .jsonl journal is kept "
                    "beside it for --resume); without it the table is printed")
     p.add_argument("--runs", help="run sheet CSV (e.g. from `drillrsm design`) to join on "
@@ -42,7 +47,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    choices=("auto", "logdec", "regression", "nls", "pencil", "hilbert"),
                    help="estimator (default auto: model fit, log decrement beside it)")
     p.add_argument("--format", default="auto",
-                   choices=("auto", "fluent", "syscoupling", "mechanical", "laser", "delimited"),
+                   choices=("auto", "openfoam", "fluent", "syscoupling", "mechanical", "laser",
+                            "delimited"),
                    help="file format (default: detected from the first lines)")
     p.add_argument("--time", help="time column (name or 0-based index)")
     p.add_argument("--signal", help="signal column (name, unique part of a name, or index)")
@@ -65,11 +71,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def expand(patterns: list[str]) -> list[str]:
-    """Globs expanded (sorted); a pattern matching nothing is kept so it fails as a row."""
+    """Globs expanded (sorted); a pattern matching nothing is kept so it fails as a row.
+
+    A folder holding OpenFOAM case folders (each with ``postProcessing/``)
+    stands for those case folders.
+    """
     out = []
     for pat in patterns:
         hits = sorted(glob.glob(pat)) if glob.has_magic(pat) else [pat]
-        out.extend(hits or [pat])
+        for hit in hits or [pat]:
+            p = Path(hit)
+            cases = sorted(c for c in p.iterdir() if (c / "postProcessing").is_dir()) \
+                if p.is_dir() and not (p / "postProcessing").is_dir() else []
+            out.extend([str(c) for c in cases] or [hit])
     return out
 
 

@@ -27,6 +27,8 @@ _SI = {
     "kpa": ("Pa", 1e3),
     "mpa": ("Pa", 1e6),
     "rad": ("rad", 1.0),
+    "deg": ("rad", 0.017453292519943295),
+    "rad/s": ("rad/s", 1.0),
     "m/s": ("m/s", 1.0),
     "mm/s": ("m/s", 1e-3),
     "m/s^2": ("m/s^2", 1.0),
@@ -51,6 +53,18 @@ def to_si(unit: str) -> tuple[str, float]:
     key = unit.strip()
     hit = _SI.get(key) or _SI.get(key.lower())
     return hit if hit else (key, 1.0)
+
+
+def is_known(unit: str) -> bool:
+    """Whether ``unit`` is one of the units :func:`to_si` converts.
+
+    Examples
+    --------
+    >>> is_known("m/s"), is_known("degC")
+    (True, False)
+    """
+    key = unit.strip()
+    return key in _SI or key.lower() in _SI
 
 
 def time_factor(unit: str, where: str) -> float:

@@ -1,7 +1,8 @@
 """Readers for decay traces; :func:`read` picks one from the file's first lines.
 
-One module per format: :mod:`.fluent`, :mod:`.syscoupling`, :mod:`.mechanical`,
-:mod:`.laser`, :mod:`.delimited`; :mod:`.detect` chooses. Every reader returns
+One module per format: :mod:`.openfoam`, :mod:`.fluent`, :mod:`.syscoupling`,
+:mod:`.mechanical`, :mod:`.laser`, :mod:`.delimited`; :mod:`.detect` chooses.
+An OpenFOAM case folder stands for its motion (else force) history. Every reader returns
 a :class:`~rsm.decay.Trace` in SI units (original units in ``meta``) and
 raises :class:`rsm.RsmError` naming the file, line and column on bad input.
 """
@@ -10,13 +11,14 @@ from __future__ import annotations
 
 import os
 
-from rsm.decay.readers import delimited, fluent, laser, mechanical, syscoupling
+from rsm.decay.readers import delimited, fluent, laser, mechanical, openfoam, syscoupling
 from rsm.decay.readers.detect import FORMATS, detect
 from rsm.decay.readers.text import DecayReadWarning, read_lines
 from rsm.decay.trace import Trace
 from rsm.errors import RsmError
 
 _PARSERS = {
+    "openfoam": openfoam.parse,
     "fluent": fluent.parse,
     "syscoupling": syscoupling.parse,
     "mechanical": mechanical.parse,
@@ -36,8 +38,9 @@ def read(
 
     Parameters
     ----------
-    path : the export file.
-    format : ``"auto"`` (detect from the first lines) or one of
+    path : the export file, or an OpenFOAM case folder (its
+        ``postProcessing`` motion history, else its force history).
+    format : ``"auto"`` (detect from the first lines) or one of ``"openfoam"``,
         ``"fluent"``, ``"syscoupling"``, ``"mechanical"``, ``"laser"``, ``"delimited"``.
     time, signal : column by name (exact or unique substring) or 0-based index;
         defaults per format (e.g. Fluent ``flow-time`` and the first value column).
@@ -61,6 +64,8 @@ def read(
     >>> tmp.cleanup()
     """
     name = os.fspath(path)
+    if os.path.isdir(name):
+        name = os.fspath(openfoam.history_file(name))
     if format != "auto" and format not in _PARSERS:
         raise RsmError(f"{name}: format {format!r} unknown; use auto or one of {FORMATS}")
     lines = read_lines(name)

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from rsm.decay.readers import fluent, laser, mechanical, syscoupling
+from rsm.decay.readers import fluent, laser, mechanical, openfoam, syscoupling
 
 #: formats in the order they are tried; "delimited" is the fallback
-FORMATS = ("fluent", "syscoupling", "mechanical", "laser", "delimited")
+FORMATS = ("openfoam", "fluent", "syscoupling", "mechanical", "laser", "delimited")
 
 
 def detect(lines: list[str]) -> str:
@@ -19,7 +19,11 @@ def detect(lines: list[str]) -> str:
     'syscoupling'
     >>> detect(["\\tTime [s]\\tX Axis [mm]"]), detect(["t;x", "0;1"])
     ('mechanical', 'delimited')
+    >>> detect(["# Force", "# Time\\t(total_x total_y total_z)", "0.1\\t(1 0 0)"])
+    'openfoam'
     """
+    if openfoam.looks_like(lines):
+        return "openfoam"
     if fluent.looks_like(lines):
         return "fluent"
     if syscoupling.looks_like(lines):

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from rsm.decay.trace import Trace
-from rsm.decay.units import time_factor, to_si
+from rsm.decay.units import is_known, time_factor, to_si
 from rsm.errors import RsmError
 
 #: largest file a reader accepts (a decay trace is far smaller)
@@ -202,7 +202,7 @@ def build_trace(
             time_unit or "s"}
     if not src_unit:
         meta["unit_note"] = "the file carries no unit; pass unit=... to convert to SI"
-    elif si_unit == src_unit and factor == 1.0 and si_unit not in ("m", "N", "Pa", "rad"):
+    elif not is_known(src_unit):
         meta["unit_note"] = f"unit {src_unit!r} not recognised; values kept as they are"
     t = t * t_factor
     if t.size >= 2:
