@@ -159,6 +159,23 @@ def test_rotation_in_degrees_becomes_radians(tmp_path):
     assert tr.unit == "rad" and tr.x[-1] == pytest.approx(4 * math.pi / 180)
 
 
+def test_real_openfoam_v1912_files_read():
+    # Truncated copies of files OpenFOAM v1912 wrote for two coarse campaign cases
+    # (drillrsm cfd cases ... --numerics mesh_level=0): a free decay released from
+    # X0 = -0.5 mm and a forced run; the values below are their first rows.
+    motion = read(FIX / "openfoam_sixDoFRigidBodyState.dat")
+    assert motion.source_format == "openfoam" and motion.meta["channel"] == "centreOfMass_x"
+    assert len(motion) == 40 and motion.unit == "m"
+    assert motion.t[0] == pytest.approx(0.007372466587)
+    assert motion.x[0] == pytest.approx(-4.9431900241e-04)
+    force = read(FIX / "openfoam_force.dat")
+    assert force.meta["channel"] == "total_x" and force.unit == "N" and len(force) == 40
+    assert force.x[0] == pytest.approx(-4.3634658519e-01)
+    both = [read(FIX / f, signal=s).x for f, s in (("openfoam_force.dat", "pressure_x"),
+                                                   ("openfoam_force.dat", "viscous_x"))]
+    np.testing.assert_allclose(both[0] + both[1], force.x, rtol=1e-9)  # total = p + viscous
+
+
 def test_decay_cli_on_a_campaign_folder(case, tmp_path):
     t = np.arange(1, 1001) * 1e-3
     write(case.parent / "run002" / "postProcessing/sixDoFRigidBodyState/0/"
