@@ -103,6 +103,37 @@ def _gone(owner: Mapping[str, Any]) -> bool:
     return False
 
 
+@contextlib.contextmanager
+def exclusive_lock(path: Path, busy: str) -> Iterator[Path]:
+    """Hold the lock file ``path`` (created exclusively, naming the host and process).
+
+    A lock left by a process of this host that no longer runs (a killed run) is taken
+    over; any other is refused with ``busy`` and the owner's host, pid and start time.
+    """
+    me = {"host": socket.gethostname(), "pid": os.getpid(), "started": time.time()}
+    for _ in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            owner = _lock_owner(path)
+            if owner is not None and not _gone(owner):
+                raise SimulationError(
+                    f"{busy} (host {owner.get('host')!r}, pid {owner.get('pid')}, started "
+                    f"{time.ctime(owner.get('started', 0))}); wait for it to finish, or "
+                    f"delete {path} if that process is gone") from None
+            path.unlink(missing_ok=True)
+            continue
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(me, fh)
+        break
+    else:
+        raise SimulationError(f"{path}: could not take the lock; retry")
+    try:
+        yield path
+    finally:
+        path.unlink(missing_ok=True)
+
+
 def _parquet_bytes(frame: pd.DataFrame) -> bytes:
     buf = io.BytesIO()
     frame.to_parquet(buf, index=False)
@@ -153,34 +184,11 @@ class SweepStore:
     def lock(self) -> Iterator[Path]:
         """Hold ``sweep.lock`` while a sweep runs, so two sweeps never share a store.
 
-        The file is created exclusively and names the host and process; a lock left by a
-        process of this host that no longer runs (a killed sweep) is taken over, any other
-        is refused with a message naming its owner.
+        See :func:`exclusive_lock`.
         """
-        path = self.path / "sweep.lock"
-        me = {"host": socket.gethostname(), "pid": os.getpid(), "started": time.time()}
-        for _ in range(2):
-            try:
-                fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-            except FileExistsError:
-                owner = _lock_owner(path)
-                if owner is not None and not _gone(owner):
-                    raise SimulationError(
-                        f"{self.path}: another sweep is using this store (host "
-                        f"{owner.get('host')!r}, pid {owner.get('pid')}, started "
-                        f"{time.ctime(owner.get('started', 0))}); wait for it to finish, or "
-                        f"delete {path} if that process is gone") from None
-                path.unlink(missing_ok=True)
-                continue
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                json.dump(me, fh)
-            break
-        else:
-            raise SimulationError(f"{path}: could not take the store's lock; retry")
-        try:
+        with exclusive_lock(self.path / "sweep.lock",
+                            f"{self.path}: another sweep is using this store") as path:
             yield path
-        finally:
-            path.unlink(missing_ok=True)
 
     def point_file(self, key: str) -> Path:
         return self.path / "points" / f"{key}.parquet"
