@@ -1,0 +1,72 @@
+"""Benchmark: wall time per OpenFOAM case, and a 4-case campaign on 2 Dask workers vs 1.
+
+Both campaigns are written fresh from the same run-sheet rows (by default the
+first four runs of the case-study design with v = 0, so the cases cost about
+the same and two workers can split them evenly) at the default — validated —
+numerics of :class:`drillstring.cfd.case.Numerics`, and run in this same
+invocation: first on one local worker, then on two. Each campaign's time
+includes the local cluster's start (as `drillrsm cfd run` pays it). The
+per-case wall times are the solver times the runner records. A spin test
+beforehand prints how many cores two busy processes actually get on this
+shared machine, which caps the speed-up.
+
+Run:  .venv/bin/python bench/cfd.py [--cases 4] [--workers 2] [--numerics periods=4 ...]
+Goals (issue 12): ≤ 180 s per case on one core; speed-up ≥ 1.8.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import pandas as pd
+from sweep import cores_available
+
+from drillstring.cfd import campaign
+
+DESIGN = Path(__file__).resolve().parents[1] / "datasets" / "virtual_fsi" / "design.csv"
+
+
+def _timed_campaign(sheet: pd.DataFrame, folder: Path, workers: int, numerics: dict) -> tuple:
+    campaign.write_cases(sheet, folder, numerics=numerics)
+    start = time.perf_counter()
+    summary = campaign.run_campaign(folder, jobs=workers, progress=False)
+    elapsed = time.perf_counter() - start
+    return elapsed, summary, campaign.status_table(folder)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=4, help="cases per campaign (default 4)")
+    parser.add_argument("--workers", type=int, default=2, help="workers of the parallel run")
+    parser.add_argument("--method", default="forced", choices=("forced", "free-decay"))
+    parser.add_argument("--numerics", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a numerics setting (default: the validated defaults)")
+    args = parser.parse_args()
+    numerics = dict(item.split("=", 1) for item in args.numerics)
+    design = pd.read_csv(DESIGN)
+    sheet = design[design["v"] == 0].head(args.cases).reset_index(drop=True)
+    print(f"runs {sheet['run_order'].tolist()} of {DESIGN.name} (v = 0), method {args.method}, "
+          f"numerics {numerics or 'defaults'}")
+    print(f"cores available to {args.workers} busy processes now: "
+          f"{cores_available(args.workers):.2f}")
+    with tempfile.TemporaryDirectory() as tmp:
+        serial, s1, st1 = _timed_campaign(sheet, Path(tmp) / "one", 1, numerics)
+        parallel, s2, st2 = _timed_campaign(sheet, Path(tmp) / "two", args.workers, numerics)
+    for label, st in (("1 worker", st1), (f"{args.workers} workers", st2)):
+        print(f"\n{label}: per-case wall time (s), state")
+        print(st[["run", "state", "wall_s"]].to_string(index=False,
+                                                        float_format=lambda v: f"{v:.1f}"))
+    if s1.failed or s2.failed:
+        print(f"\nWARNING: {s1.failed} / {s2.failed} case(s) failed; times are not comparable")
+    per_case = st1.loc[st1["state"] == "done", "wall_s"]
+    print(f"\nwall time per case (1 worker, solver only): median {per_case.median():.1f} s, "
+          f"max {per_case.max():.1f} s (goal <= 180 s)")
+    print(f"campaign of {len(sheet)} cases: 1 worker {serial:.1f} s, {args.workers} workers "
+          f"{parallel:.1f} s; speed-up {serial / parallel:.2f}x (goal >= 1.8x)")
+
+
+if __name__ == "__main__":
+    main()
