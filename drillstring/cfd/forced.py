@@ -152,7 +152,7 @@ def _harmonic_parts(t: np.ndarray, force: np.ndarray, omega: float,
 
 def analyze_forced(time: np.ndarray, force: np.ndarray, *, amplitude: float, frequency: float,
                    section: Section, density: float, transient_periods: float = 1.0,
-                   phase: float = 0.0) -> ForcedResult:
+                   phase: float = 0.0, motion_start: float = 0.0) -> ForcedResult:
     """Fit the fluid force of a forced run; return the section's ζ and f_n.
 
     Parameters
@@ -165,8 +165,10 @@ def analyze_forced(time: np.ndarray, force: np.ndarray, *, amplitude: float, fre
     frequency : forcing frequency ω/2π in Hz.
     section : the structure (mass incl. bore fluid, stiffness, radius a).
     density : fluid density in kg/m³ (bore fluid mass, C_m and C_v normalisation).
-    transient_periods : periods skipped at the start before the window begins;
-        the window is the whole periods after that, ending at the last sample.
+    transient_periods : periods skipped after ``motion_start`` (s, when the
+        motion began; OpenFOAM runs start at 0 and record from the first step)
+        before the window begins; the window is the whole periods after that,
+        ending at the last sample.
     phase : phase of the motion law in rad (0 for OpenFOAM's
         ``oscillatingDisplacement``).
     """
@@ -190,8 +192,8 @@ def analyze_forced(time: np.ndarray, force: np.ndarray, *, amplitude: float, fre
         raise SimulationError(f"analyze_forced: transient_periods = {transient_periods!r} must "
                               "be ≥ 0")
     period = 1.0 / frequency
-    usable = (t[-1] - t[0]) / period - transient_periods if t.size else 0.0
-    n_periods = int(math.floor(usable + 1e-9))
+    earliest = max(float(t[0]), motion_start + transient_periods * period) if t.size else 0.0
+    n_periods = int(math.floor((t[-1] - earliest) / period + 1e-6)) if t.size else 0
     if n_periods < 1:
         raise SimulationError(
             f"analyze_forced: the record spans {(t[-1] - t[0]) if t.size else 0:.4g} s = "
@@ -199,7 +201,7 @@ def analyze_forced(time: np.ndarray, force: np.ndarray, *, amplitude: float, fre
             f"transient_periods = {transient_periods:g} no whole period is left — run longer")
     end = float(t[-1])
     start = end - n_periods * period
-    inside = t >= start - 1e-9 * period
+    inside = t >= start - 1e-6 * period
     tw, fw = t[inside], f[inside]
     omega = 2 * math.pi * frequency
     f_s, f_c, rms = _harmonic_parts(tw, fw, omega, phase)
@@ -221,8 +223,8 @@ def analyze_forced(time: np.ndarray, force: np.ndarray, *, amplitude: float, fre
         flags.append("short-record")
     else:
         half = start + (n_periods // 2) * period
-        first = (tw >= start - 1e-9 * period) & (tw <= half + 1e-9 * period)
-        second = tw >= half - 1e-9 * period
+        first = (tw >= start - 1e-6 * period) & (tw <= half + 1e-6 * period)
+        second = tw >= half - 1e-6 * period
         (s1, c1, _), (s2, c2, _) = (_harmonic_parts(tw[sel], fw[sel], omega, phase)
                                     for sel in (first, second))
         floor = 1e-9 * math.hypot(f_s, f_c)
@@ -269,9 +271,43 @@ def analyze_forced_file(path: str | os.PathLike, *, amplitude: float, frequency:
                               "function object's force.dat")
     res = analyze_forced(trace.t, trace.x / section.depth_m, amplitude=amplitude,
                          frequency=frequency, section=section, density=density,
-                         transient_periods=transient_periods, phase=phase)
+                         transient_periods=transient_periods, phase=phase, motion_start=0.0)
     res.notes.append(f"force from {trace.meta.get('segments', [path])[0]} "
                      f"(total_{direction}, per slab depth {section.depth_m:g} m)")
+    return res
+
+
+def analyze_forced_case(folder: str | os.PathLike, *,
+                        transient_periods: float = 1.0) -> ForcedResult:
+    """:func:`analyze_forced_file` on a forced case folder written by ``write_case``.
+
+    Amplitude, frequency, direction, section and density come from the case's
+    ``case.json``; the force history from its ``postProcessing/forces``.
+    """
+    import json
+
+    from drillstring.cfd.case import FORCE_FILE, SPEC_FILE
+
+    spec_path = os.path.join(folder, SPEC_FILE)
+    try:
+        with open(spec_path, encoding="utf-8") as fh:
+            record = json.load(fh)
+        motion = record["motion"]
+        section = Section(**record["section"])
+        density = float(record["factors"]["rho_kg_m3"])
+    except FileNotFoundError:
+        raise SimulationError(f"{spec_path}: missing; not a case written by drillrsm "
+                              "(drillstring.cfd.case.write_case)") from None
+    except (KeyError, TypeError, ValueError) as err:
+        raise SimulationError(f"{spec_path}: not a forced-method case record ({err!r} missing "
+                              "or invalid); write it with method='forced'") from None
+    axis = "xyz"[max(range(3), key=lambda i: abs(motion["direction"][i]))]
+    res = analyze_forced_file(os.path.join(folder, FORCE_FILE),
+                              amplitude=float(motion["amplitude_m"]),
+                              frequency=float(motion["omega_rad_s"]) / (2 * math.pi),
+                              section=section, density=density, direction=axis,
+                              transient_periods=transient_periods)
+    res.extras["run_id"] = record.get("run_id")
     return res
 
 

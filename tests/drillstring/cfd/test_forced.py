@@ -149,3 +149,27 @@ def test_reads_an_openfoam_force_history(tmp_path):
                               section=SECTION, density=1000.0)
     assert res.added_mass == pytest.approx(25.0, rel=1e-8)
     assert res.damping == pytest.approx(12.0, rel=1e-8)
+
+
+def test_reads_amplitude_frequency_and_section_from_a_written_case(tmp_path):
+    # the case's own record (case.json) drives the analysis; force synthesised at its motion
+    from drillstring.cfd.case import FORCE_FILE, CaseSpec, Numerics, read_record, write_case
+    from drillstring.cfd.forced import analyze_forced_case
+
+    spec = CaseSpec("v1", 36.5, 0.0, 0.1, 1000.0, 0.0, section=SECTION, method="forced",
+                    numerics=Numerics(frequency_hz=3.2, periods=4.0), n=1.0)
+    folder = write_case(spec, tmp_path / "v1")
+    motion = read_record(folder)["motion"]
+    t = np.arange(1, spec.n_steps + 1) * spec.dt_s
+    per_slab = _linear_force(t, 3.2, 31.0, 95.0, amplitude=motion["amplitude_m"]) * SECTION.depth_m
+    force = folder / FORCE_FILE
+    force.parent.mkdir(parents=True)
+    force.write_text("# Force\n# Time\t(total_x total_y total_z)\n" + "\n".join(
+        f"{ti:.10g}\t({fx:.12g} 0 0)" for ti, fx in zip(t, per_slab)) + "\n")
+    res = analyze_forced_case(folder)
+    assert res.frequency == pytest.approx(3.2, rel=1e-12)
+    assert res.added_mass == pytest.approx(31.0, rel=1e-8)
+    assert res.damping == pytest.approx(95.0, rel=1e-8)
+    assert res.n_periods == 3      # 4 periods recorded from the first step, 1 skipped
+    with pytest.raises(SimulationError, match="case.json"):
+        analyze_forced_case(tmp_path)
