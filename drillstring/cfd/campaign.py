@@ -3,8 +3,9 @@
 A campaign folder::
 
     campaign.json            method, numerics, section, units, what wrote it
-    runs.csv                 the run sheet: run id, factors (dmin mm, tau Pa, kappa Pa·s^n,
-                             rho kg/m³, v m/s), case folder
+    runs.csv                 the run sheet: run id, case folder, factors (dmin mm, tau Pa,
+                             kappa Pa·s^n, rho kg/m³, v m/s), trace (the history file the
+                             method reads, relative: a trace set for rsm.datasets)
     cases/run001/ ...        plain OpenFOAM cases (drillstring.cfd.case.write_case); once run,
                              each holds drillrsm-status.json, log.*, postProcessing/
     responses.csv            written by :func:`collect`
@@ -205,6 +206,9 @@ def write_cases(
     for spec in tqdm(specs, desc="cfd cases", unit="case", disable=not progress,
                      file=sys.stderr):
         write_case(spec, out / CASES / spec.run_id)
+    outputs = [spec.record()["outputs"] for spec in specs]
+    sheet["trace"] = [f"{CASES}/{spec.run_id}/{o['force' if method == 'forced' else 'state']}"
+                      for spec, o in zip(specs, outputs, strict=True)]
     write_text_atomic(out / RUNS_FILE, sheet.to_csv(index=False))
     record = {"format": FORMAT, "method": method, "numerics": asdict(num),
               "section": asdict(section), "n_cases": len(specs), "units": UNITS,
@@ -473,6 +477,107 @@ def _forced_row(camp: Campaign, run: str) -> dict:
     return {**{k: row[k] for k in keep}, "trace": os.path.relpath(trace, camp.path)}
 
 
+#: what :func:`export` keeps of every case (relative to the case folder)
+KEEP = ("case.json", "drillrsm-status.json")
+#: and of the representative case: the dictionaries a user opens or reruns by hand
+DICTIONARIES = ("system", "constant", "0", "Allrun")
+
+
+def export(folder: str | os.PathLike, target: str | os.PathLike, *, force: bool = False,
+           representative: str | None = None) -> Path:
+    """Copy what a shipped campaign needs into ``target``: the campaign record, run sheet,
+    responses, and per case its case.json, status and trace (the history file of
+    ``runs.csv``'s ``trace`` column, restart segments included); the complete
+    dictionaries of one ``representative`` case (default: the first). Every other
+    case's dictionaries are regenerated from its case.json by :func:`write_cases`.
+    """
+    camp = Campaign.open(folder)
+    target = Path(target)
+    if target.exists() and any(target.iterdir()):
+        if not force:
+            raise SimulationError(f"{target} exists and is not empty; pass --force to update it")
+        if not (target / CAMPAIGN_FILE).is_file():
+            raise SimulationError(f"{target} holds no {CAMPAIGN_FILE}: refusing to replace it")
+    collect(camp.path)
+    representative = representative or camp.runs["case"].iloc[0]
+    stage = target.with_name(f".{target.name}.export")
+    shutil.rmtree(stage, ignore_errors=True)
+    for name in (CAMPAIGN_FILE, RUNS_FILE, RESPONSES_FILE):
+        _copy(camp.path / name, stage / name)
+    for name, trace in zip(camp.runs["case"], camp.runs["trace"], strict=True):
+        src, dst = camp.case(name), stage / CASES / name
+        for rel in KEEP:
+            _copy(src / rel, dst / rel)
+        history = camp.path / trace
+        if history.is_file():
+            from rsm.decay.readers.openfoam import segments
+
+            for seg in segments(history):
+                _copy(seg, dst / seg.relative_to(src))
+        if name == representative:
+            for rel in DICTIONARIES:
+                _copy(src / rel, dst / rel, skip=("polyMesh",))
+    if target.exists():
+        keep = [p for p in target.iterdir() if p.name not in (CAMPAIGN_FILE, RUNS_FILE,
+                                                               RESPONSES_FILE, CASES)]
+        for p in keep:  # e.g. the README: not part of the export
+            shutil.move(str(p), stage / p.name)
+        shutil.rmtree(target)
+    stage.rename(target)
+    return target
+
+
+def _copy(src: Path, dst: Path, skip: tuple[str, ...] = ()) -> None:
+    if src.is_dir():
+        shutil.copytree(src, dst, ignore=shutil.ignore_patterns(*skip), dirs_exist_ok=True)
+    elif src.is_file():
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src, dst)
+
+
 __all__ = ["write_cases", "run_campaign", "collect", "status_table", "Campaign", "RunSummary",
-           "check_sheet", "numerics_from", "read_status", "case_name", "UNITS",
+           "check_sheet", "numerics_from", "read_status", "case_name", "export", "main", "UNITS",
            "FACTORS"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Regenerate the shipped campaign: cases of the case-study design → run → export."""
+    import argparse
+
+    from drillstring.cli.cfd import parse_numerics
+
+    data = Path(__file__).resolve().parents[2] / "datasets"
+    parser = argparse.ArgumentParser(
+        prog="python -m drillstring.cfd.campaign",
+        description="Regenerate datasets/openfoam_campaign: write the cases of the case-study "
+        "design (datasets/virtual_fsi/design.csv), run them with OpenFOAM (resumable: run the "
+        "same command again after an interruption), collect ζ and f_n, and export the traces.")
+    parser.add_argument("--work", type=Path, default=Path("openfoam-campaign-work"),
+                        help="campaign folder with the full cases (default "
+                        "./openfoam-campaign-work; reused when it exists)")
+    parser.add_argument("-o", "--output", type=Path, default=data / "openfoam_campaign",
+                        help="exported campaign (default: the source tree's "
+                        "datasets/openfoam_campaign)")
+    parser.add_argument("--runs", type=Path, default=data / "virtual_fsi" / "design.csv",
+                        help="run sheet (default: the case-study design)")
+    parser.add_argument("--method", default="forced", choices=("forced", "free-decay"))
+    parser.add_argument("--numerics", action="append", type=parse_numerics, default=[],
+                        metavar="NAME=VALUE", help="numerical setting (see drillrsm cfd cases)")
+    parser.add_argument("-j", "--jobs", type=int, default=2, help="local workers (default 2)")
+    parser.add_argument("--timeout", type=float, default=None, help="wall-time limit per case, s")
+    args = parser.parse_args(argv)
+    try:
+        if not (args.work / CAMPAIGN_FILE).is_file():
+            write_cases(args.runs, args.work, method=args.method, numerics=dict(args.numerics),
+                        progress=True)
+        print(run_campaign(args.work, jobs=args.jobs, timeout_s=args.timeout), flush=True)
+        export(args.work, args.output, force=True)
+    except SimulationError as exc:
+        print(f"drillstring.cfd.campaign: error: {exc}", file=sys.stderr)
+        return 2
+    print(f"exported to {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

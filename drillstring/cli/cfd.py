@@ -28,6 +28,8 @@ examples:
   drillrsm cfd run campaign/ --scheduler tcp://10.0.0.5:8786
   drillrsm cfd status campaign/
   drillrsm cfd collect campaign/                       # -> campaign/responses.csv
+  drillrsm cfd export campaign/ shipped/ --force        # traces + records, small
+  python -m drillstring.cfd.campaign --jobs 2           # regenerate datasets/openfoam_campaign
   drillrsm decay campaign/cases --runs campaign/runs.csv --match 'run(\\d+)'  # free decay
 """
 
@@ -50,7 +52,7 @@ def register(subparsers) -> argparse.ArgumentParser:
         "per run of a run sheet, run them all (each a Dask task, resumable), and collect the "
         "damping ratio and natural frequency of every run into a responses table.",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = p.add_subparsers(dest="cfd_command", metavar="{cases,run,status,collect}")
+    sub = p.add_subparsers(dest="cfd_command", metavar="{cases,run,status,collect,export}")
     sub.required = True
 
     c = sub.add_parser("cases", help="write the campaign folder: one case per run",
@@ -101,6 +103,15 @@ def register(subparsers) -> argparse.ArgumentParser:
     k = sub.add_parser("collect", help="responses table of the done cases -> responses.csv")
     k.add_argument("campaign", type=Path, metavar="DIR")
     k.set_defaults(func=run_collect)
+
+    e = sub.add_parser("export", help="copy the traces, case records and statuses (and one "
+                       "case's dictionaries) into a folder to ship, e.g. under datasets/")
+    e.add_argument("campaign", type=Path, metavar="DIR")
+    e.add_argument("target", type=Path, metavar="TARGET")
+    e.add_argument("--representative", metavar="CASE",
+                   help="case whose full dictionaries are kept (default: the first)")
+    e.add_argument("--force", action="store_true", help="update an existing export")
+    e.set_defaults(func=run_export)
     return p
 
 
@@ -156,4 +167,14 @@ def run_collect(args: argparse.Namespace) -> int:
     cols = ["run", "state", "dmin", "tau", "kappa", "rho", "v", "zeta_percent", "f_n", "flags"]
     print(table[cols].to_string(index=False, float_format=lambda v: f"{v:.5g}", na_rep=""))
     print(f"wrote {args.campaign / 'responses.csv'} (zeta_percent in %, f_n in Hz)")
+    return 0
+
+
+def run_export(args: argparse.Namespace) -> int:
+    from drillstring.cfd.campaign import export
+
+    target = export(args.campaign, args.target, force=args.force,
+                    representative=args.representative)
+    size = sum(p.stat().st_size for p in target.rglob("*") if p.is_file())
+    print(f"drillrsm cfd: exported {args.campaign} to {target} ({size / 1e6:.1f} MB)")
     return 0

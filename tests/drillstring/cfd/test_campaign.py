@@ -104,6 +104,17 @@ def test_campaign_runs_resumes_records_failures_and_collects(tmp_path):
     assert 0.5 * exact.zeta < water["zeta"] < 1.1 * exact.zeta
     assert table.iloc[1]["zeta"] > 10 * water["zeta"]  # κ = 1 Pa·sⁿ, τ₀ = 5 Pa: far more damped
 
+    # The export keeps records and traces (and run001's dictionaries): it collects alike.
+    shipped = tmp_path / "shipped"
+    assert main(["cfd", "export", str(out), str(shipped)]) == 0
+    assert (shipped / "cases/run001/system/controlDict").is_file()
+    assert not (shipped / "cases/run002/system").exists()
+    assert not list(shipped.rglob("log.*")) and not list(shipped.rglob("polyMesh"))
+    runs = pd.read_csv(shipped / "runs.csv")
+    assert all((shipped / t).is_file() for t in runs["trace"])
+    again = campaign.collect(shipped, write=False)
+    assert again["zeta"].to_numpy() == pytest.approx(table["zeta"].to_numpy(), rel=1e-12)
+
 
 def test_status_and_collect_need_a_campaign_folder(tmp_path):
     with pytest.raises(SimulationError, match="not a campaign folder"):
