@@ -33,7 +33,7 @@ Examples
 >>> spec = CaseSpec("run001", d_min_mm=18.25, tau_pa=5.0, kappa_pa_sn=1.0,
 ...                 rho_kg_m3=1150.0, v_m_s=0.75)
 >>> spec.d_min_simulated_mm, round(spec.frequency_hz, 3)
-(18.25, 3.245)
+(18.25, 3.165)
 >>> CaseSpec("run002", 0.0, 0.0, 0.0, 800.0, 0.0).d_min_simulated_mm   # touching → MIN_GAP_MM
 2.0
 """
@@ -68,7 +68,9 @@ class Numerics:
     """Numerical settings of a case.
 
     ``dt_s`` None → ``1/(f·steps_per_period)``. ``amplitude_m`` is the forced
-    amplitude A, or the initial displacement X₀ of a free decay.
+    amplitude A, or the initial displacement X₀ of a free decay. ``consistent``
+    selects the SIMPLEC form of the PIMPLE pressure correction; without it, cases
+    with ν ≳ 1e-2 m²/s (Newtonian or yield-stress) blow up (stability study).
     """
 
     mesh_level: int = 1
@@ -77,7 +79,8 @@ class Numerics:
     periods: float = 4.0
     amplitude_m: float = 5.0e-4
     n_outer: int = 2
-    n_correctors: int = 2
+    n_correctors: int = 3
+    consistent: bool = True
     regularisation: str = "bi-viscosity"
     cap_shear_rate_s: float = 1.0
     frequency_hz: float | None = None
@@ -166,7 +169,7 @@ class CaseSpec:
         """Forcing frequency (forced) / expected frequency (free decay), Hz."""
         if self.numerics.frequency_hz is not None:
             return self.numerics.frequency_hz
-        return self.section.wet_frequency_hz(self.rho_kg_m3)
+        return self.section.wet_frequency_hz(self.rho_kg_m3, self.eccentricity_m)
 
     @property
     def dt_s(self) -> float:
@@ -205,7 +208,8 @@ class CaseSpec:
                      "mass_kg": s.moving_mass_per_length(self.rho_kg_m3) * depth,
                      "stiffness_n_m": s.stiffness_per_length_n_m2 * depth},
             "mesh": {"level": m.level, "n_cells": m.n_cells, "n_radial": m.n_radial,
-                     "n_circ_per_block": m.n_circ, "first_cell_m": m.first_cell_m,
+                     "n_around": m.n_around,
+                     "n_blocks": m.n_blocks, "first_cell_m": m.first_cell_m,
                      "cylinder_centre_x_m": m.x_centre, "axial_cyclic": m.axial},
             "commands": [list(c) for c in COMMANDS],
             "outputs": {"force": FORCE_FILE},
@@ -311,6 +315,7 @@ def _fv_solution(spec: CaseSpec) -> str:
         f"        tolerance       {tol:g};\n        relTol          0;\n    }}\n"
         + displacement + "}\n\n"
         "PIMPLE\n{\n    momentumPredictor yes;\n"
+        f"    consistent      {'yes' if num.consistent else 'no'};\n"
         f"    nOuterCorrectors {num.n_outer};\n    nCorrectors     {num.n_correctors};\n"
         "    nNonOrthogonalCorrectors 0;\n    correctPhi      yes;\n"
         "    moveMeshOuterCorrectors yes;\n    pRefCell        0;\n    pRefValue       0;\n}\n")

@@ -1,7 +1,13 @@
 """blockMesh O-grid of the (eccentric) annulus between the pipe section and the wellbore.
 
-Four 90° blocks with arc edges, ``n_radial`` cells across the gap (two-sided
-geometric grading, finest at both walls) and ``n_circ`` cells around each block.
+``n_blocks`` blocks with arc edges, ``n_radial`` cells across the gap (two-sided
+geometric grading, finest at both walls) and ``n_around`` cells around the annulus.
+Four 90° blocks suffice for a concentric gap; an eccentric one needs more: blockMesh
+checks each block on its straight-edged corner hex, which turns inside out on the
+narrow side unless the outer chord lies outside the inner one,
+(b − a)·cos(π/n_blocks) > e. The smallest block count (a multiple of 4 that
+divides ``n_around`` into an even number of cells, so a node sits at angle 0) with
+a margin of a quarter of the minimum gap is used.
 The wellbore is centred at the origin; the cylinder's centre sits at
 (x_c, 0), so the narrowest gap is at angle 0, the middle of block 0. The mesh is
 one cell deep (``depth`` m): front/back are ``empty`` (2D) or, when an axial
@@ -14,8 +20,10 @@ Patches: ``cylinder`` (the moving pipe wall), ``wellbore`` (fixed), ``front`` an
 Examples
 --------
 >>> m = AnnulusMesh(a=0.0635, b=0.1, x_centre=0.0, depth=0.01, level=1)
->>> m.n_cells, m.n_radial, m.n_circ
-(1728, 24, 18)
+>>> m.n_cells, m.n_radial, m.n_around, m.n_blocks
+(1728, 24, 72, 4)
+>>> AnnulusMesh(a=0.0635, b=0.1, x_centre=0.0345, depth=0.01, level=1).n_blocks  # 2 mm gap
+12
 >>> round(m.first_cell_m * 1e3, 3)                 # mm, wall-normal size of the wall cells
 0.166
 >>> "arc" in m.block_mesh_dict() and "empty" in m.block_mesh_dict()
@@ -31,8 +39,8 @@ import numpy as np
 
 from drillstring.errors import SimulationError
 
-#: Mesh levels: cells across the gap, cells per 90° block. Level 2 is the probe's mesh.
-LEVELS = {0: (16, 12), 1: (24, 18), 2: (40, 30), 3: (60, 45)}
+#: Mesh levels: cells across the gap, cells around. Level 2 is the probe's mesh.
+LEVELS = {0: (16, 48), 1: (24, 72), 2: (40, 120), 3: (60, 180)}
 #: Ratio of the mid-gap to the wall cell size in each half of the gap.
 RADIAL_EXPANSION = 30.0
 
@@ -55,22 +63,36 @@ class AnnulusMesh:
     def __post_init__(self) -> None:
         if self.level not in LEVELS:
             raise SimulationError(f"mesh: level={self.level}; choose one of {sorted(LEVELS)}")
-        if not self.b - self.a - abs(self.x_centre) > 0:
+        if not self.b - self.a - abs(self.x_centre) > 1e-6:
             raise SimulationError(
                 f"mesh: cylinder (r={self.a} m, centre x={self.x_centre} m) touches or cuts the "
                 f"wellbore (r={self.b} m); reduce the eccentricity or the initial displacement")
+        self.n_blocks  # noqa: B018 - refuses a gap the O-grid cannot block, at construction
 
     @property
     def n_radial(self) -> int:
         return LEVELS[self.level][0]
 
     @property
-    def n_circ(self) -> int:
+    def n_around(self) -> int:
         return LEVELS[self.level][1]
 
     @property
+    def n_blocks(self) -> int:
+        """Blocks around the annulus (see the module docstring)."""
+        need = abs(self.x_centre) + 0.25 * self.min_gap_m
+        for nb in range(4, self.n_around + 1, 4):
+            per_block = self.n_around // nb
+            if (self.n_around % nb == 0 and per_block % 2 == 0
+                    and (self.b - self.a) * math.cos(math.pi / nb) > need):
+                return nb
+        raise SimulationError(
+            f"mesh: a minimum gap of {self.min_gap_m * 1e3:.3g} mm cannot be blocked at level "
+            f"{self.level}; use a higher mesh level or a larger minimum gap")
+
+    @property
     def n_cells(self) -> int:
-        return 4 * self.n_radial * self.n_circ
+        return self.n_radial * self.n_around
 
     @property
     def min_gap_m(self) -> float:
@@ -92,7 +114,10 @@ class AnnulusMesh:
     def block_mesh_dict(self) -> str:
         """Body of ``system/blockMeshDict``."""
         a, b, xc, dz = self.a, self.b, self.x_centre, self.depth
-        phis = [math.radians(-45.0 + 90.0 * i) for i in range(4)]
+        nb = self.n_blocks
+        span = 2 * math.pi / nb
+        phis = [-span / 2 + span * i for i in range(nb)]
+        per_block = self.n_around // nb
 
         def inner(p: float) -> tuple[float, float]:
             return xc + a * math.cos(p), a * math.sin(p)
@@ -103,25 +128,26 @@ class AnnulusMesh:
         verts = []
         for z in (0.0, dz):
             verts += [(*inner(p), z) for p in phis] + [(*outer(p), z) for p in phis]
+        o, up = nb, 2 * nb          # index offsets: outer circle, back plane
         vtext = "\n".join(f"    ({x:.10g} {y:.10g} {z:.10g})  // {i}"
                           for i, (x, y, z) in enumerate(verts))
         half_r = self.n_radial // 2
         grading = (f"((0.5 0.5 {RADIAL_EXPANSION:g}) (0.5 0.5 {1 / RADIAL_EXPANSION:.10g})) 1 1")
         blocks, edges = [], []
         faces: dict[str, list[str]] = {"cylinder": [], "wellbore": [], "front": [], "back": []}
-        for i in range(4):
-            j = (i + 1) % 4
-            blocks.append(f"    hex ({i} {4 + i} {4 + j} {j} {8 + i} {12 + i} {12 + j} {8 + j}) "
-                          f"({self.n_radial} {self.n_circ} 1) simpleGrading ({grading})")
-            mid = phis[i] + math.pi / 4
-            for off, (x, y) in ((0, inner(mid)), (4, outer(mid))):
-                for zoff, z in ((0, 0.0), (8, dz)):
+        for i in range(nb):
+            j = (i + 1) % nb
+            blocks.append(f"    hex ({i} {o + i} {o + j} {j} {up + i} {up + o + i} {up + o + j} "
+                          f"{up + j}) ({self.n_radial} {per_block} 1) simpleGrading ({grading})")
+            mid = phis[i] + span / 2
+            for off, (x, y) in ((0, inner(mid)), (o, outer(mid))):
+                for zoff, z in ((0, 0.0), (up, dz)):
                     edges.append(f"    arc {i + off + zoff} {j + off + zoff} "
                                  f"({x:.10g} {y:.10g} {z:.10g})")
-            faces["cylinder"].append(f"({i} {8 + i} {8 + j} {j})")
-            faces["wellbore"].append(f"({4 + i} {4 + j} {12 + j} {12 + i})")
-            faces["front"].append(f"({i} {j} {4 + j} {4 + i})")
-            faces["back"].append(f"({8 + i} {12 + i} {12 + j} {8 + j})")
+            faces["cylinder"].append(f"({i} {up + i} {up + j} {j})")
+            faces["wellbore"].append(f"({o + i} {o + j} {up + o + j} {up + o + i})")
+            faces["front"].append(f"({i} {j} {o + j} {o + i})")
+            faces["back"].append(f"({up + i} {up + o + i} {up + o + j} {up + j})")
         assert 2 * half_r == self.n_radial
 
         def patch(name: str, kind: str, extra: str = "") -> str:
@@ -152,15 +178,17 @@ class AnnulusMesh:
         frac = self._radial_fractions()
         xi = 0.5 * (frac[1:] + frac[:-1])
         dxi = np.diff(frac)
-        dphi = (math.pi / 2) / self.n_circ
+        nb = self.n_blocks
+        per_block = self.n_around // nb
+        dphi = 2 * math.pi / self.n_around
         xis, hs, areas = [], [], []
-        for i in range(4):
-            phi = math.radians(-45.0 + 90.0 * i) + (np.arange(self.n_circ) + 0.5) * dphi
+        for i in range(nb):
+            phi = -math.pi / nb + 2 * math.pi * i / nb + (np.arange(per_block) + 0.5) * dphi
             pin = np.stack([self.x_centre + self.a * np.cos(phi), self.a * np.sin(phi)], axis=1)
             pout = np.stack([self.b * np.cos(phi), self.b * np.sin(phi)], axis=1)
             h = np.linalg.norm(pout - pin, axis=1)
             # radius of the cell centre about the wellbore centre: arc length element
-            for jc in range(self.n_circ):
+            for jc in range(per_block):
                 rmid = np.linalg.norm(pin[jc][None, :] * (1 - xi[:, None]) + pout[jc][None, :]
                                       * xi[:, None], axis=1)
                 xis.append(xi)

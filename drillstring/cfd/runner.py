@@ -23,6 +23,7 @@ Examples
 
 from __future__ import annotations
 
+import ctypes
 import functools
 import json
 import math
@@ -128,6 +129,14 @@ def _tail(path: Path, lines: int = LOG_TAIL_LINES) -> str:
     return "\n".join(text.splitlines()[-lines:])
 
 
+def _die_with_parent() -> None:  # pragma: no cover - runs in the child between fork and exec
+    """Linux: the solver gets SIGKILL when the process that started it dies (no orphan runs)."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):
+        pass
+
+
 def _clean(folder: Path) -> None:
     """Remove what an earlier (possibly killed) run left: status, logs, mesh, results."""
     (folder / STATUS_FILE).unlink(missing_ok=True)
@@ -193,7 +202,7 @@ def run_case(folder: str | Path, *, timeout_s: float | None = None) -> CaseOutco
     """
     folder = Path(folder)
     record = read_record(folder)
-    env = openfoam_environment()
+    env = dict(openfoam_environment(), PWD=str(folder.resolve()))
     version = env.get("WM_PROJECT_VERSION", "unknown")
     _clean(folder)
     started = datetime.now(UTC).isoformat(timespec="seconds")
@@ -205,7 +214,7 @@ def run_case(folder: str | Path, *, timeout_s: float | None = None) -> CaseOutco
         with log.open("wb") as out:
             proc = subprocess.Popen(command, cwd=folder, env=env, stdout=out,
                                     stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                    start_new_session=True)
+                                    start_new_session=True, preexec_fn=_die_with_parent)
             reason = _watch(proc, log, deadline)
         if reason is not None:
             reason = f"{command[0]}: {reason}"

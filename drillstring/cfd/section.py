@@ -103,20 +103,19 @@ class Section:
         """Structure + fluid in the bore per length, kg/m, for fluid density ``rho`` (kg/m³)."""
         return self.mass_per_length_kg_m + rho * math.pi * self.bore_radius_m**2
 
-    @property
-    def added_mass_coefficient(self) -> float:
-        """Potential-flow C_m = (b² + a²)/(b² − a²) of the concentric annulus (Chen et al. 1976)."""
-        b2, a2 = self.wellbore_radius_m**2, self.outer_radius_m**2
-        return (b2 + a2) / (b2 - a2)
+    def wet_frequency_hz(self, rho: float, eccentricity_m: float = 0.0) -> float:
+        """Potential-flow estimate of the wet natural frequency, Hz.
 
-    def wet_frequency_hz(self, rho: float) -> float:
-        """Concentric potential-flow estimate of the wet natural frequency, Hz.
-
+        Added mass from the inviscid C_m of the (eccentric) annulus for motion
+        along the line of centres (:func:`drillstring.cfd.theory.eccentric_added_mass_coefficient`).
         The forced method drives the section at this frequency; the force's
-        in-phase part then measures the actual added mass (eccentricity and
-        viscosity included).
+        in-phase part then measures the actual added mass (viscosity included).
         """
-        added = self.added_mass_coefficient * rho * math.pi * self.outer_radius_m**2
+        from drillstring.cfd.theory import eccentric_added_mass_coefficient
+
+        c_m = eccentric_added_mass_coefficient(self.outer_radius_m, self.wellbore_radius_m,
+                                               eccentricity_m)
+        added = c_m * rho * math.pi * self.outer_radius_m**2
         total = self.moving_mass_per_length(rho) + added
         return math.sqrt(self.stiffness_per_length_n_m2 / total) / (2 * math.pi)
 
