@@ -1,0 +1,242 @@
+"""Validation of the OpenFOAM cases against the exact linear theory, and their convergence study.
+
+Each :class:`ValidationRun` is a Newtonian case of the campaign's section
+(:func:`~drillstring.cfd.section.paper_pipe_unit`) written by
+:func:`~drillstring.cfd.case.write_case` and run by
+:func:`~drillstring.cfd.runner.run_case`, one at a time. Its ζ and f_n
+(forced: :func:`~drillstring.cfd.forced.analyze_forced_case`; free decay:
+:func:`rsm.decay.analyze` on the rigid-body history) are compared with
+:func:`~drillstring.cfd.theory.predict_section` — the harmonic values for a
+forced run, the complex decay root for a free decay — and, for eccentric
+runs, C_m with the conformal-map added mass
+(:func:`~drillstring.cfd.theory.eccentric_added_mass_coefficient`).
+
+Regenerate the tables of ``drillstring/docs/cfd.md`` (about 25 min on one core)::
+
+    python -m drillstring.cfd.validation --workdir cfd-validation --out validation.csv
+
+``--only NAME`` runs selected rows; finished case folders in ``--workdir`` whose
+``case.json`` still matches are re-analysed, not rerun.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from drillstring.cfd.case import SPEC_FILE, CaseSpec, Numerics, write_case
+from drillstring.cfd.forced import analyze_forced_case
+from drillstring.cfd.section import Section, paper_pipe_unit
+from drillstring.cfd.theory import eccentric_added_mass_coefficient, predict_section
+from drillstring.errors import SimulationError
+
+#: water-like fluid density, kg/m³
+DENSITY = 1000.0
+#: forced amplitude and free-decay release displacement, m (KC = 2πX/a ≈ 0.05: linear regime)
+AMPLITUDE = 5.0e-4
+
+
+@dataclass(frozen=True)
+class ValidationRun:
+    """One Newtonian validation case: method, kinematic viscosity (m²/s), numerics.
+
+    ``d_min_mm`` is the minimum wall gap (36.5 mm = concentric for the paper's
+    section); ``steps_per_period`` sets dt = 1/(f_n · steps).
+    """
+
+    name: str
+    study: str
+    method: str
+    nu: float
+    mesh_level: int
+    steps_per_period: int
+    periods: float
+    d_min_mm: float = 36.5
+
+    def spec(self, section: Section) -> CaseSpec:
+        pred = predict_section(section, DENSITY, self.nu)
+        numerics = Numerics(mesh_level=self.mesh_level, steps_per_period=self.steps_per_period,
+                            periods=self.periods, amplitude_m=AMPLITUDE, frequency_hz=pred.f_n)
+        return CaseSpec(self.name, self.d_min_mm, 0.0, self.nu * DENSITY, DENSITY, 0.0,
+                        section=section, method=self.method, numerics=numerics, n=1.0)
+
+
+def _runs() -> tuple[ValidationRun, ...]:
+    rows = []
+    # mesh study: forced, 100 steps/period, light (water) and heavy damping
+    for nu, tag in ((1e-6, "water"), (1e-4, "heavy")):
+        for level in (0, 1, 2):
+            rows.append(ValidationRun(f"mesh-{tag}-L{level}", "mesh", "forced", nu, level, 100, 4))
+    rows.append(ValidationRun("mesh-water-L3", "mesh", "forced", 1e-6, 3, 100, 4))
+    # time-step study on level 1 (the campaign's mesh), forced
+    for tag, nu in (("water", 1e-6), ("heavy", 1e-4)):
+        for steps in (50, 200, 400):
+            rows.append(ValidationRun(f"dt-forced-{tag}-{steps}", "time step", "forced", nu, 1,
+                                      steps, 4))
+    # free decay (the coupled release) on level 1, to cross-check the forced runs there
+    for steps in (100, 200, 400):
+        rows.append(ValidationRun(f"dt-decay-water-{steps}", "time step", "free-decay", 1e-6, 1,
+                                  steps, 5))
+    for steps in (100, 200):
+        rows.append(ValidationRun(f"dt-decay-heavy-{steps}", "time step", "free-decay", 1e-4, 1,
+                                  steps, 5))
+    # eccentric, e = 20 mm (d_min 16.5 mm), low viscosity: C_m vs the conformal map
+    for level in (1, 2):
+        rows.append(ValidationRun(f"eccentric-L{level}", "eccentric", "forced", 1e-8, level, 100,
+                                  4, d_min_mm=16.5))
+    return tuple(rows)
+
+
+#: every validation/convergence run, in the order they run
+RUNS = _runs()
+
+
+def _matches(folder: Path, spec: CaseSpec) -> bool:
+    """A finished case of exactly this spec is already there (reuse, do not rerun)."""
+    from drillstring.cfd.runner import read_status
+
+    status = read_status(folder)
+    if not status or status.get("state") != "done":
+        return False
+    try:
+        record = json.loads((folder / SPEC_FILE).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return record == json.loads(json.dumps(spec.record()))
+
+
+def evaluate(run: ValidationRun, folder: Path, section: Section) -> dict:
+    """Analyse a finished case folder of ``run`` and compare it with the theory."""
+    from drillstring.cfd.runner import read_status
+
+    pred = predict_section(section, DENSITY, run.nu)
+    status = read_status(folder) or {}
+    row = {"name": run.name, "study": run.study, "method": run.method, "nu_m2_s": run.nu,
+           "mesh_level": run.mesh_level, "n_cells": status.get("n_cells"),
+           "steps_per_period": run.steps_per_period, "dt_s": 1.0 / (pred.f_n *
+                                                                     run.steps_per_period),
+           "periods": run.periods, "d_min_mm": run.d_min_mm,
+           "wall_time_s": status.get("wall_time_s")}
+    if run.method == "forced":
+        res = analyze_forced_case(folder)
+        f_theory, z_theory = pred.f_n, pred.zeta
+        row.update(f_n_hz=res.f_n, zeta=res.zeta, c_m=res.c_m, c_v=res.c_v, flags=";".join(
+            res.flags))
+    else:
+        from rsm.decay import analyze
+        from rsm.decay.readers import read
+
+        res = analyze(read(folder, format="openfoam"))
+        f_theory, z_theory = pred.f_n_decay, pred.zeta_decay
+        row.update(f_n_hz=res.f_n, zeta=res.zeta, c_m=math.nan, c_v=math.nan,
+                   flags=";".join(res.flags))
+    row.update(f_n_theory_hz=f_theory, zeta_theory=z_theory,
+               f_n_error_pct=100 * (row["f_n_hz"] / f_theory - 1),
+               zeta_error_pct=100 * (row["zeta"] / z_theory - 1))
+    if run.d_min_mm < section.concentric_gap_m * 1e3:
+        e = section.concentric_gap_m - run.d_min_mm * 1e-3
+        c_m_map = eccentric_added_mass_coefficient(section.outer_radius_m,
+                                                   section.wellbore_radius_m, e)
+        row.update(c_m_theory=c_m_map, c_m_error_pct=100 * (row["c_m"] / c_m_map - 1))
+    else:
+        row.update(c_m_theory=pred.c_m if run.method == "forced" else math.nan,
+                   c_m_error_pct=100 * (row["c_m"] / pred.c_m - 1) if run.method == "forced"
+                   else math.nan)
+    return row
+
+
+def run_all(workdir: str | Path, *, only: list[str] | None = None,
+            timeout_s: float = 900.0, progress=print) -> pd.DataFrame:
+    """Run (or reuse) the validation cases in ``workdir``; one row per run."""
+    from drillstring.cfd.runner import run_case
+
+    workdir = Path(workdir)
+    section = paper_pipe_unit()
+    runs = [r for r in RUNS if not only or r.name in only]
+    unknown = sorted(set(only or ()) - {r.name for r in RUNS})
+    if unknown:
+        raise SimulationError(f"validation: unknown run name(s) {unknown}; choose from "
+                              f"{[r.name for r in RUNS]}")
+    rows = []
+    for run in runs:
+        spec = run.spec(section)
+        folder = workdir / run.name
+        if not _matches(folder, spec):
+            write_case(spec, folder, force=True)
+            outcome = run_case(folder, timeout_s=timeout_s)
+            if not outcome.ok:
+                progress(f"{run.name}: {outcome.state} ({outcome.reason})")
+                rows.append({"name": run.name, "study": run.study, "flags": "failed: "
+                             f"{outcome.reason}"})
+                continue
+        row = evaluate(run, folder, section)
+        progress(f"{run.name}: f_n {row['f_n_hz']:.5g} Hz ({row['f_n_error_pct']:+.3f} %), "
+                 f"zeta {row['zeta']:.5g} ({row['zeta_error_pct']:+.2f} %), "
+                 f"wall {row['wall_time_s']} s")
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+#: columns of the documentation table, with their headers
+TABLE_COLUMNS = {
+    "name": "run", "method": "method", "nu_m2_s": "ν (m²/s)", "mesh_level": "mesh level",
+    "n_cells": "cells", "steps_per_period": "steps/period", "dt_s": "dt (s)",
+    "f_n_hz": "f_n (Hz)", "f_n_error_pct": "f_n error (%)", "zeta": "ζ",
+    "zeta_theory": "ζ theory", "zeta_error_pct": "ζ error (%)", "c_m": "C_m",
+    "c_m_error_pct": "C_m error (%)", "wall_time_s": "wall (s)",
+}
+
+
+def markdown_table(table: pd.DataFrame) -> str:
+    """The validation table as GitHub markdown (the layout of ``docs/cfd.md``).
+
+    Examples
+    --------
+    >>> print(markdown_table(pd.DataFrame([{"name": "x", "zeta": 0.0043741}])))
+    | run | ζ |
+    |---|---|
+    | x | 0.0043741 |
+    """
+    cols = [c for c in TABLE_COLUMNS if c in table.columns]
+
+    def cell(value) -> str:
+        if isinstance(value, float):
+            return "" if math.isnan(value) else f"{value:.5g}"
+        return str(value)
+
+    lines = ["| " + " | ".join(TABLE_COLUMNS[c] for c in cols) + " |",
+             "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(cell(v) for v in row) + " |"
+              for row in table[cols].itertuples(index=False)]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m drillstring.cfd.validation",
+        description="Run the OpenFOAM validation and convergence cases against the exact "
+                    "linear theory and print the table.",
+        epilog="example: python -m drillstring.cfd.validation --workdir cfd-validation "
+               "--only mesh-heavy-L1 --out validation.csv")
+    parser.add_argument("--workdir", required=True, help="folder for the case folders")
+    parser.add_argument("--out", help="CSV file for the table (refused if it exists)")
+    parser.add_argument("--only", nargs="+", metavar="NAME", help="run only these rows")
+    parser.add_argument("--timeout", type=float, default=900.0, help="s per case (900)")
+    args = parser.parse_args(argv)
+    if args.out and Path(args.out).exists():
+        parser.error(f"{args.out} exists; choose another name or remove it")
+    table = run_all(args.workdir, only=args.only, timeout_s=args.timeout)
+    print(markdown_table(table))
+    if args.out:
+        table.to_csv(args.out, index=False)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
