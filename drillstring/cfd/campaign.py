@@ -159,6 +159,7 @@ def write_cases(
     method: str = "forced",
     numerics: Mapping[str, Any] | None = None,
     force: bool = False,
+    update: bool = False,
     run_column: str | None = None,
     progress: bool = False,
 ) -> Path:
@@ -166,7 +167,9 @@ def write_cases(
 
     Every case is built (and so checked) before anything is written; an
     existing non-empty ``out`` is refused unless ``force`` (then replaced).
-    Returns ``out``.
+    ``update`` rewrites, in an existing campaign of the same run sheet, method
+    and numerics, only the cases that are not done (e.g. after the case
+    generator was fixed); done cases and their results stay. Returns ``out``.
     """
     from tqdm.auto import tqdm
 
@@ -193,6 +196,8 @@ def write_cases(
             raise SimulationError(f"{where}, row {i + 1} (line {i + 2}, run {row.run}): {exc}") \
                 from None
     out = Path(out)
+    if update:
+        return _update(out, sheet, specs, method, num, section)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         if not force:
             raise SimulationError(f"{out} exists and is not empty; pass --force to replace it "
@@ -215,6 +220,25 @@ def write_cases(
               "run_sheet": Path(where).name, "written": time.strftime("%Y-%m-%dT%H:%M:%SZ",
                                                                       time.gmtime())}
     write_text_atomic(out / CAMPAIGN_FILE, json.dumps(record, indent=2) + "\n")
+    return out
+
+
+def _update(out: Path, sheet: pd.DataFrame, specs: list, method: str, num, section) -> Path:
+    from drillstring.cfd.case import write_case
+
+    camp = Campaign.open(out)
+    same = (camp.record.get("method") == method
+            and camp.record.get("numerics") == json.loads(json.dumps(asdict(num)))
+            and camp.record.get("section") == json.loads(json.dumps(asdict(section)))
+            and camp.runs["run"].tolist() == sheet["run"].tolist())
+    if not same:
+        raise SimulationError(f"{out}: --update needs the campaign's own run sheet, method "
+                              f"({camp.record.get('method')}), numerics and section; write a new "
+                              "campaign for other settings")
+    status = camp.status().set_index("case")
+    for spec in specs:
+        if status.loc[spec.run_id, "state"] != "done":
+            write_case(spec, out / CASES / spec.run_id, force=True)
     return out
 
 

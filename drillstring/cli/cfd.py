@@ -72,6 +72,9 @@ def register(subparsers) -> argparse.ArgumentParser:
                    + ", ".join(f.name for f in Numerics.__dataclass_fields__.values()))
     c.add_argument("--run-column", help="run sheet column holding the run id")
     c.add_argument("--force", action="store_true", help="replace an existing campaign folder")
+    c.add_argument("--update", action="store_true",
+                   help="in an existing campaign (same run sheet, method and numerics) rewrite "
+                   "only the cases that are not done; done cases keep their results")
     c.set_defaults(func=run_cases)
 
     r = sub.add_parser("run", help="run every case that is not done (resumable)",
@@ -119,7 +122,7 @@ def run_cases(args: argparse.Namespace) -> int:
     from drillstring.cfd.campaign import write_cases
 
     out = write_cases(args.runs, args.output, method=args.method,
-                      numerics=dict(args.numerics), force=args.force,
+                      numerics=dict(args.numerics), force=args.force, update=args.update,
                       run_column=args.run_column, progress=sys.stderr.isatty())
     n = sum(1 for _ in (out / "cases").iterdir())
     print(f"drillrsm cfd: wrote {n} {args.method} case(s) to {out}/cases; run them with "

@@ -78,9 +78,14 @@ def test_campaign_runs_resumes_records_failures_and_collects(tmp_path):
     assert (again.done, again.failed, again.skipped) == (0, 0, 2)
     assert os.stat(out / "cases/run001/drillrsm-status.json").st_mtime_ns == stamp
 
+    # --update rewrites the cases not done (the generator's fvSchemes is back), keeps run001.
+    campaign.write_cases(SHEET, out, numerics=COARSE, update=True)
+    assert "noSuchScheme" not in broken.read_text()
+    assert os.stat(out / "cases/run001/drillrsm-status.json").st_mtime_ns == stamp
+    with pytest.raises(SimulationError, match="--update needs the campaign's own"):
+        campaign.write_cases(SHEET, out, numerics={**COARSE, "periods": 5}, update=True)
+
     # What a killed run leaves: results but no status → pending, rerun from scratch.
-    broken.write_text(broken.read_text().replace("noSuchScheme", "backward"))
-    (out / "cases/run002/drillrsm-status.json").unlink()
     (out / "cases/run002/postProcessing/forces/0").mkdir(parents=True, exist_ok=True)
     (out / "cases/run002/postProcessing/forces/0/force.dat").write_text("# Time\n0.5 (9 9 9)\n")
     assert campaign.status_table(out).set_index("case").loc["run002", "state"] == "pending"
