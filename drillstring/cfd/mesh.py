@@ -40,7 +40,7 @@ import numpy as np
 from drillstring.errors import SimulationError
 
 #: Mesh levels: cells across the gap, cells around. Level 2 is the probe's mesh.
-LEVELS = {0: (16, 48), 1: (24, 72), 2: (40, 120), 3: (60, 180)}
+LEVELS = {0: (16, 48), 1: (24, 72), 2: (40, 120), 3: (60, 192)}
 #: Ratio of the mid-gap to the wall cell size in each half of the gap.
 RADIAL_EXPANSION = 30.0
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from drillstring.cfd.case import CaseSpec, Numerics, write_case
-from drillstring.cfd.mesh import RADIAL_EXPANSION, AnnulusMesh
+from drillstring.cfd.mesh import LEVELS, RADIAL_EXPANSION, AnnulusMesh
 from drillstring.cfd.runner import openfoam_environment
 from drillstring.errors import SimulationError
 
@@ -93,3 +93,14 @@ def test_blockmesh_builds_the_eccentric_gap_and_checkmesh_passes(tmp_path, v):
     boundary = (mesh / "boundary").read_text()
     assert re.search(rf"front\s*\{{\s*type\s+{kind};", boundary)
     assert len(cyl) == 48 * 2                                 # 48 nodes around, two planes
+
+
+@pytest.mark.parametrize("level", sorted(LEVELS))
+def test_every_level_meshes_concentric_and_the_minimum_gap(level):
+    for x_centre in (0.0, 0.0365 - 0.002):        # concentric; d_min = 0 rows at MIN_GAP_MM
+        m = AnnulusMesh(a=0.0635, b=0.1, x_centre=x_centre, depth=0.01, level=level)
+        nb = m.n_blocks
+        # blockMesh's corner-hex check on the narrow side: outer chord outside the inner one
+        assert (0.1 - 0.0635) * np.cos(np.pi / nb) > x_centre
+        assert m.n_around % nb == 0 and (m.n_around // nb) % 2 == 0
+        assert m.block_mesh_dict().count("hex (") == nb
