@@ -7,7 +7,8 @@ its own, so a run can be resumed or redone from any stage:
 stage         reads                                       writes
 ============  ==========================================  ===========================
 design        —                                           design.csv, design.design.json
-traces        design.csv (or the user's runs + traces)    traces/ (runs.csv, *.out, …)
+traces        design.csv (or the user's runs + traces,    traces/ (runs.csv, *.out, …;
+              or the shipped OpenFOAM campaign)           a CFD campaign folder)
 responses     traces/runs.csv + trace files               responses.csv
 fit           responses.csv                               zeta_model.json, anova.csv,
                                                           refit_vs_published.csv, fit.json
@@ -60,6 +61,7 @@ class Settings:
     runs: Path | None = None
     force: bool = False
     progress: bool = False
+    source: str = "virtual"
 
     @classmethod
     def make(cls, out, quick: bool = False, rpm: Sequence[float] | None = None,
@@ -129,10 +131,15 @@ def stage_design(s: Settings) -> Path:
 
 
 def stage_traces(s: Settings) -> Path:
-    """Virtual FSI lab traces for design.csv, or the user's own (``--traces`` + ``--runs``)."""
+    """The shipped OpenFOAM campaign (``source="cfd"``), virtual FSI lab traces for
+    design.csv, or the user's own (``--traces`` + ``--runs``)."""
     from drillstring.casestudy import virtual_lab
 
     folder = s.out / "traces"
+    if s.traces is None and s.source == "cfd":
+        from drillstring.casestudy.cfd_source import copy_campaign
+
+        return copy_campaign(folder, force=s.force)
     if s.traces is None:
         sheet = pd.read_csv(_need(s, "traces"))
         virtual_lab.write_trace_set(sheet, folder, seed=s.seed, force=s.force,
@@ -158,11 +165,16 @@ def stage_traces(s: Settings) -> Path:
 
 
 def stage_responses(s: Settings) -> Path:
-    """Decay analysis of every trace → responses.csv (ζ as a fraction and in percent, f_n)."""
+    """Decay analysis of every trace → responses.csv (ζ as a fraction and in percent, f_n);
+    for a CFD campaign the forced-run (or free-decay) analysis of its histories."""
+    from drillstring.casestudy import cfd_source
     from drillstring.casestudy.responses import responses_table
 
     runs_csv = _need(s, "responses")
-    table = responses_table(runs_csv, progress=s.progress)
+    if cfd_source.is_campaign(runs_csv.parent):
+        table = cfd_source.responses_table(runs_csv.parent, progress=s.progress)
+    else:
+        table = responses_table(runs_csv, progress=s.progress)
     return write_text_atomic(s.out / "responses.csv", table.to_csv(index=False), force=s.force)
 
 
@@ -240,6 +252,10 @@ def run_casestudy(settings: Settings, stages: Sequence[str] = STAGES) -> Path:
     With user traces (``settings.traces``) the design stage is skipped: the
     run table already says where each run sits in the box.
     """
+    from drillstring.casestudy.cfd_source import SOURCES
+
+    if settings.source not in SOURCES:
+        raise RsmError(f"case-study source {settings.source!r}: choose one of {SOURCES}")
     unknown = [st for st in stages if st not in RUNNERS]
     if unknown:
         raise RsmError(f"unknown case-study stage(s) {unknown}; choose from {list(STAGES)}")

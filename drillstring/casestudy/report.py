@@ -22,6 +22,7 @@ import numpy as np
 import pandas as pd
 
 from drillstring.casestudy import figures
+from drillstring.casestudy.cfd_source import describe, is_campaign
 from drillstring.casestudy.findings import FLUCTUATION, INTERACTION, RULE, check_findings
 from drillstring.casestudy.simulations import FIXED_DAMPING_NS_M, FLUID, TRANSIENT_S, result_path
 from rsm.errors import RsmError
@@ -110,6 +111,56 @@ def _decay_examples(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[B
                        f"Run {int(row['run'])}: ζ = {row['zeta_percent']:.3g} %, "
                        f"f_n = {row['f_n']:.3g} Hz ({result.method})", fig))
     return blocks
+
+
+def _forced_examples(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block]:
+    """Force histories (with the fitted harmonic) of the lowest, median and highest ζ runs."""
+    from drillstring.casestudy.cfd_source import example_fits_figure
+
+    good = responses[np.isfinite(responses["zeta_percent"])]
+    if good.empty:
+        return [("p", "No CFD run gave a damping ratio; see the errors in responses.csv.")]
+    if str(responses["method"].iloc[0]) != "forced":
+        return _decay_examples(out, responses, fig_dir)
+    fig = example_fits_figure(out / "traces", responses, fig_dir / "forced_fits.png")
+    return [("figure", "figures/forced_fits.png", "Fluid force per length on the section "
+             "(prescribed x = A sin ωt) and its first harmonic: the in-phase part is the added "
+             "mass, the out-of-phase part the damping", fig)]
+
+
+def _cfd_comparison_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block]:
+    """Section 5 for a CFD source: the refitted CFD model against Eq. 6 over the box."""
+    import rsm
+    from drillstring.casestudy import cfd_comparison as cc
+
+    model = rsm.load_model(out / "zeta_model.json")
+    points = cc.point_table(responses, model)
+    regions = cc.region_table(model)
+    effects = cc.effect_table(model)
+    for name, frame in (("cfd_vs_eq6.csv", points), ("cfd_vs_eq6_regions.csv", regions),
+                        ("cfd_vs_eq6_effects.csv", effects)):
+        write_text_atomic(out / name, frame.to_csv(index=False), force=True)
+    fig = cc.comparison_figure(points, model, fig_dir / "cfd_vs_eq6.png")
+    table = pd.read_csv(out / "refit_vs_published.csv", keep_default_na=False, na_values=[""])
+    return ([("h2", "5. CFD model vs published Eq. 6 (d_min in mm)"),
+             ("p", "The refit above is a model of the OpenFOAM runs; Eq. 6 is the paper's model "
+                   "of its ANSYS FSI runs. They are different experiments: a rigid 2-D section "
+                   "of the upset on a spring (mass and stiffness of the pipe unit's first mode, "
+                   "slab one cell deep, axial flow as a z-invariant mean flow, gaps below "
+                   "2 mm meshed at 2 mm) against the paper's 3-D fixed–fixed beam. Where the "
+                   "two disagree the factor effects below say which physics differs.")]
+            + [("p", v) for v in cc.findings(points, regions, effects)]
+            + [("figure", "figures/cfd_vs_eq6.png", "ζ of the CFD runs and of the refitted CFD "
+                "model against Eq. 6, and each factor's main effect in both models", fig),
+               ("h3", "Main effects (ζ in %, other factors at the box centre)"),
+               ("table", effects),
+               ("h3", f"Agreement within {cc.AGREE_PP:g} pp by region of the box"),
+               ("table", regions),
+               ("h3", "Point by point at the design runs (ζ in %)"),
+               ("table", points),
+               ("h3", "Terms: refit vs Eq. 6 coefficients"),
+               ("table", table[["term", "published", "refit", "rel_diff", "ci_low", "ci_high",
+                                "kept"]])])
 
 
 def _design_blocks(out: Path, fig_dir: Path) -> list[Block]:
@@ -242,10 +293,15 @@ def build_blocks(out: Path) -> list[Block]:
     responses = pd.read_csv(out / "responses.csv")
     metrics = _read_optional(out / "metrics.csv")
     truth = _read_optional(out / "traces" / "truth.csv")
+    cfd = is_campaign(out / "traces")
     source = ("SYNTHETIC traces from the virtual FSI lab (drillstring.casestudy.virtual_lab: "
               "Eq. 6 with d_min in mm, clamped–clamped beam with fluid added mass, 0.03 s step, "
               "measurement noise; assumptions in traces/README.md)" if truth is not None
               else "the user's own traces (--traces/--runs)")
+    if cfd:
+        source = ("REAL CFD: the shipped " + describe(out / "traces") + " (datasets/"
+                  "openfoam_campaign, provenance in its README; traces/cases/*/case.json holds "
+                  "every setting of each run)")
     n_failed = int((~np.isfinite(responses["zeta_percent"])).sum())
     blocks: list[Block] = [
         ("h1", "drillrsm case study: fluid damping and drag in a drill-string model"),
@@ -261,15 +317,20 @@ def build_blocks(out: Path) -> list[Block]:
         blocks.append(("p", RULE))
     blocks += _design_blocks(out, fig_dir)
     blocks += [("h2", "2. Traces"), ("p", f"{len(responses)} runs, {source}.")]
-    blocks += [("h2", "3. Decay analysis"),
-               ("p", f"ζ (percent of critical) and f_n from rsm.decay for every trace; "
+    how = ("from the forced-oscillation analysis of every OpenFOAM force history "
+           "(drillstring.cfd.forced: added mass and damping per length → ζ and f_n of the "
+           "section)" if cfd and str(responses["method"].iloc[0]) == "forced" else
+           "from rsm.decay for every trace")
+    blocks += [("h2", "3. Damping analysis" if cfd else "3. Decay analysis"),
+               ("p", f"ζ (percent of critical) and f_n {how}; "
                      f"{n_failed} trace(s) gave no damping ratio. ζ ranges "
                      f"{responses['zeta_percent'].min():.3g}–"
                      f"{responses['zeta_percent'].max():.3g} %, f_n "
                      f"{responses['f_n'].min():.3g}–{responses['f_n'].max():.3g} Hz.")]
-    blocks += _decay_examples(out, responses, fig_dir)
+    blocks += _forced_examples(out, responses, fig_dir) if cfd else \
+        _decay_examples(out, responses, fig_dir)
     blocks += _fit_blocks(out, responses, fig_dir)
-    blocks += _comparison_blocks(out)
+    blocks += _cfd_comparison_blocks(out, responses, fig_dir) if cfd else _comparison_blocks(out)
     generated = sorted(p.name for p in out.glob("zeta_model.*") if p.suffix != ".json")
     blocks += [("h2", "6. Generated code"),
                ("p", "From zeta_model.json by rsm.codegen: " + ", ".join(generated) + ".")]

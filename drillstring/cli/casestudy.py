@@ -38,7 +38,8 @@ def register(subparsers) -> argparse.ArgumentParser:
         help="run the whole case study (design → traces → ζ → refit → code → simulate → report)",
         description="Reproduce the 2022 paper's workflow end to end: a face-centred CCD "
         "(+ D-optimal runs) over d_min (mm), τ (Pa), κ (Pa·s^n), ρ (kg/m³), v (m/s); "
-        "SYNTHETIC virtual-FSI decay traces (or your own); decay analysis; the reduced-cubic "
+        "the shipped OpenFOAM campaign's runs (--source cfd), SYNTHETIC virtual-FSI decay traces "
+        "(--source virtual) or your own; ζ and f_n of every run; the reduced-cubic "
         "refit of ζ; generated code; simulations of the reference string with fixed damping "
         "and with the refitted model; and report.html/report.md with figures.",
     )
@@ -48,6 +49,11 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true",
                    help="fewer speeds (30, 50 rpm) and 3 s of simulated time, about a minute "
                    "in all, instead of 30, 50, 70, 95.5, 120 rpm and 20 s (a few minutes)")
+    p.add_argument("--source", choices=("cfd", "virtual"), default=None,
+                   help="where the damping data come from: 'cfd' = the shipped OpenFOAM "
+                   "campaign (datasets/openfoam_campaign, read as data: no OpenFOAM needed), "
+                   "'virtual' = SYNTHETIC traces of the virtual FSI lab (Eq. 6 itself). "
+                   "Default: cfd when the shipped campaign is complete, else virtual")
     p.add_argument("--traces", type=Path, metavar="DIR",
                    help="use your own decay traces from DIR instead of the virtual FSI lab "
                    "(needs --runs)")
@@ -84,10 +90,19 @@ def run(args: argparse.Namespace) -> int:
         raise RsmError(f"{out} is not empty; pass --force to overwrite it or -o another folder")
     if args.t_end is not None and args.t_end <= 0:
         raise RsmError(f"--t-end {args.t_end}: give a positive simulated time in seconds")
+    from drillstring.casestudy.cfd_source import default_source
+
+    source = args.source or default_source()
+    if args.traces is None and "traces" in stages:
+        why = "" if args.source else " (default: " + (
+            "the shipped OpenFOAM campaign is complete)" if source == "cfd" else
+            "the shipped OpenFOAM campaign is incomplete or absent; --source cfd uses its "
+            "done cases)")
+        print(f"case study: damping data from the {source} source{why}")
     settings = Settings.make(
         out, quick=args.quick, rpm=args.rpm, t_end=args.t_end,
         seed=DEFAULT_SEED if args.seed is None else args.seed,
-        traces=args.traces, runs=args.runs, force=args.force, progress=True,
+        traces=args.traces, runs=args.runs, force=args.force, progress=True, source=source,
     )
     report = run_casestudy(settings, stages)
     print(f"case study written to {out}/ (report: {report})")

@@ -22,7 +22,7 @@ pytestmark = pytest.mark.slow
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("cs") / "casestudy-output"
-    assert main(["casestudy", "-o", str(out), "--quick"]) == 0
+    assert main(["casestudy", "-o", str(out), "--quick", "--source", "virtual"]) == 0
     return out
 
 
@@ -136,7 +136,8 @@ def test_model_case_carries_buoyancy_and_drag_and_fixed_case_does_not(quick):
 def test_stages_one_by_one_give_the_same_model(quick, tmp_path):
     out = tmp_path / "staged"
     for stage in STAGES[:4]:  # design, traces, responses, fit
-        assert main(["casestudy", "-o", str(out), "--quick", "--stages", stage]) == 0
+        assert main(["casestudy", "-o", str(out), "--quick", "--source", "virtual", "--stages",
+                     stage]) == 0
     assert _model_dict(out / "zeta_model.json") == _model_dict(quick / "zeta_model.json")
 
 

@@ -1,0 +1,145 @@
+"""The case study's CFD source: the shipped OpenFOAM campaign instead of the virtual lab.
+
+``datasets/openfoam_campaign`` is an exported :mod:`drillstring.cfd.campaign`
+folder (run sheet of the case-study design, per-case records, statuses and
+force/motion histories). The traces stage copies it into ``<out>/traces``; the
+responses stage analyses the histories there with
+:func:`drillstring.cfd.campaign.collect` (forced runs: added mass and damping
+→ ζ, f_n; free decays: :mod:`rsm.decay`). Nothing here runs OpenFOAM.
+
+The default source is ``cfd`` only when the shipped campaign is complete
+(every case done); otherwise ``virtual`` (:func:`default_source`).
+
+Examples
+--------
+>>> default_source() in SOURCES
+True
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pandas as pd
+
+from drillstring.casestudy.design import CASE_FACTORS
+from rsm.errors import RsmError
+
+SOURCES = ("cfd", "virtual")
+DATASET = "openfoam_campaign"
+
+
+def shipped_campaign() -> Path | None:
+    """Folder of the shipped campaign, or None when this installation has none."""
+    from rsm.datasets import data_dir
+
+    folder = data_dir() / DATASET
+    return folder if (folder / "campaign.json").is_file() else None
+
+
+def completion(folder: str | Path) -> tuple[int, int]:
+    """(done cases, all cases) of a campaign folder."""
+    from drillstring.cfd.campaign import status_table
+
+    status = status_table(folder)
+    return int((status["state"] == "done").sum()), len(status)
+
+
+def default_source() -> str:
+    """``"cfd"`` when the shipped campaign has every case done, else ``"virtual"``."""
+    folder = shipped_campaign()
+    if folder is None:
+        return "virtual"
+    done, total = completion(folder)
+    return "cfd" if total and done == total else "virtual"
+
+
+def copy_campaign(target: Path, force: bool = False, source: Path | None = None) -> Path:
+    """Copy the shipped (or ``source``) campaign into ``target``; returns its runs.csv."""
+    source = source or shipped_campaign()
+    if source is None:
+        raise RsmError(f"no OpenFOAM campaign is shipped with this installation (datasets/"
+                       f"{DATASET}); use --source virtual, or regenerate it with "
+                       "`python -m drillstring.cfd.campaign` (needs OpenFOAM)")
+    if target.exists() and any(target.iterdir()):
+        if not force:
+            raise RsmError(f"{target} exists; pass --force to overwrite it")
+        shutil.rmtree(target)
+    shutil.copytree(source, target, ignore=shutil.ignore_patterns("README.md"))
+    return target / "runs.csv"
+
+
+def is_campaign(folder: Path) -> bool:
+    """Whether ``folder`` (the case study's traces folder) holds a CFD campaign."""
+    return (folder / "campaign.json").is_file()
+
+
+def responses_table(folder: Path, progress: bool = False) -> pd.DataFrame:
+    """The campaign's responses with the case study's columns first (ζ in percent)."""
+    from drillstring.cfd.campaign import collect
+
+    table = collect(folder, write=False, progress=progress)
+    table["run"] = pd.to_numeric(table["run"])
+    names = [f.name for f in CASE_FACTORS]
+    lead = ["run", *names, "zeta", "zeta_percent", "f_n"]
+    return table[lead + [c for c in table.columns if c not in lead]]
+
+
+def describe(folder: Path) -> str:
+    """One sentence: what the campaign is (method, cases done, OpenFOAM version, cost)."""
+    import json
+
+    from drillstring.cfd.campaign import read_status, status_table
+
+    record = json.loads((folder / "campaign.json").read_text(encoding="utf-8"))
+    status = status_table(folder)
+    done = status[status["state"] == "done"]
+    versions = sorted({str(read_status(folder / "cases" / c).get("openfoam_version", "?"))
+                       for c in done["case"]})
+    num = record.get("numerics", {})
+    return (f"OpenFOAM {', '.join(versions) or '?'} campaign ({record.get('method')} method, "
+            f"mesh level {num.get('mesh_level')}, {num.get('steps_per_period')} steps per period, "
+            f"{num.get('periods')} periods, amplitude {num.get('amplitude_m')} m): "
+            f"{len(done)} of {len(status)} cases done, "
+            f"{int((status['state'] == 'failed').sum())} failed; solver wall time per case "
+            f"{done['wall_s'].median():.0f} s median ({done['wall_s'].sum() / 3600:.2f} h in all)"
+            if len(done) else f"{len(status)} cases, none done")
+
+
+def example_fits_figure(folder: Path, responses: pd.DataFrame, path: Path):
+    """Force per length of the runs with the lowest, median and highest ζ, with the fitted
+    first harmonic over the analysis window (forced runs)."""
+    import json
+
+    import numpy as np
+
+    from drillstring.casestudy.figures import _subplots, save_png
+    from drillstring.cfd.forced import analyze_forced_file
+    from drillstring.cfd.section import Section
+    from rsm.decay import read
+
+    good = responses[np.isfinite(responses["zeta_percent"])].sort_values("zeta_percent")
+    picks = good.iloc[[0, len(good) // 2, len(good) - 1]].drop_duplicates("run")
+    fig, axes = _subplots(len(picks), 1, figsize=(8, 2.4 * len(picks)), squeeze=False)
+    for ax, row in zip(axes[:, 0], picks.itertuples(index=False), strict=True):
+        rec = json.loads((folder / "cases" / row.case / "case.json").read_text("utf-8"))
+        section = Section(**rec["section"])
+        trace = read(folder / row.trace, format="openfoam", signal="total_x")
+        res = analyze_forced_file(folder / row.trace, amplitude=rec["motion"]["amplitude_m"],
+                                  frequency=rec["frequency_hz"], section=section,
+                                  density=rec["factors"]["rho_kg_m3"])
+        w = 2 * np.pi * res.frequency
+        ax.plot(trace.t, trace.x / section.depth_m, color="0.3", lw=1, label="OpenFOAM")
+        tw = trace.t[trace.t >= res.start]
+        fit = res.extras["force_sin"] * np.sin(w * tw) + res.extras["force_cos"] * np.cos(w * tw)
+        ax.plot(tw, fit, "--", color="tab:red", lw=1.2, label="first harmonic (fit window)")
+        ax.set_ylabel("fluid force [N/m]")
+        ax.set_title(f"run {row.run}: d_min {row.dmin:g} mm, τ {row.tau:g} Pa, κ {row.kappa:g} "
+                     f"Pa·sⁿ, ρ {row.rho:g} kg/m³, v {row.v:g} m/s → ζ = {row.zeta_percent:.3g} %,"
+                     f" f_n = {row.f_n:.4g} Hz", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("time [s]")
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    return save_png(fig, path)
