@@ -281,10 +281,26 @@ class Campaign:
 
 
 def _failure(status: Mapping[str, Any]) -> str:
-    """Reason of a failed case and the last line of its log tail."""
-    tail = [ln for ln in str(status.get("log_tail") or "").splitlines() if ln.strip()]
+    """Reason of a failed case and the telling line of its log tail (the fatal error's
+    message, a floating-point exception, else the last line), with the last Courant number.
+
+    >>> _failure({"reason": "pimpleFoam: exit code -8", "log_tail":
+    ...           "Courant Number mean: 0.07 max: 20.5\\n#1  Foam::sigFpe::sigHandler(int)\\n#2 ?"})
+    'pimpleFoam: exit code -8 | log: floating-point exception (sigFpe); last Courant max 20.5'
+    """
+    tail = [ln.strip() for ln in str(status.get("log_tail") or "").splitlines() if ln.strip()]
     reason = str(status.get("reason") or "failed")
-    return f"{reason} | log: {tail[-1].strip()}" if tail else reason
+    if not tail:
+        return reason
+    fatal = [i for i, ln in enumerate(tail) if "FOAM FATAL" in ln]
+    if any("sigFpe" in ln for ln in tail):
+        line = "floating-point exception (sigFpe)"
+    elif fatal and fatal[-1] + 1 < len(tail):
+        line = tail[fatal[-1] + 1]
+    else:
+        line = tail[-1]
+    courant = [ln.split("max:")[-1].strip() for ln in tail if ln.startswith("Courant Number")]
+    return f"{reason} | log: {line}" + (f"; last Courant max {courant[-1]}" if courant else "")
 
 
 def read_status(case: str | os.PathLike) -> dict:
@@ -541,14 +557,118 @@ def export(folder: str | os.PathLike, target: str | os.PathLike, *, force: bool 
         if name == representative:
             for rel in DICTIONARIES:
                 _copy(src / rel, dst / rel, skip=("polyMesh",))
+    from rsm.fileio import write_text_atomic
+
+    write_text_atomic(stage / "README.md", provenance(stage, representative))
     if target.exists():
-        keep = [p for p in target.iterdir() if p.name not in (CAMPAIGN_FILE, RUNS_FILE,
-                                                               RESPONSES_FILE, CASES)]
-        for p in keep:  # e.g. the README: not part of the export
-            shutil.move(str(p), stage / p.name)
         shutil.rmtree(target)
     stage.rename(target)
     return target
+
+
+def provenance(folder: str | os.PathLike, representative: str | None = None) -> str:
+    """README of an exported campaign: what was run, how, at what cost, what failed, how to
+    regenerate — every number read from the folder's records.
+
+    Examples
+    --------
+    >>> provenance("/no/such/campaign")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    drillstring.errors.SimulationError: /no/such/campaign: not a campaign folder ...
+    """
+    camp = Campaign.open(folder)
+    status = camp.status()
+    rec, num = camp.record, camp.record.get("numerics", {})
+    done = status[status["state"] == "done"]
+    failed = status[status["state"] == "failed"]
+    first = camp.runs["case"].iloc[0]
+    representative = representative or first
+    case = _case_record(camp.case(representative))
+    versions = sorted({str(read_status(camp.case(c)).get("openfoam_version", "?"))
+                       for c in done["case"]}) or ["?"]
+    cells = sorted({_case_record(camp.case(c)).get("mesh", {}).get("n_cells") for c in
+                    camp.runs["case"]} - {None})
+    section = rec.get("section", {})
+    wall = done["wall_s"]
+    lines = [
+        "# OpenFOAM campaign of the case-study design — REAL CFD RUNS",
+        "",
+        f"{len(status)} runs of the case-study design (`datasets/virtual_fsi/design.csv`: "
+        "face-centred CCD + D-optimal runs over d_min, τ, κ, ρ, v), each one OpenFOAM case of "
+        "the rigid pipe section on a spring in the fluid-filled annulus "
+        "(`drillstring.cfd`, issue 12). "
+        f"**{len(done)} done, {len(failed)} failed, {len(status) - len(done) - len(failed)} "
+        "not run**" + (" — the campaign is INCOMPLETE; `drillrsm casestudy` keeps the virtual "
+                       "source as default until every case is done." if len(done) <
+                       len(status) else "."),
+        "",
+        "## What was run",
+        f"* OpenFOAM {', '.join(versions)} (Debian package `openfoam`), `pimpleFoam`, laminar, "
+        "2-D slab one cell deep (front/back `empty`, or `cyclic` with a `meanVelocityForce` "
+        "source holding the axial mean velocity v when v > 0).",
+        f"* method **{rec.get('method')}**: " + (
+            "prescribed motion x = A sin(ωt) of the cylinder at the section's potential-flow "
+            "wet frequency; the fluid force's in- and out-of-phase parts over the whole periods "
+            "after the first give the added mass and damping per length, hence ζ and f_n of the "
+            "section (`drillstring.cfd.forced`)." if rec.get("method") == "forced" else
+            "release of the spring-mounted cylinder from X0 (sixDoF rigid body); ζ and f_n "
+            "from the motion history by `rsm.decay`."),
+        f"* numerics (every case): mesh level {num.get('mesh_level')} "
+        f"({', '.join(str(c) for c in cells)} cells), {num.get('steps_per_period')} steps per "
+        f"period, {num.get('periods')} periods, amplitude {num.get('amplitude_m')} m, PIMPLE "
+        f"{num.get('n_outer')} outer × {num.get('n_correctors')} correctors (consistent "
+        f"{num.get('consistent')}), Herschel–Bulkley regularisation {num.get('regularisation')} "
+        f"capped at the apparent viscosity of {num.get('cap_shear_rate_s')} 1/s, minimum gap "
+        f"{num.get('min_gap_mm')} mm (d_min = 0 runs are meshed at this gap; each case.json "
+        "records `d_min_simulated_mm`).",
+        f"* section (per metre of pipe): upset radius a = {section.get('outer_radius_m')} m, "
+        f"wellbore b = {section.get('wellbore_radius_m')} m, structural mass "
+        f"{section.get('mass_per_length_kg_m', float('nan')):.4g} kg/m (+ the bore fluid, r_i = "
+        f"{section.get('bore_radius_m')} m), stiffness "
+        f"{section.get('stiffness_per_length_n_m2', float('nan')):.6g} N/m² (the paper's pipe "
+        "unit, `drillstring.cfd.section.paper_pipe_unit`).",
+        f"* cost: solver wall time per done case {wall.median():.0f} s median, "
+        f"{wall.min():.0f}–{wall.max():.0f} s, {wall.sum() / 3600:.2f} h in all, on a shared "
+        "2-core machine (one core per case)." if len(wall) else "* cost: no case done yet.",
+        "",
+        "## Files",
+        "* `campaign.json` — method, numerics, section, units; `runs.csv` — run id, case, "
+        "factors (dmin mm, tau Pa, kappa Pa·s^n, rho kg/m³, v m/s), `trace` (the history the "
+        "method reads); `responses.csv` — ζ (fraction), zeta_percent, f_n (Hz), added mass "
+        "(kg/m), damping (N·s/m²), C_m, C_v, flags, state, wall time (s) per run.",
+        "* `cases/runNNN/case.json` — every setting and derived number of that run (SI units "
+        "in the key names); `drillrsm-status.json` — done/failed, reason, wall time, OpenFOAM "
+        "version, cells, the solver log's tail on failure; the force (or motion) history "
+        "`postProcessing/<object>/0/*.dat` exactly as OpenFOAM wrote it (N per slab depth "
+        f"{section.get('depth_m')} m).",
+        f"* `cases/{representative}/` also keeps its complete dictionaries (`system/`, "
+        "`constant/`, `0/`, `Allrun`): a hand-runnable OpenFOAM case. The other cases' "
+        "dictionaries are regenerated from their case.json by `drillrsm cfd cases`.",
+        "",
+        "## Regenerate (needs OpenFOAM: `apt-get install -y openfoam`)",
+        "```bash",
+        "python -m drillstring.cfd.campaign --jobs 2 --numerics mesh_level="
+        f"{num.get('mesh_level')} --numerics periods={num.get('periods'):g}",
+        "```",
+        "(writes the cases into `./openfoam-campaign-work/`, runs them resumably — run it again "
+        "after an interruption — and exports here). `drillrsm cfd status openfoam-campaign-work` "
+        "shows progress.",
+    ]
+    if len(failed):
+        lines += ["", "## Failed runs", "", "| run | d_min mm | τ Pa | κ Pa·sⁿ | ρ kg/m³ | v m/s "
+                  "| reason |", "|---|---|---|---|---|---|---|"]
+        runs = camp.runs.set_index("case")
+        for row in failed.itertuples(index=False):
+            r = runs.loc[row.case]
+            lines.append(f"| {row.run} | {r['dmin']:g} | {r['tau']:g} | {r['kappa']:g} | "
+                         f"{r['rho']:g} | {r['v']:g} | {row.error.replace('|', '/')} |")
+    if case:
+        lines += ["", f"Representative case `{representative}`: d_min {case['factors']['d_min_mm']}"
+                  f" mm (simulated {case['d_min_simulated_mm']} mm), law "
+                  f"{case.get('rheology', {}).get('law')}, forcing {case['frequency_hz']:.5g} Hz, "
+                  f"dt {case['dt_s']:.4g} s, {case['n_steps']} steps."]
+    return "\n".join(lines) + "\n"
 
 
 def _copy(src: Path, dst: Path, skip: tuple[str, ...] = ()) -> None:

@@ -115,6 +115,8 @@ def test_campaign_runs_resumes_records_failures_and_collects(tmp_path):
     assert (shipped / "cases/run001/system/controlDict").is_file()
     assert not (shipped / "cases/run002/system").exists()
     assert not list(shipped.rglob("log.*")) and not list(shipped.rglob("polyMesh"))
+    readme = (shipped / "README.md").read_text()
+    assert "**2 done, 0 failed, 0 not run**" in readme and "OpenFOAM v1912" in readme
     runs = pd.read_csv(shipped / "runs.csv")
     assert all((shipped / t).is_file() for t in runs["trace"])
     again = campaign.collect(shipped, write=False)
