@@ -1,10 +1,11 @@
 """Benchmark: wall time per OpenFOAM case, and a 4-case campaign on 2 Dask workers vs 1.
 
 Both campaigns are written fresh from the same run-sheet rows (by default the
-first four runs of the case-study design with v = 0, so the cases cost about
-the same and two workers can split them evenly) at the default — validated —
-numerics of :class:`drillstring.cfd.case.Numerics`, and run in this same
-invocation: first on one local worker, then on two. Each campaign's time
+first four runs of the case-study design with v = 0 and κ > 0: no axial flow,
+so the cases cost about the same and two workers can split them evenly, and no
+κ-floored yield-stress fluid, which may diverge) at the numerics of the shipped
+campaign (mesh level 0, 3 periods; ``--numerics`` overrides), and run in this
+same invocation: first on one local worker, then on two. Each campaign's time
 includes the local cluster's start (as `drillrsm cfd run` pays it). The
 per-case wall times are the solver times the runner records. A spin test
 beforehand prints how many cores two busy processes actually get on this
@@ -27,6 +28,8 @@ from sweep import cores_available
 from drillstring.cfd import campaign
 
 DESIGN = Path(__file__).resolve().parents[1] / "datasets" / "virtual_fsi" / "design.csv"
+#: numerics of the shipped campaign (datasets/openfoam_campaign/campaign.json)
+SHIPPED = {"mesh_level": "0", "periods": "3"}
 
 
 def _timed_campaign(sheet: pd.DataFrame, folder: Path, workers: int, numerics: dict) -> tuple:
@@ -43,13 +46,14 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2, help="workers of the parallel run")
     parser.add_argument("--method", default="forced", choices=("forced", "free-decay"))
     parser.add_argument("--numerics", action="append", default=[], metavar="NAME=VALUE",
-                        help="override a numerics setting (default: the validated defaults)")
+                        help="override a numerics setting (default: the shipped campaign's)")
     args = parser.parse_args()
-    numerics = dict(item.split("=", 1) for item in args.numerics)
+    numerics = {**SHIPPED, **dict(item.split("=", 1) for item in args.numerics)}
     design = pd.read_csv(DESIGN)
-    sheet = design[design["v"] == 0].head(args.cases).reset_index(drop=True)
-    print(f"runs {sheet['run_order'].tolist()} of {DESIGN.name} (v = 0), method {args.method}, "
-          f"numerics {numerics or 'defaults'}")
+    sheet = design[(design["v"] == 0) & (design["kappa"] > 0)].head(args.cases)
+    sheet = sheet.reset_index(drop=True)
+    print(f"runs {sheet['run_order'].tolist()} of {DESIGN.name} (v = 0, kappa > 0), method "
+          f"{args.method}, numerics {numerics}")
     print(f"cores available to {args.workers} busy processes now: "
           f"{cores_available(args.workers):.2f}")
     with tempfile.TemporaryDirectory() as tmp:
