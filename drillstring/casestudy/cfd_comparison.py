@@ -53,6 +53,8 @@ def point_table(responses: pd.DataFrame, model) -> pd.DataFrame:
     out["model_minus_eq6_pp"] = out["zeta_cfd_model"] - out["zeta_eq6"]
     out["cfd_over_eq6"] = out["zeta_cfd"] / out["zeta_eq6"]
     out["agree"] = np.abs(out["zeta_cfd"] - out["zeta_eq6"]) <= AGREE_PP
+    if "flags" in good:
+        out["flags"] = good["flags"].fillna("").to_numpy()
     return out.reset_index(drop=True)
 
 
@@ -126,6 +128,13 @@ def findings(points: pd.DataFrame, regions: pd.DataFrame, effects: pd.DataFrame)
         f"Eq. 6 in {int(points['agree'].sum())} runs; CFD/Eq. 6 ranges "
         f"{points['cfd_over_eq6'].min():.2g}–{points['cfd_over_eq6'].max():.2g}.",
     ]
+    if "flags" in points:
+        flags = points["flags"].astype(str)
+        over, nonlin = flags.str.contains("overdamped"), flags.str.contains("nonlinear")
+        out.append(f"{int(over.sum())} CFD runs are overdamped (ζ ≥ 100 %: the section would not "
+                   f"oscillate freely; Eq. 6 never exceeds {points['zeta_eq6'].max():.3g} % at "
+                   f"the design runs) and {int(nonlin.sum())} have a clearly non-sinusoidal force "
+                   "(yield stress, shear thinning: ζ is then the energy-equivalent value).")
     ranked = effects.reindex(effects["difference_pp"].abs().sort_values(ascending=False).index)
     for row in ranked.itertuples(index=False):
         same = np.sign(row.cfd_effect_pp) == np.sign(row.eq6_effect_pp)
@@ -134,6 +143,24 @@ def findings(points: pd.DataFrame, regions: pd.DataFrame, effects: pd.DataFrame)
                    f"({'same direction' if same else 'OPPOSITE direction'}; difference "
                    f"{row.difference_pp:+.2f} pp).")
     return out
+
+
+#: mechanisms by which the 2-D CFD section and the paper's 3-D FSI beam can differ
+MECHANISMS = (
+    "Plane flow: in the one-cell slab the fluid the section pushes must pass around it through "
+    "the gap (it cannot escape axially), so the squeeze-film damping of a narrow gap, growing "
+    "roughly like μ/h³, acts fully at small d_min.",
+    "Viscosity: the CFD damping follows the apparent viscosity at the oscillation's shear rates "
+    "(Stokes layer δ = √(2ν/ω)); κ and τ₀ enter only through it, and a yield-stress fluid is "
+    "regularised (capped at its apparent viscosity at the cap shear rate) — so κ and τ₀ can act "
+    "far more strongly than in Eq. 6.",
+    "Axial flow v shears the fluid across the gap and so thins a shear-thinning fluid: in the CFD "
+    "v lowers ζ through the apparent viscosity only.",
+    "The CFD section is forced at the potential-flow wet frequency; where the actual f_n differs "
+    "(flag off-resonance), its coefficients are those at the forcing frequency.",
+    "Eq. 6 was fitted by the paper to its own 3-D ANSYS FSI of the fixed–fixed unit, with its "
+    "structural model, mesh and time step (0.03 s, about 10 steps per period).",
+)
 
 
 def comparison_figure(points: pd.DataFrame, model, path: Path):

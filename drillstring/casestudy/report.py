@@ -150,6 +150,7 @@ def _cfd_comparison_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) ->
                    "2 mm meshed at 2 mm) against the paper's 3-D fixed–fixed beam. Where the "
                    "two disagree the factor effects below say which physics differs.")]
             + [("p", v) for v in cc.findings(points, regions, effects)]
+            + [("h3", "Why they can differ")] + [("p", m) for m in cc.MECHANISMS]
             + [("figure", "figures/cfd_vs_eq6.png", "ζ of the CFD runs and of the refitted CFD "
                 "model against Eq. 6, and each factor's main effect in both models", fig),
                ("h3", "Main effects (ζ in %, other factors at the box centre)"),

@@ -566,6 +566,18 @@ def export(folder: str | os.PathLike, target: str | os.PathLike, *, force: bool 
     return target
 
 
+#: what the validation study (drillstring/docs/cfd.md, "Validation") measured at the shipped
+#: settings: forced method, mesh level 0, 100 steps per period, against the exact theory
+VALIDATED = (
+    "Forced method at mesh level 0 and 100 steps per period against the exact linear theory of "
+    "a cylinder oscillating in a concentric annulus (Chen, Wambsganss & Jendrzejczyk 1976; "
+    "`drillstring.cfd.theory`): for viscous fluids (ν ≳ 1e-4 m²/s, every κ ≥ 1 Pa·sⁿ run) ζ "
+    "within about 1.5 % and f_n within 0.15 %; for the water-like runs (κ = 0 floored to 1e-3 "
+    "Pa·sⁿ, τ₀ = 0) ζ about 20 % too high relative (≈ +0.0008 absolute: the 0.31 mm Stokes layer "
+    "is not resolved at this mesh). Details and the mesh and time-step study: "
+    "drillstring/docs/cfd.md.")
+
+
 def provenance(folder: str | os.PathLike, representative: str | None = None) -> str:
     """README of an exported campaign: what was run, how, at what cost, what failed, how to
     regenerate — every number read from the folder's records.
@@ -631,6 +643,11 @@ def provenance(folder: str | os.PathLike, representative: str | None = None) -> 
         f"* cost: solver wall time per done case {wall.median():.0f} s median, "
         f"{wall.min():.0f}–{wall.max():.0f} s, {wall.sum() / 3600:.2f} h in all, on a shared "
         "2-core machine (one core per case)." if len(wall) else "* cost: no case done yet.",
+        "",
+        "## Accuracy",
+        VALIDATED if (rec.get("method") == "forced" and num.get("mesh_level") == 0
+                      and num.get("steps_per_period") == 100) else
+        "These settings were not part of the validation study; see drillstring/docs/cfd.md.",
         "",
         "## Files",
         "* `campaign.json` — method, numerics, section, units; `runs.csv` — run id, case, "

@@ -87,3 +87,26 @@ def test_campaign_completion_and_copy(tmp_path):
     with pytest.raises(Exception, match="exists; pass --force"):
         cfd_source.copy_campaign(tmp_path / "out" / "traces", source=folder)
     assert "2 cases, none done" in cfd_source.describe(runs.parent)
+
+
+@pytest.mark.slow
+def test_casestudy_refits_from_the_shipped_openfoam_campaign(tmp_path):
+    from rsm.cli.main import main
+
+    shipped = cfd_source.shipped_campaign()
+    done, total = cfd_source.completion(shipped)
+    assert cfd_source.default_source() == ("cfd" if done == total else "virtual")
+    out = tmp_path / "cfd"
+    assert main(["casestudy", "--source", "cfd", "--quick", "-o", str(out)]) == 0
+    responses = pd.read_csv(out / "responses.csv")
+    table = pd.read_csv(shipped / "responses.csv")
+    # the case study's ζ are the shipped campaign's, recomputed from its force histories
+    np.testing.assert_allclose(responses["zeta_percent"], table["zeta_percent"], rtol=1e-9)
+    assert 0 < np.isfinite(responses["zeta_percent"]).sum() <= done
+    points = pd.read_csv(out / "cfd_vs_eq6.csv")
+    assert len(points) == int(np.isfinite(responses["zeta_percent"]).sum())
+    np.testing.assert_allclose(points["zeta_eq6"], EQ6.predict(points[cc.NAMES]), rtol=1e-12)
+    report = (out / "report.md").read_text(encoding="utf-8")
+    assert "REAL CFD" in report and f"{done} of {total} cases done" in report
+    assert "5. CFD model vs published Eq. 6" in report and "figures/cfd_vs_eq6.png" in report
+    assert (out / "figures" / "forced_fits.png").is_file()
