@@ -7,8 +7,10 @@ responses stage analyses the histories there with
 :func:`drillstring.cfd.campaign.collect` (forced runs: added mass and damping
 → ζ, f_n; free decays: :mod:`rsm.decay`). Nothing here runs OpenFOAM.
 
-The default source is ``cfd`` only when the shipped campaign is complete
-(every case done); otherwise ``virtual`` (:func:`default_source`).
+The default source is ``cfd`` only when the shipped campaign is complete:
+every case was run to its end — done, or failed with its reason recorded (a
+formulation that diverges there is a result about that part of the box, which
+the report states); otherwise ``virtual`` (:func:`default_source`).
 
 Examples
 --------
@@ -38,21 +40,22 @@ def shipped_campaign() -> Path | None:
     return folder if (folder / "campaign.json").is_file() else None
 
 
-def completion(folder: str | Path) -> tuple[int, int]:
-    """(done cases, all cases) of a campaign folder."""
+def completion(folder: str | Path) -> tuple[int, int, int]:
+    """(done cases, failed cases, all cases) of a campaign folder."""
     from drillstring.cfd.campaign import status_table
 
-    status = status_table(folder)
-    return int((status["state"] == "done").sum()), len(status)
+    state = status_table(folder)["state"]
+    return int((state == "done").sum()), int((state == "failed").sum()), len(state)
 
 
 def default_source() -> str:
-    """``"cfd"`` when the shipped campaign has every case done, else ``"virtual"``."""
+    """``"cfd"`` when every case of the shipped campaign was run (done or failed), else
+    ``"virtual"``."""
     folder = shipped_campaign()
     if folder is None:
         return "virtual"
-    done, total = completion(folder)
-    return "cfd" if total and done == total else "virtual"
+    done, failed, total = completion(folder)
+    return "cfd" if total and done and done + failed == total else "virtual"
 
 
 def copy_campaign(target: Path, force: bool = False, source: Path | None = None) -> Path:

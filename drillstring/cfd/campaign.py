@@ -612,8 +612,8 @@ def provenance(folder: str | os.PathLike, representative: str | None = None) -> 
         "(`drillstring.cfd`, issue 12). "
         f"**{len(done)} done, {len(failed)} failed, {len(status) - len(done) - len(failed)} "
         "not run**" + (" — the campaign is INCOMPLETE; `drillrsm casestudy` keeps the virtual "
-                       "source as default until every case is done." if len(done) <
-                       len(status) else "."),
+                       "source as default until every case has been run." if
+                       len(done) + len(failed) < len(status) else "."),
         "",
         "## What was run",
         f"* OpenFOAM {', '.join(versions)} (Debian package `openfoam`), `pimpleFoam`, laminar, "

@@ -53,7 +53,8 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="where the damping data come from: 'cfd' = the shipped OpenFOAM "
                    "campaign (datasets/openfoam_campaign, read as data: no OpenFOAM needed), "
                    "'virtual' = SYNTHETIC traces of the virtual FSI lab (Eq. 6 itself). "
-                   "Default: cfd when the shipped campaign is complete, else virtual")
+                   "Default: cfd when every run of the shipped campaign was run (done, or failed "
+                   "with its reason), else virtual")
     p.add_argument("--traces", type=Path, metavar="DIR",
                    help="use your own decay traces from DIR instead of the virtual FSI lab "
                    "(needs --runs)")
@@ -95,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     source = args.source or default_source()
     if args.traces is None and "traces" in stages:
         why = "" if args.source else " (default: " + (
-            "the shipped OpenFOAM campaign is complete)" if source == "cfd" else
+            "every run of the shipped OpenFOAM campaign was run)" if source == "cfd" else
             "the shipped OpenFOAM campaign is incomplete or absent; --source cfd uses its "
             "done cases)")
         print(f"case study: damping data from the {source} source{why}")

@@ -81,7 +81,7 @@ def test_campaign_completion_and_copy(tmp_path):
     sheet = pd.DataFrame({"run": [1, 2], "dmin": [36.5, 18.25], "tau": [0.0, 5.0],
                           "kappa": [0.01, 1.0], "rho": [1000.0, 1150.0], "v": [0.0, 0.0]})
     folder = campaign.write_cases(sheet, tmp_path / "campaign")
-    assert cfd_source.completion(folder) == (0, 2)
+    assert cfd_source.completion(folder) == (0, 0, 2)
     runs = cfd_source.copy_campaign(tmp_path / "out" / "traces", source=folder)
     assert cfd_source.is_campaign(runs.parent) and runs.is_file()
     with pytest.raises(Exception, match="exists; pass --force"):
@@ -94,8 +94,8 @@ def test_casestudy_refits_from_the_shipped_openfoam_campaign(tmp_path):
     from rsm.cli.main import main
 
     shipped = cfd_source.shipped_campaign()
-    done, total = cfd_source.completion(shipped)
-    assert cfd_source.default_source() == ("cfd" if done == total else "virtual")
+    done, failed, total = cfd_source.completion(shipped)
+    assert cfd_source.default_source() == ("cfd" if done + failed == total else "virtual")
     out = tmp_path / "cfd"
     assert main(["casestudy", "--source", "cfd", "--quick", "-o", str(out)]) == 0
     responses = pd.read_csv(out / "responses.csv")
