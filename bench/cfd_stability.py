@@ -6,7 +6,8 @@ regularisation, its cap shear rate, the time step and the outer correctors, and
 appends one row per case to ``<out>/stability.csv`` (a rerun skips rows already
 there). Needs OpenFOAM (``apt-get install -y openfoam``).
 
-    python bench/cfd_stability.py -o cfd-stability            # the whole study (~35 cases)
+    python bench/cfd_stability.py -o cfd-stability            # the whole study (~25 cases)
+    python bench/cfd_stability.py -o cfd-stability --table    # its markdown table
     python bench/cfd_stability.py -o cfd-stability --only P2   # one group
 
 Each case is bounded by ``--timeout`` seconds of wall time.
@@ -42,39 +43,36 @@ POINTS = {
     "N0": (0.0, 0.0, 0.0, 800.0, 0.0),      # κ = τ = 0: the floor fluid in the narrow gap
     "NV": (36.5, 0.0, 10.0, 800.0, 0.0),    # Newtonian μ = 10 Pa·s (n = 1): very viscous
 }
-BASE = Numerics()
+#: The campaign's settings (cfd-log / docs): mesh level 0, 100 steps per period, 3 periods.
+BASE = Numerics(mesh_level=0, periods=3.0)
 
 
-def _variants() -> list[tuple[str, str, str, Numerics]]:
+def _variants(base: Numerics) -> list[tuple[str, str, str, Numerics]]:
     """(group, label, method, numerics) of every case in the study, most important first."""
     out = []
-    for consistent in (False, True):
-        yes_no = "yes" if consistent else "no"
-        out.append(("NV", f"NV-consistent-{yes_no}", "forced",
-                    replace(BASE, consistent=consistent)))
-        out.append(("NV", f"NV-corr2-consistent-{yes_no}", "forced",
-                    replace(BASE, consistent=consistent, n_correctors=2)))
-    out.append(("P2", "P2-consistent-no", "forced", replace(BASE, consistent=False)))
-    caps = {"P1": [("bi-viscosity", c) for c in (1.0, 0.1, 0.01)]
-                  + [("papanastasiou", c) for c in (1.0, 0.1, 0.01)],
-            "P3": [("bi-viscosity", c) for c in (1.0, 0.1, 0.01)] + [("papanastasiou", 0.1)],
-            "P2": [("bi-viscosity", c) for c in (1.0, 0.1, 0.01)] + [("papanastasiou", 0.1)],
-            "P5": [("bi-viscosity", c) for c in (1.0, 0.01)],
-            "L1": [("bi-viscosity", c) for c in (1.0, 0.01)]}
+    caps = {"P3": [("bi-viscosity", 1.0), ("papanastasiou", 1.0), ("bi-viscosity", 0.1)],
+            "P1": [("bi-viscosity", 1.0), ("papanastasiou", 1.0), ("bi-viscosity", 0.1),
+                   ("papanastasiou", 0.1)],
+            "P2": [("bi-viscosity", 1.0), ("papanastasiou", 1.0), ("bi-viscosity", 0.1)],
+            "P5": [("bi-viscosity", 1.0), ("papanastasiou", 1.0)],
+            "L1": [("bi-viscosity", 1.0), ("bi-viscosity", 0.01)]}
     for p, settings in caps.items():
         for reg, cap in settings:
             out.append((p, f"{p}-{reg}-cap{cap:g}", "forced",
-                        replace(BASE, regularisation=reg, cap_shear_rate_s=cap)))
+                        replace(base, regularisation=reg, cap_shear_rate_s=cap)))
     for p in ("P4", "L2", "N0"):
-        out.append((p, f"{p}-default", "forced", BASE))
-    out.append(("P1", "P1-steps200", "forced", replace(BASE, steps_per_period=200)))
-    for spp in (50, 200):
-        out.append(("P3", f"P3-steps{spp}", "forced", replace(BASE, steps_per_period=spp)))
-    for n_outer in (1, 3):
-        out.append(("P3", f"P3-outer{n_outer}", "forced", replace(BASE, n_outer=n_outer)))
+        out.append((p, f"{p}-default", "forced", base))
+    for consistent in (False, True):
+        for n_corr in (2, 3):
+            yes_no = "yes" if consistent else "no"
+            out.append(("NV", f"NV-corr{n_corr}-consistent-{yes_no}", "forced",
+                        replace(base, consistent=consistent, n_correctors=n_corr)))
+    out.append(("P3", "P3-outer3", "forced", replace(base, n_outer=3)))
+    out.append(("P3", "P3-steps200", "forced", replace(base, steps_per_period=200)))
+    out.append(("P2", "P2-amplitude0.25mm", "forced", replace(base, amplitude_m=2.5e-4)))
     for p in ("P4", "P2"):
         out.append((p, f"{p}-free-decay", "free-decay",
-                    replace(BASE, dt_s=1e-3, periods=3.0, n_outer=3)))
+                    replace(base, dt_s=1e-3, periods=3.0, n_outer=3)))
     return out
 
 
@@ -102,10 +100,40 @@ def _spurious_lift(folder: Path) -> float | None:
 
 FIELDS = ["group", "label", "method", "d_min_mm", "d_min_simulated_mm", "tau_pa", "kappa_pa_sn",
           "rho_kg_m3", "v_m_s", "regularisation", "cap_shear_rate_s", "nu0_m2_s",
-          "steps_per_period", "dt_s", "n_outer", "consistent", "mesh_level", "n_cells",
-          "state", "reason",
+          "steps_per_period", "dt_s", "n_outer", "n_correctors", "consistent", "mesh_level",
+          "n_cells", "state", "reason",
           "end_time_s", "wall_time_s", "cpu_time_s", "zeta", "f_n_hz", "c_m", "c_v",
           "residual", "fy_over_fx", "flags"]
+
+
+def markdown(table: Path) -> str:
+    """The study's rows as a markdown table (units in the header)."""
+    with table.open() as fh:
+        rows = list(csv.DictReader(fh))
+
+    def correctors(r: dict) -> str:        # early rows predate the n_correctors column
+        return r.get("n_correctors") or ("2" if "corr2" in r["label"] else "3")
+
+    def num(value: str, fmt: str) -> str:
+        return "" if value in ("", None) else format(float(value), fmt)
+
+    head = ("| case | d_min sim. (mm) | τ₀ (Pa) | κ (Pa·sⁿ) | ρ (kg/m³) | v (m/s) "
+            "| regularisation | γ̇_c (1/s) | steps/period | outer × corr. | consistent | state "
+            "| CPU (s) | ζ | f_n (Hz) | C_m | C_v | harmonic residual | F_y/F_x |\n"
+            + "|---" * 19 + "|")
+    lines = [head]
+    for r in rows:
+        state = r["state"] if not r["reason"] else f"{r['state']}: {r['reason'][:60]}"
+        lines.append(
+            f"| {r['label']} | {num(r['d_min_simulated_mm'], 'g')} | {num(r['tau_pa'], 'g')} "
+            f"| {num(r['kappa_pa_sn'], 'g')} | {num(r['rho_kg_m3'], 'g')} | {num(r['v_m_s'], 'g')} "
+            f"| {r['regularisation']} | {num(r['cap_shear_rate_s'], 'g')} "
+            f"| {r['steps_per_period']} | {r['n_outer']} × {correctors(r)} | {r['consistent']} "
+            f"| {state} | {num(r['cpu_time_s'], '.0f')} | {num(r['zeta'], '.4g')} "
+            f"| {num(r['f_n_hz'], '.4g')} "
+            f"| {num(r['c_m'], '.4g')} | {num(r['c_v'], '.4g')} | {num(r['residual'], '.3f')} "
+            f"| {num(r['fy_over_fx'], '.1e')} |")
+    return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -113,14 +141,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("-o", "--out", required=True, type=Path, help="study folder (cases + CSV)")
     ap.add_argument("--only", help="run only this group (P1…P5, L1, L2, N0)")
     ap.add_argument("--timeout", type=float, default=300.0, help="wall-time limit per case, s")
+    ap.add_argument("--level", type=int, default=BASE.mesh_level,
+                    help="mesh level of every case (default: the campaign's, %(default)s)")
+    ap.add_argument("--table", action="store_true",
+                    help="print the study's CSV as the markdown table of docs/cfd.md and stop")
     args = ap.parse_args(argv)
     table = args.out / "stability.csv"
+    if args.table:
+        print(markdown(table))
+        return 0
     args.out.mkdir(parents=True, exist_ok=True)
     done = set()
     if table.exists():
         with table.open() as fh:
             done = {row["label"] for row in csv.DictReader(fh)}
-    for group, label, method, num in _variants():
+    for group, label, method, num in _variants(replace(BASE, mesh_level=args.level)):
         if label in done or (args.only and group != args.only):
             continue
         d, tau, kappa, rho, v = POINTS[group]
@@ -131,10 +166,12 @@ def main(argv: list[str] | None = None) -> int:
         row = {"group": group, "label": label, "method": method, "d_min_mm": d,
                "d_min_simulated_mm": spec.d_min_simulated_mm, "tau_pa": tau,
                "kappa_pa_sn": kappa, "rho_kg_m3": rho, "v_m_s": v,
-               "regularisation": num.regularisation if tau > 0 else "nuMax cap",
+               "regularisation": (num.regularisation if tau > 0 else
+                                  "none (Newtonian)" if group == "NV" else "nuMax cap"),
                "cap_shear_rate_s": num.cap_shear_rate_s, "nu0_m2_s": spec.rheology.nu0,
                "steps_per_period": num.steps_per_period, "dt_s": spec.dt_s,
-               "n_outer": num.n_outer, "consistent": num.consistent,
+               "n_outer": num.n_outer, "n_correctors": num.n_correctors,
+               "consistent": num.consistent,
                "mesh_level": num.mesh_level, "n_cells": outcome.n_cells,
                "state": outcome.state, "reason": outcome.reason or "",
                "end_time_s": outcome.end_time_s, "wall_time_s": outcome.wall_time_s,
@@ -151,8 +188,12 @@ def main(argv: list[str] | None = None) -> int:
             row["reason"] = f"analysis: {err}"[:200]
         row["fy_over_fx"] = _spurious_lift(folder)
         new = not table.exists()
+        fields = FIELDS
+        if not new:
+            with table.open() as fh:
+                fields = next(csv.reader(fh))       # append in the existing file's columns
         with table.open("a", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=FIELDS)
+            writer = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
             if new:
                 writer.writeheader()
             writer.writerow(row)
