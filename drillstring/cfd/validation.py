@@ -47,7 +47,8 @@ class ValidationRun:
     """One Newtonian validation case: method, kinematic viscosity (m²/s), numerics.
 
     ``d_min_mm`` is the minimum wall gap (36.5 mm = concentric for the paper's
-    section); ``steps_per_period`` sets dt = 1/(f_n · steps).
+    section); ``steps_per_period`` sets dt = 1/(f_n · steps); ``n_outer`` the
+    PIMPLE outer correctors (the fluid–body coupling iterations of a free decay).
     """
 
     name: str
@@ -58,11 +59,33 @@ class ValidationRun:
     steps_per_period: int
     periods: float
     d_min_mm: float = 36.5
+    n_outer: int = 2
+
+    def reference(self, section: Section) -> tuple[float, float, float, float]:
+        """Theory (f_n Hz, ζ, C_m, free-decay-or-harmonic f_n for dt) of this run.
+
+        Concentric: :func:`predict_section` (harmonic values for a forced run, the
+        decay root for a free decay). Eccentric: the inviscid conformal-map C_m and
+        its f_n; ζ has no closed form there (NaN: reported, not compared).
+        """
+        pred = predict_section(section, DENSITY, self.nu)
+        eccentricity = section.eccentricity_m(self.d_min_mm * 1e-3)
+        if eccentricity > 1e-9:
+            c_m = eccentric_added_mass_coefficient(section.outer_radius_m,
+                                                   section.wellbore_radius_m, eccentricity)
+            m_a = DENSITY * math.pi * section.outer_radius_m ** 2 * c_m
+            f_n = math.sqrt(section.stiffness_per_length_n_m2 / (
+                section.moving_mass_per_length(DENSITY) + m_a)) / (2 * math.pi)
+            return f_n, math.nan, c_m, f_n
+        if self.method == "forced":
+            return pred.f_n, pred.zeta, pred.c_m, pred.f_n
+        return pred.f_n_decay, pred.zeta_decay, math.nan, pred.f_n
 
     def spec(self, section: Section) -> CaseSpec:
-        pred = predict_section(section, DENSITY, self.nu)
+        frequency = self.reference(section)[3]
         numerics = Numerics(mesh_level=self.mesh_level, steps_per_period=self.steps_per_period,
-                            periods=self.periods, amplitude_m=AMPLITUDE, frequency_hz=pred.f_n)
+                            periods=self.periods, amplitude_m=AMPLITUDE, frequency_hz=frequency,
+                            n_outer=self.n_outer)
         return CaseSpec(self.name, self.d_min_mm, 0.0, self.nu * DENSITY, DENSITY, 0.0,
                         section=section, method=self.method, numerics=numerics, n=1.0)
 
@@ -86,10 +109,18 @@ def _runs() -> tuple[ValidationRun, ...]:
     for steps in (100, 200):
         rows.append(ValidationRun(f"dt-decay-heavy-{steps}", "time step", "free-decay", 1e-4, 1,
                                   steps, 5))
+    # coupling iterations of the free decay (partitioned fluid–body coupling)
+    for tag, nu, steps in (("water", 1e-6, 200), ("heavy", 1e-4, 100)):
+        rows.append(ValidationRun(f"coupling-decay-{tag}-{steps}-o4", "coupling", "free-decay",
+                                  nu, 1, steps, 5, n_outer=4))
     # eccentric, e = 20 mm (d_min 16.5 mm), low viscosity: C_m vs the conformal map
+    # and its concentric twin: the ratio cancels the wall-layer effect on C_m that the coarse
+    # mesh imposes whatever the viscosity
     for level in (1, 2):
         rows.append(ValidationRun(f"eccentric-L{level}", "eccentric", "forced", 1e-8, level, 100,
                                   4, d_min_mm=16.5))
+        rows.append(ValidationRun(f"concentric-inviscid-L{level}", "eccentric", "forced", 1e-8,
+                                  level, 100, 4))
     return tuple(rows)
 
 
@@ -115,54 +146,44 @@ def evaluate(run: ValidationRun, folder: Path, section: Section) -> dict:
     """Analyse a finished case folder of ``run`` and compare it with the theory."""
     from drillstring.cfd.runner import read_status
 
-    pred = predict_section(section, DENSITY, run.nu)
+    f_theory, z_theory, c_m_theory, frequency = run.reference(section)
     status = read_status(folder) or {}
     row = {"name": run.name, "study": run.study, "method": run.method, "nu_m2_s": run.nu,
            "mesh_level": run.mesh_level, "n_cells": status.get("n_cells"),
-           "steps_per_period": run.steps_per_period, "dt_s": 1.0 / (pred.f_n *
-                                                                     run.steps_per_period),
-           "periods": run.periods, "d_min_mm": run.d_min_mm,
-           "wall_time_s": status.get("wall_time_s")}
+           "steps_per_period": run.steps_per_period,
+           "dt_s": 1.0 / (frequency * run.steps_per_period), "periods": run.periods,
+           "d_min_mm": run.d_min_mm, "wall_time_s": status.get("wall_time_s")}
     if run.method == "forced":
         res = analyze_forced_case(folder)
-        f_theory, z_theory = pred.f_n, pred.zeta
-        row.update(f_n_hz=res.f_n, zeta=res.zeta, c_m=res.c_m, c_v=res.c_v, flags=";".join(
-            res.flags))
+        row.update(f_n_hz=res.f_n, zeta=res.zeta, c_m=res.c_m, c_v=res.c_v,
+                   flags=";".join(res.flags))
     else:
         from rsm.decay import analyze
         from rsm.decay.readers import read
 
         res = analyze(read(folder, format="openfoam"))
-        f_theory, z_theory = pred.f_n_decay, pred.zeta_decay
         row.update(f_n_hz=res.f_n, zeta=res.zeta, c_m=math.nan, c_v=math.nan,
                    flags=";".join(res.flags))
     row.update(f_n_theory_hz=f_theory, zeta_theory=z_theory,
                f_n_error_pct=100 * (row["f_n_hz"] / f_theory - 1),
-               zeta_error_pct=100 * (row["zeta"] / z_theory - 1))
-    if run.d_min_mm < section.concentric_gap_m * 1e3:
-        e = section.concentric_gap_m - run.d_min_mm * 1e-3
-        c_m_map = eccentric_added_mass_coefficient(section.outer_radius_m,
-                                                   section.wellbore_radius_m, e)
-        row.update(c_m_theory=c_m_map, c_m_error_pct=100 * (row["c_m"] / c_m_map - 1))
-    else:
-        row.update(c_m_theory=pred.c_m if run.method == "forced" else math.nan,
-                   c_m_error_pct=100 * (row["c_m"] / pred.c_m - 1) if run.method == "forced"
-                   else math.nan)
+               zeta_error_pct=100 * (row["zeta"] / z_theory - 1),
+               c_m_theory=c_m_theory, c_m_error_pct=100 * (row["c_m"] / c_m_theory - 1))
     return row
 
 
 def run_all(workdir: str | Path, *, only: list[str] | None = None,
             timeout_s: float = 900.0, progress=print) -> pd.DataFrame:
-    """Run (or reuse) the validation cases in ``workdir``; one row per run."""
+    """Run (or reuse) the validation cases in ``workdir`` (in the order of ``only``)."""
     from drillstring.cfd.runner import run_case
 
     workdir = Path(workdir)
     section = paper_pipe_unit()
-    runs = [r for r in RUNS if not only or r.name in only]
-    unknown = sorted(set(only or ()) - {r.name for r in RUNS})
+    by_name = {r.name: r for r in RUNS}
+    unknown = sorted(set(only or ()) - set(by_name))
     if unknown:
         raise SimulationError(f"validation: unknown run name(s) {unknown}; choose from "
-                              f"{[r.name for r in RUNS]}")
+                              f"{list(by_name)}")
+    runs = [by_name[name] for name in only] if only else list(RUNS)
     rows = []
     for run in runs:
         spec = run.spec(section)
