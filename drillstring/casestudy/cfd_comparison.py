@@ -68,9 +68,11 @@ def _box_differences(model) -> tuple[pd.DataFrame, np.ndarray]:
 def region_table(model) -> pd.DataFrame:
     """For each factor's thirds of its range: share of the box in agreement, mean difference."""
     box, diff = _box_differences(model)
+    negative = float(np.mean(model.predict(box) < 0))
     rows = [{"factor": "whole box", "part": "", "share_agree": float(np.mean(np.abs(diff) <=
                                                                              AGREE_PP)),
-             "mean_diff_pp": float(diff.mean()), "max_abs_diff_pp": float(np.abs(diff).max())}]
+             "mean_diff_pp": float(diff.mean()), "median_diff_pp": float(np.median(diff)),
+             "max_abs_diff_pp": float(np.abs(diff).max()), "share_negative": negative}]
     for f in CASE_FACTORS:
         edges = np.linspace(f.low, f.high, 4)
         part = np.clip(np.digitize(box[f.name], edges[1:-1]), 0, 2)
@@ -78,7 +80,7 @@ def region_table(model) -> pd.DataFrame:
             d = diff[part == k]
             rows.append({"factor": f.name, "part": f"{third} ({edges[k]:g}–{edges[k + 1]:g} "
                          f"{f.unit})", "share_agree": float(np.mean(np.abs(d) <= AGREE_PP)),
-                         "mean_diff_pp": float(d.mean()),
+                         "mean_diff_pp": float(d.mean()), "median_diff_pp": float(np.median(d)),
                          "max_abs_diff_pp": float(np.abs(d).max())})
     return pd.DataFrame(rows)
 
@@ -118,12 +120,17 @@ def findings(points: pd.DataFrame, regions: pd.DataFrame, effects: pd.DataFrame)
     best = parts.loc[parts["share_agree"].idxmax()]
     out = [
         f"Over the box the refitted CFD model and Eq. 6 agree within {AGREE_PP:g} percentage "
-        f"point on {100 * whole['share_agree']:.0f} % of the volume; the mean difference (CFD − "
-        f"Eq. 6) is {whole['mean_diff_pp']:+.2f} pp, the largest {whole['max_abs_diff_pp']:.2f} "
-        "pp.",
+        f"point on {100 * whole['share_agree']:.0f} % of the volume; the difference (CFD − "
+        f"Eq. 6) is {whole['median_diff_pp']:+.2f} pp in the median, {whole['mean_diff_pp']:+.2f} "
+        f"pp on average, the largest {whole['max_abs_diff_pp']:.4g} pp (the polynomial "
+        "extrapolates between and beyond the CFD runs; the point-by-point table holds the "
+        "measured values).",
+        f"The refitted CFD model is negative (unphysical) on {100 * whole['share_negative']:.1f} "
+        "% of the box.",
         f"They agree best where {best['factor']} is {best['part']} ({100 * best['share_agree']:.0f}"
         f" % of that slab) and worst where {worst['factor']} is {worst['part']} "
-        f"({100 * worst['share_agree']:.0f} %, mean difference {worst['mean_diff_pp']:+.2f} pp).",
+        f"({100 * worst['share_agree']:.0f} %, median difference {worst['median_diff_pp']:+.2f} "
+        "pp).",
         f"At the {len(points)} design runs the CFD value itself lies within {AGREE_PP:g} pp of "
         f"Eq. 6 in {int(points['agree'].sum())} runs; CFD/Eq. 6 ranges "
         f"{points['cfd_over_eq6'].min():.2g}–{points['cfd_over_eq6'].max():.2g}.",
@@ -175,8 +182,8 @@ def comparison_figure(points: pd.DataFrame, model, path: Path):
                label="CFD model, box sample")
     ax.scatter(points["zeta_eq6"], points["zeta_cfd"], s=16, color="tab:red",
                label="CFD runs")
-    lim = [0.0, max(float(np.nanmax(points["zeta_cfd"])), float(eq6.max()),
-                    float((eq6 + diff).max()))]
+    lim = [0.0, 1.05 * float(eq6.max())]  # Eq. 6's range; the CFD may reach far above it
+    ax.set_xlim(lim)
     ax.plot(lim, lim, "k--", lw=0.8)
     ax.fill_between(lim, [v - AGREE_PP for v in lim], [v + AGREE_PP for v in lim], color="k",
                     alpha=0.08, label=f"±{AGREE_PP:g} pp")

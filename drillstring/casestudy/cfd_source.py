@@ -89,6 +89,30 @@ def responses_table(folder: Path, progress: bool = False) -> pd.DataFrame:
     return table[lead + [c for c in table.columns if c not in lead]]
 
 
+#: ζ_max/ζ_min of the responses above which the CFD refit models ln ζ (Box–Cox λ = 0)
+LOG_RATIO = 10.0
+
+
+def transform_for(responses: pd.DataFrame):
+    """``Transform("ln")`` when the CFD ζ span more than :data:`LOG_RATIO` (the usual Box–Cox
+    advice, and it keeps the refitted ζ positive), else None (ζ modelled as is, like Eq. 6).
+
+    >>> transform_for(pd.DataFrame({"zeta_percent": [0.5, 2.0, 300.0]})).kind
+    'ln'
+    >>> transform_for(pd.DataFrame({"zeta_percent": [3.0, 26.0]})) is None
+    True
+    """
+    import numpy as np
+
+    from rsm.transform import Transform
+
+    z = responses["zeta_percent"].to_numpy(dtype=float)
+    z = z[np.isfinite(z)]
+    if z.size and z.min() > 0 and z.max() / z.min() > LOG_RATIO:
+        return Transform("ln")
+    return None
+
+
 def describe(folder: Path) -> str:
     """One sentence: what the campaign is (method, cases done, OpenFOAM version, cost)."""
     import json

@@ -181,10 +181,12 @@ def stage_responses(s: Settings) -> Path:
 def stage_fit(s: Settings) -> Path:
     """Reduced-cubic backward-elimination refit → zeta_model.json, ANOVA, comparison tables."""
     from drillstring.casestudy import refit
+    from drillstring.casestudy.cfd_source import is_campaign, transform_for
 
     responses = pd.read_csv(_need(s, "fit"))
-    result = refit.fit_zeta(responses)
-    published_fit = refit.fit_published_terms(responses)
+    transform = transform_for(responses) if is_campaign(s.out / "traces") else None
+    result = refit.fit_zeta(responses, transform=transform)
+    published_fit = refit.fit_published_terms(responses, transform=transform)
     comparison = refit.compare_with_published(result, published_fit)
     path = result.save(s.out / "zeta_model.json", force=s.force)
     write_text_atomic(s.out / "anova.csv", result.anova.to_csv(index_label="source"),
@@ -200,6 +202,7 @@ def stage_fit(s: Settings) -> Path:
         "prediction_tolerance_pp": refit.PREDICTION_TOLERANCE_PP,
         "coefficient_tolerance": refit.COEFFICIENT_TOLERANCE,
         "large_t": refit.LARGE_T,
+        "transform": "none" if transform is None else transform.kind,
     }
     write_text_atomic(s.out / "fit.json", json.dumps(summary, indent=2, default=float) + "\n",
                       force=s.force)

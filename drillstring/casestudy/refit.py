@@ -39,22 +39,23 @@ PREDICTION_TOLERANCE_PP = 0.5
 BOX_SAMPLE_SEED = 7
 
 
-def fit_zeta(responses: pd.DataFrame, factors=CASE_FACTORS):
-    """Reduced cubic by backward elimination (α_out 0.1, hierarchy enforced), ζ in percent."""
+def fit_zeta(responses: pd.DataFrame, factors=CASE_FACTORS, transform=None):
+    """Reduced cubic by backward elimination (α_out 0.1, hierarchy enforced), ζ in percent
+    (optionally of a transformed ζ, e.g. ``rsm.Transform("ln")``)."""
     import rsm
 
     good = responses[np.isfinite(responses[RESPONSE])]
     return rsm.fit(good, RESPONSE, factors, model="reduced-cubic", select="backward",
-                   alpha_out=0.1, hierarchy="enforce", response_unit="%")
+                   alpha_out=0.1, hierarchy="enforce", response_unit="%", transform=transform)
 
 
-def fit_published_terms(responses: pd.DataFrame, factors=CASE_FACTORS):
+def fit_published_terms(responses: pd.DataFrame, factors=CASE_FACTORS, transform=None):
     """The Eq. 6 term set fitted to the responses as is (no selection): its t-values."""
     import rsm
 
     good = responses[np.isfinite(responses[RESPONSE])]
     terms = [t for t in zeta_eq6_mm().coefficients_actual if t != "Intercept"]
-    return rsm.fit(good, RESPONSE, factors, model=terms, response_unit="%")
+    return rsm.fit(good, RESPONSE, factors, model=terms, response_unit="%", transform=transform)
 
 
 def box_sample(n: int = 20_000, seed: int = BOX_SAMPLE_SEED) -> pd.DataFrame:

@@ -141,7 +141,6 @@ def _cfd_comparison_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) ->
                         ("cfd_vs_eq6_effects.csv", effects)):
         write_text_atomic(out / name, frame.to_csv(index=False), force=True)
     fig = cc.comparison_figure(points, model, fig_dir / "cfd_vs_eq6.png")
-    table = pd.read_csv(out / "refit_vs_published.csv", keep_default_na=False, na_values=[""])
     return ([("h2", "5. CFD model vs published Eq. 6 (d_min in mm)"),
              ("p", "The refit above is a model of the OpenFOAM runs; Eq. 6 is the paper's model "
                    "of its ANSYS FSI runs. They are different experiments: a rigid 2-D section "
@@ -158,10 +157,7 @@ def _cfd_comparison_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) ->
                ("h3", f"Agreement within {cc.AGREE_PP:g} pp by region of the box"),
                ("table", regions),
                ("h3", "Point by point at the design runs (ζ in %)"),
-               ("table", points),
-               ("h3", "Terms: refit vs Eq. 6 coefficients"),
-               ("table", table[["term", "published", "refit", "rel_diff", "ci_low", "ci_high",
-                                "kept"]])])
+               ("table", points)])
 
 
 def _design_blocks(out: Path, fig_dir: Path) -> list[Block]:
@@ -199,7 +195,12 @@ def _fit_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block
         ("h2", "4. Refit of ζ: reduced cubic, backward elimination"),
         ("p", f"rsm.fit(model='reduced-cubic', select='backward', alpha_out=0.1, "
               f"hierarchy='enforce') on {summary['n_runs_used']} of {summary['n_runs_total']} "
-              f"runs; {len(summary['terms'])} terms kept (intercept included)."),
+              f"runs; {len(summary['terms'])} terms kept (intercept included)."
+              + ("" if summary.get("transform", "none") == "none" else
+                 f" The response is modelled as {summary['transform']} ζ: the ζ of these runs "
+                 f"span {good['zeta_percent'].min():.3g}–{good['zeta_percent'].max():.3g} % "
+                 "(more than a factor 10, Box–Cox λ = 0), and the model stays positive; the "
+                 "ANOVA below is on that scale.")),
         ("h3", "ANOVA (Type III)"), ("table", anova),
         ("h3", "Fit statistics"), ("table", stats),
         ("figure", "figures/zeta_fit.png", "Refitted ζ against the decay estimates", fig),

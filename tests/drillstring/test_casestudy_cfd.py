@@ -64,8 +64,8 @@ def test_a_kappa_term_is_found_as_the_factor_that_differs():
     assert float(low["share_agree"].iloc[0]) == pytest.approx(0.5, abs=0.03)
     sentences = cc.findings(cc.point_table(design_responses(), model), cc.region_table(model),
                             cc.effect_table(model))
-    assert sentences[3].startswith("κ [Pa·sⁿ] over 0–2 Pa*s^n: Eq. 6 changes ζ by")
-    assert "difference +6.00 pp" in sentences[3]
+    assert sentences[4].startswith("κ [Pa·sⁿ] over 0–2 Pa*s^n: Eq. 6 changes ζ by")
+    assert "difference +6.00 pp" in sentences[4]
 
 
 def test_comparison_figure_is_written(tmp_path):
