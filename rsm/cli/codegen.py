@@ -1,4 +1,4 @@
-"""``drillrsm codegen``: a model JSON → Python / C / Modelica / 20-sim / LaTeX.
+"""``drillrsm codegen``: a model JSON → Python / C / Modelica / 20-sim / LaTeX / FMU.
 
 Examples
 --------
@@ -14,14 +14,16 @@ import argparse
 import json
 import sys
 
-SUFFIX = {"python": ".py", "c": ".h", "modelica": ".mo", "sidops": ".txt", "latex": ".tex"}
+SUFFIX = {"python": ".py", "c": ".h", "modelica": ".mo", "sidops": ".txt", "latex": ".tex",
+          "fmu": ".fmu"}
 
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add the ``codegen`` parser to the ``drillrsm`` subcommands."""
     p = subparsers.add_parser(
         "codegen",
-        help="generate code (Python/numba, C, Modelica, 20-sim, LaTeX) from a model JSON",
+        help="generate code (Python/numba, C, Modelica, 20-sim, LaTeX) or an FMU from a model "
+        "JSON",
         description="Generate code from a fitted model file (drillrsm.model/1 JSON; data only, "
         "never executed). Coefficients are written in actual units at full precision and "
         "evaluated in Horner form.",
@@ -30,8 +32,9 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument(
         "--target", choices=sorted(SUFFIX), default="python",
         help="what to generate: a standalone numpy+numba module (python), a C99 single header "
-        "(c), a Modelica function (modelica), 20-sim equation text (sidops) or LaTeX (latex); "
-        "default: python",
+        "(c), a Modelica function (modelica), 20-sim equation text (sidops), LaTeX (latex) or "
+        "an FMI 2.0 FMU for Model Exchange and Co-Simulation built with the system C compiler "
+        "(fmu; needs -o NAME.fmu, e.g. --target fmu -o zeta.fmu); default: python",
     )
     p.add_argument(
         "-o", "--output", metavar="PATH", default="-",
@@ -40,15 +43,17 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--name", default=None,
-        help="module/function name (sanitised into an identifier); default: the response name, "
-        "or for python the output file stem, which must be importable (bad-name.py and "
-        "class.py are refused) and which --name, if given, must equal",
+        help="module/function name (sanitised into an identifier); default: the response name; "
+        "for fmu the modelIdentifier, default the output file stem; for python the output file "
+        "stem, which must be importable (bad-name.py and class.py are refused) and which --name, "
+        "if given, must equal",
     )
     p.add_argument(
         "--audit", action="store_true",
         help="audit the model over the box (range, negative fraction, transform pole, bound) "
         "and print the report to standard error; for python the box and bound also become the "
-        "module's DOMAIN enforced by check_domain",
+        "module's DOMAIN enforced by check_domain, for fmu the inputs' min/max and the guard "
+        "that returns fmi2Error",
     )
     p.add_argument(
         "--box", action="append", default=[], metavar="NAME=LOW:HIGH",
@@ -111,6 +116,13 @@ def run(args: argparse.Namespace) -> int:
         text = json.dumps(report.to_dict(), indent=2) if args.json else str(report)
         print(text, file=sys.stderr)
     to_stdout = args.output in ("-", "")
+    if args.target == "fmu":
+        if to_stdout:
+            raise RsmError("--target fmu writes a binary archive: give -o NAME.fmu, e.g. "
+                           "-o zeta.fmu")
+        path = cg.write_fmu(model, args.output, force=args.force, audit=report, name=args.name)
+        print(f"wrote {path} (fmu)", file=sys.stderr)
+        return 0
     if args.target == "python" and not to_stdout:
         name = module_name(args.output)
         if args.name is not None and args.name != name:

@@ -96,6 +96,27 @@ def resolve_box(model: ResponseModel, box: Mapping | None) -> dict[str, tuple[fl
     return out
 
 
+def validity_domain(model: ResponseModel, report: AuditReport | None = None) -> dict:
+    """What generated code enforces: ``{"box", "transform_range", "bound"}``.
+
+    The box is the audit's (else the fitted box), the range is
+    :func:`transform_range` and the bound the audit's upper bound (else None);
+    the Python module writes it as ``DOMAIN``, the FMU compiles it into its guard.
+
+    >>> from rsm.factors import Factor
+    >>> m = ResponseModel(factors=(Factor("x", 0, 2),), response="y", terms=("Intercept",),
+    ...     coefficients_actual={"Intercept": 1.0})
+    >>> validity_domain(m)
+    {'box': {'x': (0.0, 2.0)}, 'transform_range': None, 'bound': None}
+    """
+    box = report.box if report is not None else resolve_box(model, None)
+    return {
+        "box": {k: (float(lo), float(hi)) for k, (lo, hi) in box.items()},
+        "transform_range": transform_range(model.transform),
+        "bound": None if report is None else report.bound,
+    }
+
+
 @dataclass(frozen=True)
 class AuditReport:
     """The result of :func:`audit`; ``str(report)`` prints a short table."""

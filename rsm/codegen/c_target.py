@@ -22,7 +22,24 @@ from rsm.codegen.expression import ModelSource, as_model, back_transform, horner
 from rsm.codegen.names import (
     ascii_lines,
     block_comment_text,
+    distinct,
 )
+
+
+def header_macros(model: ModelSource, name: str | None = None) -> tuple[str, str]:
+    """The include guard and the ``<NAME>_IMPLEMENTATION`` macro of :func:`c_source`.
+
+    Never an argument's name: a factor called ``F_AXIAL_H`` would otherwise be
+    expanded away by the preprocessor inside the prototypes.
+
+    >>> import rsm
+    >>> header_macros(rsm.datasets.path("models/drag_eq7"))
+    ('F_AXIAL_H', 'F_AXIAL_IMPLEMENTATION')
+    """
+    m = as_model(model)
+    args, func = target_names(m, name, "function name")
+    return (distinct(f"{func.upper()}_H", args),
+            distinct(f"{func.upper()}_IMPLEMENTATION", args))
 
 
 def c_source(model: ModelSource, name: str | None = None) -> str:
@@ -38,8 +55,7 @@ def c_source(model: ModelSource, name: str | None = None) -> str:
     m = as_model(model)
     args, func = target_names(m, name, "function name")
     params = ", ".join(f"double {a}" for a in args)
-    guard = f"{func.upper()}_H"
-    impl = f"{func.upper()}_IMPLEMENTATION"
+    guard, impl = header_macros(m, name)
     comment = [
         f"{func}: response-surface model of {m.response} [{m.response_unit or 'no unit given'}]",
         "",

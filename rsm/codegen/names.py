@@ -50,6 +50,12 @@ RESERVED = frozenset(
         "jn", "ldexp", "lgamma", "llrint", "llround", "log1p", "log2", "logb", "lrint", "lround",
         "modf", "nan", "nearbyint", "nextafter", "remainder", "rint", "round", "scalbn",
         "signbit", "sinh", "tanh", "tgamma", "trunc", "y0", "y1", "yn",
+        # <math.h> object-like macros: an argument of that name would be expanded away
+        "HUGE_VAL", "HUGE_VALF", "HUGE_VALL", "FP_INFINITE", "FP_NAN", "FP_NORMAL",
+        "FP_SUBNORMAL", "FP_ZERO", "FP_ILOGB0", "FP_ILOGBNAN", "FP_FAST_FMA", "FP_FAST_FMAF",
+        "FP_FAST_FMAL", "MATH_ERRNO", "MATH_ERREXCEPT", "math_errhandling", "M_E", "M_LOG2E",
+        "M_LOG10E", "M_LN2", "M_LN10", "M_PI", "M_PI_2", "M_PI_4", "M_1_PI", "M_2_PI",
+        "M_2_SQRTPI", "M_SQRT2", "M_SQRT1_2",
         # Modelica
         "algorithm", "and", "annotation", "block", "connect", "connector", "constant",
         "constrainedby", "der", "discrete", "each", "elseif", "elsewhen",

@@ -39,7 +39,7 @@ import os
 import pprint
 from pathlib import Path
 
-from rsm.codegen.audit import AuditReport, resolve_box, transform_range
+from rsm.codegen.audit import AuditReport, validity_domain
 from rsm.codegen.describe import equation_lines, factor_lines, provenance_lines
 from rsm.codegen.expression import ModelSource, as_model, back_transform, horner, render
 from rsm.codegen.names import docstring_text, identifier, module_name, unique_identifiers
@@ -196,12 +196,7 @@ def python_module(model: ModelSource, name: str = "model",
     module = identifier(name, "module name")
     eta = render(horner(m), args)
     back = back_transform(m.transform, "eta", "python")
-    box = audit.box if audit is not None else resolve_box(m, None)
-    domain = {
-        "box": {k: (float(lo), float(hi)) for k, (lo, hi) in box.items()},
-        "transform_range": transform_range(m.transform),
-        "bound": None if audit is None else audit.bound,
-    }
+    domain = validity_domain(m, audit)
     return _TEMPLATE.format(
         docstring=docstring_text(_docstring(m, module, args, audit)),
         factors=_literal(tuple(
