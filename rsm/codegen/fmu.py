@@ -341,7 +341,8 @@ def _documentation(m: ResponseModel, model_identifier: str, domain: dict) -> str
     body = html.escape(plain_text("\n".join(lines)))
     title = html.escape(plain_text(f"{model_identifier}: {m.response}"))
     return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8"><title>{title}'
-            f"</title></head>\n<body><h1>{title}</h1>\n<pre>{body}</pre></body></html>\n")
+            f"</title></head>\n<body><h1>{title}</h1>\n"
+            f'<pre style="white-space: pre-wrap">{body}</pre></body></html>\n')
 
 
 def _guid(m: ResponseModel, model_identifier: str, domain: dict) -> str:
