@@ -20,15 +20,12 @@ is compiled in: outside it the FMU logs why and returns ``fmi2Error``.
 
 Examples
 --------
->>> import shutil, tempfile, zipfile, rsm
->>> if shutil.which("cc") or shutil.which("gcc"):
-...     with tempfile.TemporaryDirectory() as tmp:
-...         path = write_fmu(rsm.datasets.path("models/drag_eq7"), f"{tmp}/drag.fmu")
-...         names = zipfile.ZipFile(path).namelist()
-...     print("binaries/linux64/drag.so" in names, "sources/fmu.c" in names)
-... else:
-...     print(True, True)
-True True
+>>> import tempfile, zipfile, rsm
+>>> with tempfile.TemporaryDirectory() as tmp:
+...     path = write_fmu(rsm.datasets.path("models/drag_eq7"), f"{tmp}/drag.fmu")
+...     names = zipfile.ZipFile(path).namelist()
+>>> "binaries/linux64/drag.so" in names, "sources/fmu.c" in names
+(True, True)
 """
 
 from __future__ import annotations

@@ -42,6 +42,7 @@ import rsm
 import rsm.codegen as cg
 from rsm.cli.main import main
 from rsm.codegen.audit import transform_range
+from rsm.codegen.fmi_units import fmi_unit
 from rsm.factors import Factor
 from rsm.model import ResponseModel
 from rsm.transform import Transform
@@ -355,6 +356,21 @@ def test_audit_box_and_bound_become_min_max_and_the_guard(tmp_path):
         inst.response()
     assert "exceeds the bound 1930 N" in inst.messages[-1][2]
     inst.fmu.freeInstance()
+
+
+@pytest.mark.parametrize(("unit", "exponents", "factor"), [
+    ("g/cm^3", {"kg": 1, "m": -3}, 1000.0),  # 1 g/cm³ = 1000 kg/m³
+    ("kg/(m*s)", {"kg": 1, "m": -1, "s": -1}, 1.0),  # a viscosity, Pa·s
+    ("mPa*s", {"kg": 1, "m": -1, "s": -1}, 1e-3),  # milli-, not mega-pascal (1 cP)
+    ("MPa", {"kg": 1, "m": -1, "s": -2}, 1e6),
+    ("mm/s²", {"m": 1, "s": -2}, 1e-3),
+    ("%", {}, 0.01),
+    ("degF", None, 1.0),  # an offset unit: named, no SI expansion
+])
+def test_fmi_units_from_unit_strings(unit, exponents, factor):
+    u = fmi_unit(unit)
+    assert (u.name, u.exponents) == (unit, exponents)
+    assert u.factor == pytest.approx(factor, rel=1e-15)
 
 
 def test_no_compiler_is_one_clear_error(tmp_path, monkeypatch):
