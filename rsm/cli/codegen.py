@@ -14,8 +14,8 @@ import argparse
 import json
 import sys
 
-SUFFIX = {"python": ".py", "c": ".h", "modelica": ".mo", "sidops": ".txt", "latex": ".tex",
-          "fmu": ".fmu"}
+#: The text targets and their file suffixes; ``fmu`` (a binary archive) comes on top.
+SUFFIX = {"python": ".py", "c": ".h", "modelica": ".mo", "sidops": ".txt", "latex": ".tex"}
 
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -30,7 +30,7 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     )
     p.add_argument("model", help="model JSON file (from `drillrsm fit` or written by hand)")
     p.add_argument(
-        "--target", choices=sorted(SUFFIX), default="python",
+        "--target", choices=sorted([*SUFFIX, "fmu"]), default="python",
         help="what to generate: a standalone numpy+numba module (python), a C99 single header "
         "(c), a Modelica function (modelica), 20-sim equation text (sidops), LaTeX (latex) or "
         "an FMI 2.0 FMU for Model Exchange and Co-Simulation built with the system C compiler "
