@@ -22,7 +22,6 @@ Regenerate the tables of ``drillstring/docs/cfd.md`` (about 25 min on one core):
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from dataclasses import dataclass
@@ -30,7 +29,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from drillstring.cfd.case import SPEC_FILE, CaseSpec, Numerics, write_case
+from drillstring.cfd.case import CaseSpec, Numerics, case_files, write_case
 from drillstring.cfd.forced import analyze_forced_case
 from drillstring.cfd.section import Section, paper_pipe_unit
 from drillstring.cfd.theory import eccentric_added_mass_coefficient, predict_section
@@ -129,17 +128,20 @@ RUNS = _runs()
 
 
 def _matches(folder: Path, spec: CaseSpec) -> bool:
-    """A finished case of exactly this spec is already there (reuse, do not rerun)."""
+    """A finished case of exactly this spec is there: every file write_case would write now
+    (dictionaries, mesh, case.json) is unchanged, so it is reused, not rerun."""
     from drillstring.cfd.runner import read_status
 
     status = read_status(folder)
     if not status or status.get("state") != "done":
         return False
-    try:
-        record = json.loads((folder / SPEC_FILE).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
-    return record == json.loads(json.dumps(spec.record()))
+    for rel, text in case_files(spec).items():
+        try:
+            if (folder / rel).read_text(encoding="utf-8") != text:
+                return False
+        except OSError:
+            return False
+    return True
 
 
 def evaluate(run: ValidationRun, folder: Path, section: Section) -> dict:
