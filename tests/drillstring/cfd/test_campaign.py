@@ -126,3 +126,23 @@ def test_campaign_runs_resumes_records_failures_and_collects(tmp_path):
 def test_status_and_collect_need_a_campaign_folder(tmp_path):
     with pytest.raises(SimulationError, match="not a campaign folder"):
         campaign.status_table(tmp_path)
+
+
+@pytest.mark.openfoam
+def test_campaign_runs_on_a_dask_cluster_given_by_its_address(tmp_path):
+    from distributed import LocalCluster
+
+    out = campaign.write_cases(SHEET.head(1), tmp_path / "campaign",
+                               numerics={**COARSE, "periods": 2})
+    with LocalCluster(n_workers=1, threads_per_worker=1, host="127.0.0.1",
+                      dashboard_address=None) as cluster:
+        summary = campaign.run_campaign(out, scheduler=cluster.scheduler_address,
+                                        progress=False)
+    assert (summary.done, summary.failed) == (1, 0)
+    assert campaign.read_status(out / "cases/run001")["openfoam_version"] == "v1912"
+
+
+def test_a_wrong_scheduler_address_is_one_clear_error(tmp_path):
+    out = campaign.write_cases(SHEET.head(1), tmp_path / "campaign")
+    with pytest.raises(SimulationError, match="scheduler 'nowhere' is not understood"):
+        campaign.run_campaign(out, scheduler="nowhere", progress=False)
