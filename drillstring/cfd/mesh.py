@@ -2,12 +2,18 @@
 
 ``n_blocks`` blocks with arc edges, ``n_radial`` cells across the gap (two-sided
 geometric grading, finest at both walls) and ``n_around`` cells around the annulus.
-Four 90° blocks suffice for a concentric gap; an eccentric one needs more: blockMesh
-checks each block on its straight-edged corner hex, which turns inside out on the
-narrow side unless the outer chord lies outside the inner one,
-(b − a)·cos(π/n_blocks) > e. The smallest block count (a multiple of 4 that
-divides ``n_around`` into an even number of cells, so a node sits at angle 0) with
-a margin of a quarter of the minimum gap is used.
+
+Eccentric annulus: the block vertices are the images of a concentric ring's rays
+under the Möbius map w = b(z − p)/(b² − pz) (p the limiting point of the two
+circles inside the pipe; the bipolar-coordinate map of
+:func:`drillstring.cfd.theory.eccentric_added_mass_coefficient`), which takes the
+eccentric annulus onto ρ₁ < |w| < 1. Its rays are orthogonal to both walls, so the
+cells stay nearly orthogonal however narrow the gap (a same-angle construction
+reaches 71° non-orthogonality at a 2 mm gap and made those cases diverge), and
+the nodes crowd into the narrow gap where the flow is fastest. blockMesh checks
+each block on its straight-edged corner hex, so the smallest block count (a
+multiple of 4 that divides ``n_around`` into an even number of cells, so a node
+sits at angle 0) whose corner quads are all convex is used.
 The wellbore is centred at the origin; the cylinder's centre sits at
 (x_c, 0), so the narrowest gap is at angle 0, the middle of block 0. The mesh is
 one cell deep (``depth`` m): front/back are ``empty`` (2D) or, when an axial
@@ -80,11 +86,18 @@ class AnnulusMesh:
     @property
     def n_blocks(self) -> int:
         """Blocks around the annulus (see the module docstring)."""
-        need = abs(self.x_centre) + 0.25 * self.min_gap_m
         for nb in range(4, self.n_around + 1, 4):
-            per_block = self.n_around // nb
-            if (self.n_around % nb == 0 and per_block % 2 == 0
-                    and (self.b - self.a) * math.cos(math.pi / nb) > need):
+            if self.n_around % nb or (self.n_around // nb) % 2:
+                continue
+            psi = np.linspace(0.0, 2 * math.pi, nb + 1)[:-1] - math.pi / nb
+            inner, outer = self.rim(psi)
+            quads = np.stack([inner, outer, np.roll(outer, -1, axis=0), np.roll(inner, -1, axis=0)],
+                             axis=1)
+            edges = np.roll(quads, -1, axis=1) - quads
+            nxt = np.roll(edges, -1, axis=1)
+            turn = edges[..., 0] * nxt[..., 1] - edges[..., 1] * nxt[..., 0]
+            lengths = np.linalg.norm(edges, axis=2) * np.linalg.norm(nxt, axis=2)
+            if (turn / lengths).min() > 0.2:        # every corner angle within (12°, 168°)
                 return nb
         raise SimulationError(
             f"mesh: a minimum gap of {self.min_gap_m * 1e3:.3g} mm cannot be blocked at level "
@@ -97,6 +110,29 @@ class AnnulusMesh:
     @property
     def min_gap_m(self) -> float:
         return self.b - self.a - abs(self.x_centre)
+
+    def rim(self, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Points (x, y) on the cylinder and on the wellbore at ring angles ``psi`` (rad).
+
+        ψ = 0 is the narrowest gap; equal steps in ψ crowd towards it.
+        """
+        a, b, e = self.a, self.b, abs(self.x_centre)
+        w = np.exp(1j * np.asarray(psi, dtype=float))
+        if e < 1e-12:
+            z_in, z_out = a * w, b * w
+        else:
+            big = b * b + e * e - a * a
+            p = (big - math.sqrt(big * big - 4 * e * e * b * b)) / (2 * e)
+            rho1 = abs(b * (e + a - p) / (b * b - p * (e + a)))
+
+            def z(wv: np.ndarray) -> np.ndarray:
+                return b * (wv * b + p) / (b + wv * p)
+
+            z_in, z_out = z(rho1 * w), z(w)
+        if self.x_centre < 0:             # rotate by π (a mirror would turn the blocks over)
+            z_in, z_out = -z_in, -z_out
+        return (np.stack([z_in.real, z_in.imag], axis=-1),
+                np.stack([z_out.real, z_out.imag], axis=-1))
 
     def _radial_fractions(self) -> np.ndarray:
         """Face positions 0..1 across the gap (blockMesh's two-sided geometric grading)."""
@@ -113,21 +149,17 @@ class AnnulusMesh:
 
     def block_mesh_dict(self) -> str:
         """Body of ``system/blockMeshDict``."""
-        a, b, xc, dz = self.a, self.b, self.x_centre, self.depth
+        dz = self.depth
         nb = self.n_blocks
         span = 2 * math.pi / nb
-        phis = [-span / 2 + span * i for i in range(nb)]
+        psi = -span / 2 + span * np.arange(nb)
         per_block = self.n_around // nb
-
-        def inner(p: float) -> tuple[float, float]:
-            return xc + a * math.cos(p), a * math.sin(p)
-
-        def outer(p: float) -> tuple[float, float]:
-            return b * math.cos(p), b * math.sin(p)
+        inner, outer = self.rim(psi)
+        mid_in, mid_out = self.rim(psi + span / 2)
 
         verts = []
         for z in (0.0, dz):
-            verts += [(*inner(p), z) for p in phis] + [(*outer(p), z) for p in phis]
+            verts += [(*pt, z) for pt in inner] + [(*pt, z) for pt in outer]
         o, up = nb, 2 * nb          # index offsets: outer circle, back plane
         vtext = "\n".join(f"    ({x:.10g} {y:.10g} {z:.10g})  // {i}"
                           for i, (x, y, z) in enumerate(verts))
@@ -139,8 +171,7 @@ class AnnulusMesh:
             j = (i + 1) % nb
             blocks.append(f"    hex ({i} {o + i} {o + j} {j} {up + i} {up + o + i} {up + o + j} "
                           f"{up + j}) ({self.n_radial} {per_block} 1) simpleGrading ({grading})")
-            mid = phis[i] + span / 2
-            for off, (x, y) in ((0, inner(mid)), (o, outer(mid))):
+            for off, (x, y) in ((0, mid_in[i]), (o, mid_out[i])):
                 for zoff, z in ((0, 0.0), (up, dz)):
                     edges.append(f"    arc {i + off + zoff} {j + off + zoff} "
                                  f"({x:.10g} {y:.10g} {z:.10g})")
@@ -178,22 +209,21 @@ class AnnulusMesh:
         frac = self._radial_fractions()
         xi = 0.5 * (frac[1:] + frac[:-1])
         dxi = np.diff(frac)
-        nb = self.n_blocks
-        per_block = self.n_around // nb
-        dphi = 2 * math.pi / self.n_around
+        dpsi = 2 * math.pi / self.n_around
+        # cells in blockMesh's order: ψ from −π/n_blocks upwards, radial index fastest
+        psi = -math.pi / self.n_blocks + (np.arange(self.n_around) + 0.5) * dpsi
+        pin, pout = self.rim(psi)
+        h = np.linalg.norm(pout - pin, axis=1)
+        # wall length per cell on each side, blended across the gap
+        step_in = np.linalg.norm(np.diff(self.rim(np.stack([psi - dpsi / 2, psi + dpsi / 2]))[0],
+                                         axis=0)[0], axis=1)
+        step_out = np.linalg.norm(np.diff(self.rim(np.stack([psi - dpsi / 2, psi + dpsi / 2]))[1],
+                                          axis=0)[0], axis=1)
         xis, hs, areas = [], [], []
-        for i in range(nb):
-            phi = -math.pi / nb + 2 * math.pi * i / nb + (np.arange(per_block) + 0.5) * dphi
-            pin = np.stack([self.x_centre + self.a * np.cos(phi), self.a * np.sin(phi)], axis=1)
-            pout = np.stack([self.b * np.cos(phi), self.b * np.sin(phi)], axis=1)
-            h = np.linalg.norm(pout - pin, axis=1)
-            # radius of the cell centre about the wellbore centre: arc length element
-            for jc in range(per_block):
-                rmid = np.linalg.norm(pin[jc][None, :] * (1 - xi[:, None]) + pout[jc][None, :]
-                                      * xi[:, None], axis=1)
-                xis.append(xi)
-                hs.append(np.full_like(xi, h[jc]))
-                areas.append(dxi * h[jc] * rmid * dphi)
+        for jc in range(self.n_around):
+            xis.append(xi)
+            hs.append(np.full_like(xi, h[jc]))
+            areas.append(dxi * h[jc] * (step_in[jc] * (1 - xi) + step_out[jc] * xi))
         return np.concatenate(xis), np.concatenate(hs), np.concatenate(areas)
 
     def axial_velocity(self, mean_m_s: float) -> np.ndarray:

@@ -70,23 +70,26 @@ def _foam(case, *command):
 @pytest.mark.openfoam
 @pytest.mark.parametrize("v", [0.0, 0.5])
 def test_blockmesh_builds_the_eccentric_gap_and_checkmesh_passes(tmp_path, v):
-    spec = CaseSpec("ecc", d_min_mm=5.0, tau_pa=5.0, kappa_pa_sn=1.0, rho_kg_m3=1150.0, v_m_s=v,
+    spec = CaseSpec("ecc", d_min_mm=2.0, tau_pa=5.0, kappa_pa_sn=1.0, rho_kg_m3=1150.0, v_m_s=v,
                     numerics=Numerics(mesh_level=0))
     case = write_case(spec, tmp_path / "ecc")
     _foam(case, "blockMesh")
     report = _foam(case, "checkMesh")
     assert "Mesh OK." in report
     assert re.search(r"cells:\s+768\b", report)
+    # the bipolar (Möbius) node placement keeps the cells near-orthogonal even in the 2 mm gap
+    # (the same-angle O-grid reached 71°, which the solver did not survive)
+    assert float(re.search(r"non-orthogonality Max: (\S+)", report).group(1)) < 25.0
     mesh = case / "constant" / "polyMesh"
     cyl, well = _patch_points(mesh, "cylinder"), _patch_points(mesh, "wellbore")
     e = spec.eccentricity_m
-    assert e == pytest.approx(0.0315)                         # (b − a) − d_min = 36.5 − 5 mm
+    assert e == pytest.approx(0.0345)                         # (b − a) − d_min = 36.5 − 2 mm
     # cylinder points on the circle of radius a about (e, 0); wellbore points on r = b
     assert np.hypot(cyl[:, 0] - e, cyl[:, 1]) == pytest.approx(0.0635, abs=1e-9)
     assert np.hypot(well[:, 0], well[:, 1]) == pytest.approx(0.1, abs=1e-9)
     # the minimum gap measured from the mesh points is d_min (a node sits at angle 0)
     gap = 0.1 - np.hypot(cyl[:, 0], cyl[:, 1]).max()
-    assert gap == pytest.approx(5.0e-3, abs=1e-9)
+    assert gap == pytest.approx(2.0e-3, abs=1e-9)
     # and the widest gap, on the far side, is (b − a) + e
     assert 0.1 - np.hypot(cyl[:, 0], cyl[:, 1]).min() == pytest.approx(0.0365 + e, abs=1e-9)
     kind = "cyclic" if v > 0 else "empty"
@@ -100,7 +103,10 @@ def test_every_level_meshes_concentric_and_the_minimum_gap(level):
     for x_centre in (0.0, 0.0365 - 0.002):        # concentric; d_min = 0 rows at MIN_GAP_MM
         m = AnnulusMesh(a=0.0635, b=0.1, x_centre=x_centre, depth=0.01, level=level)
         nb = m.n_blocks
-        # blockMesh's corner-hex check on the narrow side: outer chord outside the inner one
-        assert (0.1 - 0.0635) * np.cos(np.pi / nb) > x_centre
         assert m.n_around % nb == 0 and (m.n_around // nb) % 2 == 0
+        # the Möbius-mapped rim points lie on the two circles, ψ = 0 at the narrowest gap
+        inner, outer = m.rim(np.linspace(0.0, 2 * np.pi, 97))
+        assert np.hypot(inner[:, 0] - x_centre, inner[:, 1]) == pytest.approx(0.0635, abs=1e-12)
+        assert np.hypot(outer[:, 0], outer[:, 1]) == pytest.approx(0.1, abs=1e-12)
+        assert np.linalg.norm(outer[0] - inner[0]) == pytest.approx(0.1 - 0.0635 - x_centre)
         assert m.block_mesh_dict().count("hex (") == nb
