@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -85,8 +86,14 @@ class ValidationRun:
         numerics = Numerics(mesh_level=self.mesh_level, steps_per_period=self.steps_per_period,
                             periods=self.periods, amplitude_m=AMPLITUDE, frequency_hz=frequency,
                             n_outer=self.n_outer)
-        return CaseSpec(self.name, self.d_min_mm, 0.0, self.nu * DENSITY, DENSITY, 0.0,
+        spec = CaseSpec(self.name, self.d_min_mm, 0.0, self.nu * DENSITY, DENSITY, 0.0,
                         section=section, method=self.method, numerics=numerics, n=1.0)
+        if not math.isclose(spec.rheology.nu0, self.nu, rel_tol=1e-9):
+            raise SimulationError(
+                f"validation run {self.name}: ν = {self.nu:g} m²/s would be simulated as "
+                f"{spec.rheology.nu0:g} m²/s (the case builder's viscosity floor); the theory "
+                "comparison needs the viscosity the case runs")
+        return spec
 
 
 def _runs() -> tuple[ValidationRun, ...]:
@@ -112,19 +119,36 @@ def _runs() -> tuple[ValidationRun, ...]:
     for tag, nu, steps in (("water", 1e-6, 200), ("heavy", 1e-4, 100)):
         rows.append(ValidationRun(f"coupling-decay-{tag}-{steps}-o4", "coupling", "free-decay",
                                   nu, 1, steps, 5, n_outer=4))
-    # eccentric, e = 20 mm (d_min 16.5 mm), low viscosity: C_m vs the conformal map
-    # and its concentric twin: the ratio cancels the wall-layer effect on C_m that the coarse
-    # mesh imposes whatever the viscosity
+    # eccentric, e = 20 mm (d_min 16.5 mm), at the lowest viscosity the case builder runs
+    # (water: rheology.MU_FLOOR_PA_S): C_m vs the conformal map; the concentric twin at the same
+    # viscosity and mesh is mesh-water-L<level>
     for level in (1, 2):
-        rows.append(ValidationRun(f"eccentric-L{level}", "eccentric", "forced", 1e-8, level, 100,
+        rows.append(ValidationRun(f"eccentric-L{level}", "eccentric", "forced", 1e-6, level, 100,
                                   4, d_min_mm=16.5))
-        rows.append(ValidationRun(f"concentric-inviscid-L{level}", "eccentric", "forced", 1e-8,
-                                  level, 100, 4))
     return tuple(rows)
 
 
 #: every validation/convergence run, in the order they run
 RUNS = _runs()
+
+
+_TOKEN = re.compile(r"[^\s();]+")
+
+
+def _same_text(old: str, new: str) -> bool:
+    """Equal up to round-off in the numbers (blockMesh points ~1e-17 m from zero)."""
+    a, b = _TOKEN.findall(old), _TOKEN.findall(new)
+    if len(a) != len(b):
+        return False
+    for x, y in zip(a, b):
+        if x == y:
+            continue
+        try:
+            if not math.isclose(float(x), float(y), rel_tol=1e-9, abs_tol=1e-12):
+                return False
+        except ValueError:
+            return False
+    return True
 
 
 def _matches(folder: Path, spec: CaseSpec) -> bool:
@@ -137,7 +161,7 @@ def _matches(folder: Path, spec: CaseSpec) -> bool:
         return False
     for rel, text in case_files(spec).items():
         try:
-            if (folder / rel).read_text(encoding="utf-8") != text:
+            if not _same_text((folder / rel).read_text(encoding="utf-8"), text):
                 return False
         except OSError:
             return False

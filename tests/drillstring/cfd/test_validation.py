@@ -3,10 +3,11 @@
 Tolerances come from the convergence study in drillstring/docs/cfd.md ("Validation"):
 on mesh level 1 at 100 steps per period the heavy-damping (ν = 1e-4 m²/s) forced run is
 within 0.1 % in f_n, 1.2 % in ζ and 0.3 % in C_m of the Chen, Wambsganss & Jendrzejczyk
-(1976) solution (measured −0.07 %, +1.12 %, +0.24 %); at ν = 1e-8 the e = 20 mm eccentric run's
-C_m over its concentric twin's is within 0.4 % of the conformal-map ratio (measured +0.32 %),
-while each C_m alone sits 1.4–1.9 % above the inviscid value: the level-1 wall cells
-(0.17 mm) act like a water-thick Stokes layer whatever the viscosity. These tests need
+(1976) solution (measured −0.07 %, +1.12 %, +0.24 %). The eccentric run (e = 20 mm) is at
+water viscosity, the lowest the case builder runs; its C_m over its concentric twin's
+(same viscosity and mesh) is within 0.4 % of the conformal-map ratio (measured +0.32 %),
+while each C_m alone sits above the inviscid value by its Stokes-layer correction (+1.4 %
+concentric, which the exact viscous theory confirms, +1.9 % eccentric). These tests need
 OpenFOAM (CI installs it); they fail, not skip, without it.
 """
 
@@ -34,8 +35,7 @@ def test_forced_heavy_damping_matches_annulus_theory(tmp_path):
 
 
 def test_eccentric_added_mass_matches_conformal_map(tmp_path):
-    table = run_all(tmp_path, only=["eccentric-L1", "concentric-inviscid-L1"],
-                    progress=lambda _msg: None)
+    table = run_all(tmp_path, only=["eccentric-L1", "mesh-water-L1"], progress=lambda _msg: None)
     eccentric, concentric = table.iloc[0], table.iloc[1]
     # inviscid C_m of the e = 20 mm annulus by the Moebius (bipolar) map (Chen 1987) and of
     # the concentric one, (b² + a²)/(b² − a²), for a = 63.5 mm, b = 0.1 m
@@ -43,4 +43,4 @@ def test_eccentric_added_mass_matches_conformal_map(tmp_path):
     assert eccentric["c_m_theory"] == pytest.approx(c_map, rel=1e-12)
     ratio = c_map / concentric_added_mass_coefficient(0.0635, 0.1)
     assert eccentric["c_m"] / concentric["c_m"] == pytest.approx(ratio, rel=0.01)
-    assert abs(eccentric["c_m_error_pct"]) < 2.5
+    assert 0 < eccentric["c_m_error_pct"] < 2.5   # viscous layers add mass; see docstring
