@@ -526,8 +526,9 @@ DICTIONARIES = ("system", "constant", "0", "Allrun")
 def export(folder: str | os.PathLike, target: str | os.PathLike, *, force: bool = False,
            representative: str | None = None) -> Path:
     """Copy what a shipped campaign needs into ``target``: the campaign record, run sheet,
-    responses, and per case its case.json, status and trace (the history file of
-    ``runs.csv``'s ``trace`` column, restart segments included); the complete
+    responses, and per case its case.json, status and — once the case has finished (done
+    or failed) — its trace (the history file of ``runs.csv``'s ``trace`` column, restart
+    segments included); the complete
     dictionaries of one ``representative`` case (default: the first). Every other
     case's dictionaries are regenerated from its case.json by :func:`write_cases`.
     """
@@ -544,12 +545,13 @@ def export(folder: str | os.PathLike, target: str | os.PathLike, *, force: bool 
     shutil.rmtree(stage, ignore_errors=True)
     for name in (CAMPAIGN_FILE, RUNS_FILE, RESPONSES_FILE):
         _copy(camp.path / name, stage / name)
+    finished = set(camp.status().query("state != 'pending'")["case"])
     for name, trace in zip(camp.runs["case"], camp.runs["trace"], strict=True):
         src, dst = camp.case(name), stage / CASES / name
         for rel in KEEP:
             _copy(src / rel, dst / rel)
         history = camp.path / trace
-        if history.is_file():
+        if name in finished and history.is_file():  # not the partial history of a running case
             from rsm.decay.readers.openfoam import segments
 
             for seg in segments(history):
