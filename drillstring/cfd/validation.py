@@ -245,21 +245,24 @@ def markdown_table(table: pd.DataFrame) -> str:
 
     Examples
     --------
-    >>> print(markdown_table(pd.DataFrame([{"name": "x", "zeta": 0.0043741}])))
-    | run | ζ |
-    |---|---|
-    | x | 0.0043741 |
+    >>> print(markdown_table(pd.DataFrame([{"name": "x", "zeta": 0.0043741,
+    ...                                     "zeta_error_pct": 10.0781}])))
+    | run | ζ | ζ error (%) |
+    |---|---|---|
+    | x | 0.0043741 | +10.08 |
     """
     cols = [c for c in TABLE_COLUMNS if c in table.columns]
 
-    def cell(value) -> str:
+    def cell(column: str, value) -> str:
         if isinstance(value, float):
-            return "" if math.isnan(value) else f"{value:.5g}"
+            if math.isnan(value):
+                return ""
+            return f"{value:+.2f}" if column.endswith("_pct") else f"{value:.5g}"
         return str(value)
 
     lines = ["| " + " | ".join(TABLE_COLUMNS[c] for c in cols) + " |",
              "|" + "---|" * len(cols)]
-    lines += ["| " + " | ".join(cell(v) for v in row) + " |"
+    lines += ["| " + " | ".join(cell(c, v) for c, v in zip(cols, row)) + " |"
               for row in table[cols].itertuples(index=False)]
     return "\n".join(lines)
 
