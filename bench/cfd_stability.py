@@ -42,6 +42,7 @@ POINTS = {
     "L2": (0.0, 0.0, 2.0, 800.0, 1.5),      # power law, narrow gap, axial flow
     "N0": (0.0, 0.0, 0.0, 800.0, 0.0),      # κ = τ = 0: the floor fluid in the narrow gap
     "NV": (36.5, 0.0, 10.0, 800.0, 0.0),    # Newtonian μ = 10 Pa·s (n = 1): very viscous
+    "R5": (0.0, 10.0, 0.0, 800.0, 0.0),     # the campaign's run 5: ideal plastic in the 2 mm gap
 }
 #: The campaign's settings (cfd-log / docs): mesh level 0, 100 steps per period, 3 periods.
 BASE = Numerics(mesh_level=0, periods=3.0)
@@ -49,7 +50,15 @@ BASE = Numerics(mesh_level=0, periods=3.0)
 
 def _variants(base: Numerics) -> list[tuple[str, str, str, Numerics]]:
     """(group, label, method, numerics) of every case in the study, most important first."""
-    out = []
+    out = [("R5", "R5-bi-viscosity-cap1", "forced", base),
+           ("R5", "R5-papanastasiou-cap1", "forced", replace(base, regularisation="papanastasiou")),
+           ("R5", "R5-outer3", "forced", replace(base, n_outer=3)),
+           ("R5", "R5-papanastasiou-steps200", "forced",
+            replace(base, regularisation="papanastasiou", steps_per_period=200)),
+           ("R5", "R5-bi-viscosity-cap10", "forced", replace(base, cap_shear_rate_s=10.0)),
+           ("R5", "R5-papanastasiou-cap10", "forced",
+            replace(base, regularisation="papanastasiou", cap_shear_rate_s=10.0)),
+           ("R5", "R5-amplitude0.25mm", "forced", replace(base, amplitude_m=2.5e-4))]
     caps = {"P3": [("bi-viscosity", 1.0), ("papanastasiou", 1.0), ("bi-viscosity", 0.1)],
             "P1": [("bi-viscosity", 1.0), ("papanastasiou", 1.0), ("bi-viscosity", 0.1),
                    ("papanastasiou", 0.1)],
@@ -139,7 +148,7 @@ def markdown(table: Path) -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("-o", "--out", required=True, type=Path, help="study folder (cases + CSV)")
-    ap.add_argument("--only", help="run only this group (P1…P5, L1, L2, N0)")
+    ap.add_argument("--only", help="run only this group (P1…P5, L1, L2, N0, NV, R5)")
     ap.add_argument("--timeout", type=float, default=300.0, help="wall-time limit per case, s")
     ap.add_argument("--level", type=int, default=BASE.mesh_level,
                     help="mesh level of every case (default: the campaign's, %(default)s)")
