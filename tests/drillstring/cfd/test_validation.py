@@ -5,9 +5,9 @@ on mesh level 1 at 100 steps per period the heavy-damping (ν = 1e-4 m²/s) forc
 within 0.1 % in f_n, 1.2 % in ζ and 0.3 % in C_m of the Chen, Wambsganss & Jendrzejczyk
 (1976) solution (measured −0.07 %, +1.12 %, +0.24 %). The eccentric run (e = 20 mm) is at
 water viscosity, the lowest the case builder runs; its C_m over its concentric twin's
-(same viscosity and mesh) is within 0.4 % of the conformal-map ratio (measured +0.32 %),
-while each C_m alone sits above the inviscid value by its Stokes-layer correction (+1.4 %
-concentric, which the exact viscous theory confirms, +1.9 % eccentric). These tests need
+(same viscosity and mesh) is within 0.3 % of the conformal-map ratio (measured +0.28 %),
+while each C_m alone sits above the inviscid value by its Stokes-layer correction (+1.5 %
+concentric, where the exact viscous theory says +1.45 %; +1.8 % eccentric). These tests need
 OpenFOAM (CI installs it); they fail, not skip, without it.
 """
 
