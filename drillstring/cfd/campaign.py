@@ -126,7 +126,7 @@ def check_sheet(sheet: pd.DataFrame, where: str, run_column: str | None = None) 
 def numerics_from(options: Mapping[str, Any] | None = None):
     """:class:`~drillstring.cfd.case.Numerics` with ``options`` (field name → value) applied.
 
-    >>> numerics_from({"periods": "3", "mesh_level": "0"}).periods
+    >>> numerics_from({"periods": "3", "mesh_level": "0", "consistent": "True"}).periods
     3.0
     >>> numerics_from({"nope": 1})  # doctest: +ELLIPSIS
     Traceback (most recent call last):
@@ -143,11 +143,16 @@ def numerics_from(options: Mapping[str, Any] | None = None):
                                   f"{sorted(types)}")
         kind = str(types[name])
         try:
-            if isinstance(value, str) and "str" not in kind:
+            if isinstance(value, str) and kind.startswith("bool"):
+                value = {"true": True, "yes": True, "1": True, "false": False, "no": False,
+                         "0": False}[value.lower()]
+            elif isinstance(value, str) and "str" not in kind:
                 value = None if value.lower() == "none" else (
                     int(value) if kind.startswith("int") else float(value))
-        except ValueError:
-            raise SimulationError(f"numerics option {name}={value!r}: not a number") from None
+        except (ValueError, KeyError):
+            raise SimulationError(f"numerics option {name}={value!r}: not a "
+                                  f"{'yes/no value' if kind.startswith('bool') else 'number'}") \
+                from None
         kw[name] = value
     return Numerics(**kw)
 
@@ -667,8 +672,8 @@ def provenance(folder: str | os.PathLike, representative: str | None = None) -> 
         "",
         "## Regenerate (needs OpenFOAM: `apt-get install -y openfoam`)",
         "```bash",
-        "python -m drillstring.cfd.campaign --jobs 2 --numerics mesh_level="
-        f"{num.get('mesh_level')} --numerics periods={num.get('periods'):g}",
+        f"python -m drillstring.cfd.campaign --jobs 2 --method {rec.get('method')} "
+        + " ".join(f"--numerics {k}={v}" for k, v in num.items() if v is not None),
         "```",
         "(writes the cases into `./openfoam-campaign-work/`, runs them resumably — run it again "
         "after an interruption — and exports here). `drillrsm cfd status openfoam-campaign-work` "
