@@ -1,12 +1,14 @@
 """Benchmark: wall time per OpenFOAM case, and a 4-case campaign on 2 Dask workers vs 1.
 
 Both campaigns are written fresh from the same run-sheet rows (by default the
-first four runs of the case-study design with v = 0 and κ > 0: no axial flow,
-so the cases cost about the same and two workers can split them evenly, and no
-κ-floored yield-stress fluid, which may diverge) at the numerics of the shipped
+first four runs of the case-study design with a concentric section, v = 0 and
+κ > 0: same mesh, no axial flow, so the cases cost about the same and two
+workers can split them evenly; no κ-floored yield-stress fluid, which may
+diverge) at the numerics of the shipped
 campaign (mesh level 0, 3 periods; ``--numerics`` overrides), and run in this
 same invocation: first on one local worker, then on two. Each campaign's time
-includes the local cluster's start (as `drillrsm cfd run` pays it). The
+includes the local cluster's start (as `drillrsm cfd run` pays it); that start
+is then timed on its own and the ratio without it printed too. The
 per-case wall times are the solver times the runner records. A spin test
 beforehand prints how many cores two busy processes actually get on this
 shared machine, which caps the speed-up.
@@ -40,6 +42,17 @@ def _timed_campaign(sheet: pd.DataFrame, folder: Path, workers: int, numerics: d
     return elapsed, summary, campaign.status_table(folder)
 
 
+def _cluster_start(workers: int) -> float:
+    """Seconds to start (and stop) a local cluster of ``workers`` with every worker up."""
+    from drillstring.sweep.runner import connect
+
+    start = time.perf_counter()
+    with connect(None, workers=workers) as client:
+        client.wait_for_workers(workers)
+        client.run(lambda: None)
+    return time.perf_counter() - start
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=4, help="cases per campaign (default 4)")
@@ -50,10 +63,10 @@ def main() -> None:
     args = parser.parse_args()
     numerics = {**SHIPPED, **dict(item.split("=", 1) for item in args.numerics)}
     design = pd.read_csv(DESIGN)
-    sheet = design[(design["v"] == 0) & (design["kappa"] > 0)].head(args.cases)
-    sheet = sheet.reset_index(drop=True)
-    print(f"runs {sheet['run_order'].tolist()} of {DESIGN.name} (v = 0, kappa > 0), method "
-          f"{args.method}, numerics {numerics}")
+    even = (design["v"] == 0) & (design["kappa"] > 0) & (design["dmin"] == design["dmin"].max())
+    sheet = design[even].head(args.cases).reset_index(drop=True)
+    print(f"runs {sheet['run_order'].tolist()} of {DESIGN.name} (concentric, v = 0, kappa > 0), "
+          f"method {args.method}, numerics {numerics}")
     print(f"cores available to {args.workers} busy processes now: "
           f"{cores_available(args.workers):.2f}")
     with tempfile.TemporaryDirectory() as tmp:
@@ -70,6 +83,10 @@ def main() -> None:
           f"max {per_case.max():.1f} s (goal <= 180 s)")
     print(f"campaign of {len(sheet)} cases: 1 worker {serial:.1f} s, {args.workers} workers "
           f"{parallel:.1f} s; speed-up {serial / parallel:.2f}x (goal >= 1.8x)")
+    starts = _cluster_start(1), _cluster_start(args.workers)
+    print(f"local cluster start + stop: {starts[0]:.1f} s (1 worker), {starts[1]:.1f} s "
+          f"({args.workers}); without it the speed-up is "
+          f"{(serial - starts[0]) / (parallel - starts[1]):.2f}x")
 
 
 if __name__ == "__main__":
