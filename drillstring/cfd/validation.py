@@ -98,8 +98,9 @@ class ValidationRun:
 
 def _runs() -> tuple[ValidationRun, ...]:
     rows = []
-    # mesh study: forced, 100 steps/period, light (water) and heavy damping
-    for nu, tag in ((1e-6, "water"), (1e-4, "heavy")):
+    # mesh study: forced, 100 steps/period, light (water; ν = 1e-5, ζ ≈ 1 %, Stokes layer
+    # ~1 mm) and heavy damping
+    for nu, tag in ((1e-6, "water"), (1e-5, "light"), (1e-4, "heavy")):
         for level in (0, 1, 2):
             rows.append(ValidationRun(f"mesh-{tag}-L{level}", "mesh", "forced", nu, level, 100, 4))
     rows.append(ValidationRun("mesh-water-L3", "mesh", "forced", 1e-6, 3, 100, 4))
