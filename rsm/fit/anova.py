@@ -1,8 +1,11 @@
 """Design-Expert's ANOVA table and "Fit Statistics" block.
 
 Terms carry Type III (partial) sums of squares, each adjusted for every other
-column; blocks come first and are shown without an F test; the model SS is
-what the terms add to the blocks. Lack of fit is tested against pure error
+column. Blocks are removed first: the Block SS is sequential (what the blocks
+explain about the mean, before any model term), shown without an F test, and
+the model SS is what the terms add to the blocks — so Block + Model + Residual
+is the corrected total whether or not the blocks are orthogonal to the model
+(R rsm's ``anova`` prints the same Block row). Lack of fit is tested against pure error
 from replicated settings, within blocks (the pure-error model is blocks plus
 one level per distinct factor setting). Definitions:
 ``shared/reference/rsm-definitions.md``.
@@ -89,7 +92,7 @@ def anova_rows(
     nan = math.nan
     rows: dict[str, list] = {}
     if space.n_block:
-        ss_b = ls.group_ss(space.block_columns)
+        ss_b = sst - base_sse
         rows["Block"] = [ss_b, space.n_block, ss_b / space.n_block, nan, nan, ""]
     # Model and every term get an F test against the residual (vectorised over the rows).
     labels = space.term_labels[1:]

@@ -97,16 +97,6 @@ class LeastSquares:
         ri = self.r_inverse
         return self.beta**2 / np.einsum("ij,ij->i", ri, ri)
 
-    def group_ss(self, idx: Sequence[int]) -> float:
-        """Type III SS of a group of columns (a multi-df effect such as blocks)."""
-        idx = list(idx)
-        if not idx:
-            return 0.0
-        v = self.cov_unscaled()[np.ix_(idx, idx)]
-        b = self.beta[idx]
-        return float(b @ np.linalg.solve(v, b))
-
-
 
 class Elimination:
     """β, ``(XᵀX)⁻¹`` and the residual SS of a fit, downdated in O(p²) as columns leave.

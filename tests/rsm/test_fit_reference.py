@@ -42,8 +42,13 @@ def test_chemreact_coefficients_match_r_rsm(chemreact):
 
 def test_chemreact_anova_partial_ss_residual_and_lack_of_fit(chemreact):
     a = chemreact.anova
-    # MMA-C Table 7.6 / R rsm: Type III (partial) SS of each source
-    assert a.loc["Block", "SS"] == pytest.approx(69.54349841, abs=5e-9)
+    # Blocks removed first (sequential): 7·7/14 · (82.8143 − 78.3571)² = 69.53142857, the Block
+    # row of R rsm's anova(CR2.rsm) (69.531; Lenth, JSS 32(7), the ChemReact example). The
+    # partial SS 69.5435 differs: the axial runs at 92.07/77.93 are not exactly at 5·√2.
+    assert a.loc["Block", "SS"] == pytest.approx(3.5 * (31.2 / 7) ** 2, abs=1e-9)
+    assert a.loc["Block", "SS"] + a.loc["Model", "SS"] + a.loc["Residual", "SS"] == pytest.approx(
+        a.loc["Cor Total", "SS"], rel=1e-12)
+    # MMA-C Table 7.6 / R rsm: Type III (partial) SS of each term
     partial = {"Time": 6.956008, "Temp": 2.669608, "Time*Temp": 0.0625,
                "Time^2": 12.63922440, "Temp^2": 6.43148102}
     for term, ss in partial.items():

@@ -1,5 +1,6 @@
 """rsm.fit agrees with statsmodels (an independent implementation) to 1e-9 on random designs:
-OLS coefficients, Type III ANOVA (anova_lm typ=3, sum-to-zero block coding) and OLSInfluence."""
+OLS coefficients, Type III ANOVA (anova_lm typ=3, sum-to-zero block coding; the Block row against
+the sequential typ=1 table with blocks first) and OLSInfluence."""
 
 import numpy as np
 import pandas as pd
@@ -48,8 +49,10 @@ def test_quadratic_matches_statsmodels(seed, n, blocks):
         assert ours.anova.loc[ours_label, "p"] == pytest.approx(typ3.loc[sm_label, "PR(>F)"],
                                                                 abs=1e-9)
     if block:
+        # blocks removed first: the sequential (Type I) SS with the blocks entered first
+        typ1 = sm.stats.anova_lm(ref, typ=1)
         assert ours.anova.loc["Block", "SS"] == pytest.approx(
-            typ3.loc["C(block, Sum)", "sum_sq"], abs=1e-9)
+            typ1.loc["C(block, Sum)", "sum_sq"], abs=1e-9)
     assert ours.anova.loc["Residual", "SS"] == pytest.approx(ref.ssr, abs=1e-9)
     infl = OLSInfluence(ref)
     diag = ours.diagnostics
