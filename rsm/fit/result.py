@@ -22,6 +22,8 @@ import scipy.special
 
 from rsm.errors import RsmError
 from rsm.factors import to_coded
+from rsm.fit import canonical as canon
+from rsm.fit.confirm import Confirmation, confirm
 from rsm.fit.diagnostics import run_diagnostics
 from rsm.fit.inputs import FitData
 from rsm.fit.modelspace import ModelSpace
@@ -308,6 +310,41 @@ class FitResult:
         return pd.DataFrame({"prediction": point, "lower": np.minimum(a, b),
                              "upper": np.maximum(a, b)})
 
+    # ------------------------------------------------- surface analysis (rsm.fit.canonical)
+    def design_region(self) -> tuple[np.ndarray, np.ndarray]:
+        """Coded box the runs span (per factor min/max; ±1 for a loaded model)."""
+        k = len(self.model.factors)
+        if self._data is None:
+            return np.full(k, -1.0), np.full(k, 1.0)
+        coded = self._data.coded
+        return np.minimum(coded.min(axis=0), -1.0), np.maximum(coded.max(axis=0), 1.0)
+
+    def canonical(self, threshold: float | None = None) -> canon.CanonicalAnalysis:
+        """Canonical analysis of a second-order fit (:func:`rsm.fit.canonical.canonical`)."""
+        return canon.canonical(self.model, self.design_region(), threshold)
+
+    def ridge(self, dist: Sequence[float] | None = None,
+              descent: bool = False) -> canon.SurfacePath:
+        """Ridge analysis of a second-order fit: the best point on spheres of radius ``dist``."""
+        if not canon.surface_parts(self.model)[2].any():
+            raise RsmError("ridge analysis needs a second-order fit (squares or interactions); "
+                           "use steepest() for a first-order fit")
+        return canon.ridge_path(self.model, dist, descent)
+
+    def steepest(self, dist: Sequence[float] | None = None,
+                 descent: bool = False) -> canon.SurfacePath:
+        """Path of steepest ascent (descent): straight for a first-order fit, ridge analysis
+        for a second-order one (as R rsm's ``steepest``)."""
+        return canon.ridge_path(self.model, dist, descent)
+
+    def confirm(self, point: Mapping[str, float], n: int = 1, level: float = 0.95,
+                proportion: float = 0.99, confidence: float | None = None,
+                observed: Sequence[float] | None = None) -> Confirmation:
+        """Prediction interval for the mean of ``n`` confirmation runs and a tolerance interval
+        (:func:`rsm.fit.confirm.confirm`)."""
+        return confirm(self.model, point, n=n, level=level, proportion=proportion,
+                       confidence=confidence, observed=observed)
+
     # ------------------------------------------------------------- needs the data
     def _require_data(self, what: str) -> FitData:
         if self._data is None:
@@ -431,6 +468,7 @@ def format_result(result: FitResult) -> str:
     if result.hierarchy_terms:
         parts.append(f"Terms kept for hierarchy: {', '.join(result.hierarchy_terms)}")
     parts.append(format_stats(result.stats))
+    parts.append(canon.summary_text(result.model, result.design_region()))
     if m.coefficients_coded is not None:
         parts.append("Final equation in terms of coded factors:\n" + result.equation(coded=True))
     parts.append("Final equation in terms of actual factors:\n" + result.equation(coded=False))
