@@ -15,7 +15,8 @@ At a point x₀ (coded model row f₀) with residual SD s on ν residual degrees
   ``Φ(z + r) − Φ(z − r) = P`` (Krishnamoorthy & Mathew, *Statistical Tolerance Regions*,
   2009, §2.3). The Stat-Ease page gives the CI and PI formulas and the defaults
   (95 % confidence, P = 99 %) but not which tolerance factor Design-Expert uses;
-  the two agree within 1 % for the usual designs.
+  the two agree within 1 % for d² ≤ 0.7 (inside a design: a run's leverage is d²) and
+  within 3 % at d² = 1.
 
 Bounds are computed on the fitted (transformed) scale and back-transformed.
 
@@ -38,7 +39,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-import scipy.integrate
 import scipy.optimize
 import scipy.stats
 
@@ -69,16 +69,13 @@ def tolerance_factor(d2: float, df: int, proportion: float = 0.99, confidence: f
         return math.sqrt(df * scipy.stats.ncx2.ppf(proportion, 1, d2) / lower)
     if method != "exact":
         raise RsmError(f"method must be 'wallis' or 'exact', not {method!r}")
-    sd = math.sqrt(d2)
-
-    def half_width(z: float) -> float:  # r with Φ(z + r) − Φ(z − r) = P
-        return math.sqrt(scipy.stats.ncx2.ppf(proportion, 1, z * z))
+    # z = d·u with u standard normal (the integrand is even in u): Gauss–Legendre on [0, 10]
+    nodes, weights = np.polynomial.legendre.leggauss(96)
+    u, w = 5.0 * (nodes + 1.0), 5.0 * weights * scipy.stats.norm.pdf(5.0 * (nodes + 1.0))
+    r2 = scipy.stats.ncx2.ppf(proportion, 1, d2 * u * u)  # Φ(z + r) − Φ(z − r) = P
 
     def coverage(k: float) -> float:
-        def integrand(u: float) -> float:  # u standard normal, z = sd·u, symmetric in u
-            r = half_width(sd * u)
-            return scipy.stats.chi2.sf(df * r * r / (k * k), df) * scipy.stats.norm.pdf(u)
-        return 2 * scipy.integrate.quad(integrand, 0, 12, epsabs=1e-12, limit=200)[0]
+        return 2 * float(w @ scipy.stats.chi2.sf(df * r2 / (k * k), df))
 
     k0 = math.sqrt(df * scipy.stats.ncx2.ppf(proportion, 1, d2) / lower)
     return scipy.optimize.brentq(lambda k: coverage(k) - confidence, 0.5 * k0, 2 * k0,

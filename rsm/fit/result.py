@@ -339,11 +339,12 @@ class FitResult:
 
     def confirm(self, point: Mapping[str, float], n: int = 1, level: float = 0.95,
                 proportion: float = 0.99, confidence: float | None = None,
-                observed: Sequence[float] | None = None) -> Confirmation:
+                observed: Sequence[float] | None = None,
+                method: str = "wallis") -> Confirmation:
         """Prediction interval for the mean of ``n`` confirmation runs and a tolerance interval
         (:func:`rsm.fit.confirm.confirm`)."""
         return confirm(self.model, point, n=n, level=level, proportion=proportion,
-                       confidence=confidence, observed=observed)
+                       confidence=confidence, observed=observed, method=method)
 
     # ------------------------------------------------------------- needs the data
     def _require_data(self, what: str) -> FitData:
