@@ -7,7 +7,9 @@ Stages (each also a ``drillrsm`` subcommand):
 * designs: :func:`box_behnken`, :func:`central_composite`, :func:`factorial`,
   :func:`optimal_design`, :func:`evaluate` → :class:`Design`
 * decay traces: :mod:`rsm.decay` (``read``, ``analyze``, ``batch``)
-* fitting: :func:`fit` → :class:`FitResult`; :func:`box_cox`; :func:`load_model`
+* fitting: :func:`fit` → :class:`FitResult` (canonical, ridge and steepest-ascent
+  analyses, confirmation intervals); :func:`box_cox`; :func:`load_model`
+* optimisation: :func:`optimize` with desirability :class:`Goal` objects
 * code generation: :mod:`rsm.codegen`
 * plots and reports: :mod:`rsm.plots`, :mod:`rsm.report`; data: :mod:`rsm.datasets`
 
@@ -43,8 +45,11 @@ _LAZY = {
     "factorial": "rsm.design",
     "optimal_design": "rsm.design",
     "evaluate": "rsm.design",
+    "optimize": "rsm.optimization",
+    "Goal": "rsm.optimization",
 }
-_SUBMODULES = ("decay", "codegen", "plots", "report", "datasets", "design", "terms")
+_SUBMODULES = ("decay", "codegen", "plots", "report", "datasets", "design", "terms",
+               "optimization")
 
 __all__ = [
     "RsmError", "Factor", "ResponseModel", "Transform", "FitResult", "box_cox", "fit",

@@ -13,7 +13,7 @@ import sys
 from importlib.metadata import entry_points, version
 
 #: Order in which subcommands are listed (the workflow's order).
-ORDER = ("design", "decay", "fit", "codegen", "simulate", "casestudy", "sweep")
+ORDER = ("design", "decay", "fit", "optimize", "codegen", "simulate", "casestudy", "sweep")
 
 
 def build_parser() -> argparse.ArgumentParser:
