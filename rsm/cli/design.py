@@ -5,6 +5,8 @@
 writes ``runs.csv`` (std_order, run_order, block, one column per factor in
 actual units) and ``runs.design.json`` beside it, refusing to overwrite either
 without ``--force``, and prints a summary (kind, runs, alpha, the paths).
+``--evaluate MODEL`` adds the design evaluation (aliases, VIF, FDS, power at
+signal/noise 2) and ``--fds-plot fds.png`` its FDS graph.
 """
 
 from __future__ import annotations
@@ -57,8 +59,14 @@ def _common_options(factor_help: str) -> argparse.ArgumentParser:
     p.add_argument("--no-randomize", dest="randomize", action="store_false",
                    help="keep the standard order as run order")
     p.add_argument("--evaluate", metavar="MODEL", default=None,
-                   help="also print the design evaluation (aliases, VIF, efficiencies, FDS) "
-                   "for a model: linear, 2fi, quadratic, cubic or comma-separated term labels")
+                   help="also print the design evaluation (aliases, VIF, efficiencies, FDS, "
+                   "power of each term) for a model: linear, 2fi, quadratic, cubic or "
+                   "comma-separated term labels")
+    p.add_argument("--signal-noise", type=float, default=2.0, metavar="S",
+                   help="effect size in sigma units for the power of --evaluate (default 2, "
+                   "Design-Expert's)")
+    p.add_argument("--fds-plot", metavar="fds.png", default=None,
+                   help="with --evaluate: write the fraction-of-design-space graph (PNG)")
     return p
 
 
@@ -203,6 +211,16 @@ def run(args: argparse.Namespace) -> int:
         print(line)
     print(f"run sheet: {csv_path}")
     print(f"design file: {json_path}")
+    if args.fds_plot and not args.evaluate:
+        raise rsm.RsmError("--fds-plot needs --evaluate MODEL (the model the FDS is for)")
     if args.evaluate:
-        print(rsm.evaluate(design, _model_arg(args.evaluate)))
+        evaluation = rsm.evaluate(design, _model_arg(args.evaluate),
+                                  signal_noise=args.signal_noise)
+        print(evaluation)
+        if args.fds_plot:
+            from rsm.design.plots import fds_plot
+            from rsm.fileio import write_figure
+
+            write_figure(fds_plot(evaluation), args.fds_plot, force=args.force, dpi=200)
+            print(f"FDS graph: {args.fds_plot}")
     return 0

@@ -7,10 +7,14 @@ What Design-Expert's "Evaluation" node shows before any response exists:
 * VIF of each estimable term, leverage of each run;
 * D-efficiency, the average prediction variance (the I criterion) and I-efficiency
   (definitions in :mod:`rsm.design.criteria`);
-* the fraction of design space (FDS) summary: the relative prediction variance
+* the fraction of design space (FDS): the relative prediction variance
   f(x)'(X'X)^-1 f(x) (in sigma^2) at which a given fraction of the region is at or below
   it, estimated from uniform sample points; the region is the box spanned by the
   design (coded +-1, or +-alpha for a circumscribed CCD), prediction at the average block.
+  ``fds_curve`` holds the whole curve (also as the standard error of the mean in sigma
+  units, what Design-Expert's FDS graph plots, and the scaled prediction variance
+  n·variance); :func:`rsm.design.plots.fds_plot` draws it;
+* the power of each term at signal/noise 2 (:mod:`rsm.design.power`).
 
 Examples
 --------
@@ -29,6 +33,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+import pandas as pd
 
 from rsm.design.criteria import (
     average_variance,
@@ -40,12 +45,15 @@ from rsm.design.criteria import (
     pad_blocks,
 )
 from rsm.design.design import Design, check_count
+from rsm.design.power import ALPHA, SIGNAL_NOISE, term_power
 from rsm.errors import RsmError
 from rsm.estimability import AliasReport, alias_check
 from rsm.terms import model_terms
 
 #: Fractions of the design space at which the FDS summary reports the prediction variance.
 FDS_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 0.95, 1.0)
+#: Points of the stored FDS curve (fractions 0, 1/(m-1), ..., 1).
+FDS_CURVE_POINTS = 101
 
 
 @dataclass
@@ -55,7 +63,11 @@ class DesignEvaluation:
     ``aliased`` maps each term the design cannot estimate to the estimable
     terms it equals on these runs (``[(label, coefficient), ...]``).
     ``fds`` maps a fraction of the design space to the relative prediction
-    variance (sigma^2 units) not exceeded over that fraction.
+    variance (sigma^2 units) not exceeded over that fraction; ``fds_curve`` is the whole
+    curve (columns ``fraction``, ``variance`` [sigma^2], ``std_error`` [sigma],
+    ``scaled_variance`` = n·variance). ``power`` maps each model term to the probability of
+    detecting it at ``signal_noise`` (sigma units) and significance ``alpha``; NaN when the
+    design leaves no residual degree of freedom.
     """
 
     model: list[str]
@@ -69,6 +81,11 @@ class DesignEvaluation:
     fds: dict[float, float]
     n_runs: int
     alias_report: AliasReport = field(repr=False)
+    fds_curve: pd.DataFrame = field(default_factory=pd.DataFrame, repr=False)
+    power: dict[str, float] = field(default_factory=dict)
+    signal_noise: float = SIGNAL_NOISE
+    alpha: float = ALPHA
+    residual_df: int = 0
 
     def __str__(self) -> str:
         n_terms = len(self.model)
@@ -94,6 +111,12 @@ class DesignEvaluation:
             "Fraction of design space (prediction variance / sigma^2): "
             + ", ".join(f"{frac:g}: {v:.4g}" for frac, v in self.fds.items())
         )
+        if self.power:
+            lines.append(f"Power at signal/noise {self.signal_noise:g} (alpha "
+                         f"{self.alpha:g}, {self.residual_df} residual df):")
+            lines.extend(f"  {term:<24} " + ("n/a (no residual df)" if np.isnan(v)
+                                             else f"{100 * v:6.1f} %")
+                         for term, v in self.power.items())
         return "\n".join(lines)
 
 
@@ -102,10 +125,13 @@ def evaluate(
     model: str | Sequence[str],
     points: int = 20000,
     seed: int = 0,
+    signal_noise: float = SIGNAL_NOISE,
+    alpha: float = ALPHA,
 ) -> DesignEvaluation:
     """Evaluate ``design`` for ``model`` (a model space name or term labels).
 
-    ``points`` uniform sample points (from ``seed``) estimate the FDS summary.
+    ``points`` uniform sample points (from ``seed``) estimate the FDS summary and curve;
+    ``signal_noise`` (sigma units) and ``alpha`` set the power calculation.
 
     Examples
     --------
@@ -145,6 +171,11 @@ def evaluate(
     F = np.column_stack([F[:, :1], np.zeros((points, n_block_cols)), F[:, 1:]])
     F = F[:, report.kept_index]
     variance = np.einsum("ij,jk,ik->i", F, XtX_inv, F)
+    fractions = np.linspace(0.0, 1.0, FDS_CURVE_POINTS)
+    curve = np.quantile(variance, fractions)
+    first_term = 1 + n_block_cols
+    kept_terms = [None] * first_term + [terms[labels.index(lbl) - n_block_cols]
+                                        for lbl in report.kept[first_term:]]
     return DesignEvaluation(
         model=[lbl for lbl in labels if lbl not in labels[1 : 1 + n_block_cols]],
         estimable=report.kept,
@@ -157,4 +188,11 @@ def evaluate(
         fds={frac: float(np.quantile(variance, frac)) for frac in FDS_FRACTIONS},
         n_runs=design.n_runs,
         alias_report=report,
+        fds_curve=pd.DataFrame({"fraction": fractions, "variance": curve,
+                                "std_error": np.sqrt(curve),
+                                "scaled_variance": design.n_runs * curve}),
+        power=term_power(X, kept_terms, report.kept, first_term, signal_noise, alpha),
+        signal_noise=signal_noise,
+        alpha=alpha,
+        residual_df=X.shape[0] - X.shape[1],
     )
