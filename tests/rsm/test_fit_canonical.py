@@ -28,6 +28,21 @@ def matches_up_to_sign(ours, published, atol):
     return np.allclose(ours, published, atol=atol) or np.allclose(ours, -published, atol=atol)
 
 
+def r_yhat(fit, coded_point):
+    """What R prints as yhat: the prediction at R's rounded point, at the first block."""
+    names = list(fit.model.factor_names)
+    at = pd.DataFrame(to_actual(fit.model.factors, np.array([coded_point])), columns=names)
+    return fit.predict(at)[0] + fit.coefficient_table().loc["Block 1", "coef"]
+
+
+@pytest.fixture(scope="module")
+def cake_ridge():
+    data = rsm.datasets.load("cake_ridge")
+    factors = [F("flour", 1.15, 1.35, "cup"), F("sugar", 0.35, 0.55, "cup"),
+               F("butter", 0.15, 0.35, "cup")]
+    return rsm.fit(data, "rating", factors, block="Block")
+
+
 @pytest.fixture(scope="module")
 def chemreact():
     data = rsm.datasets.load("chemreact")
@@ -120,19 +135,14 @@ def test_heli_canonical_path(heli):
                  3.5: (2.673, -1.907, -2.421, 1.879, 412.088),
                  5.0: (3.449, -2.583, -3.098, 2.734, 453.615)}
     sign = 1.0 if can.eigenvectors[0, 0] > 0 else -1.0  # R's eigenvector has x1 > 0
-    block1 = heli.coefficient_table().loc["Block 1", "coef"]
     for d, (*x, yhat) in published.items():
         row = path[np.isclose(path["dist"], sign * d)].iloc[0]
         np.testing.assert_allclose(row[coded], x, atol=5e-4)
-        at_r = pd.DataFrame(to_actual(heli.model.factors, np.array([x])), columns=list("ARWL"))
-        assert heli.predict(at_r)[0] + block1 == pytest.approx(yhat, abs=5e-4)
+        assert r_yhat(heli, x) == pytest.approx(yhat, abs=5e-4)
 
 
-def test_cake_three_block_ridge_analysis():
-    data = rsm.datasets.load("cake_ridge")
-    factors = [F("flour", 1.15, 1.35, "cup"), F("sugar", 0.35, 0.55, "cup"),
-               F("butter", 0.15, 0.35, "cup")]
-    fit = rsm.fit(data, "rating", factors, block="Block")
+def test_cake_three_block_ridge_analysis(cake_ridge):
+    fit = cake_ridge
     can = fit.canonical()
     # Lenth, "illus", summary(anal5): stationary point and eigenvalues
     np.testing.assert_allclose(can.stationary(coded=True), [1.0644952, -9.3180901, 0.2810583],
@@ -145,24 +155,18 @@ def test_cake_three_block_ridge_analysis():
                  2.0: (-0.126, -1.939, 0.473, 28.358), 3.0: (0.020, -2.951, 0.536, 28.804),
                  5.0: (0.339, -4.961, 0.525, 29.481)}
     path = fit.ridge().to_frame()
-    block1 = fit.coefficient_table().loc["Block 1", "coef"]
     for d, (*x, yhat) in published.items():
         row = path[np.isclose(path["dist"], d)].iloc[0]
         np.testing.assert_allclose(row[["flour_coded", "sugar_coded", "butter_coded"]], x,
                                    atol=1e-3)  # R prints rounded values
         assert np.linalg.norm(row[["flour_coded", "sugar_coded", "butter_coded"]]) == (
             pytest.approx(d, abs=1e-9))
-        at_r = pd.DataFrame(to_actual(fit.model.factors, np.array([x])),
-                            columns=["flour", "sugar", "butter"])
-        assert fit.predict(at_r)[0] + block1 == pytest.approx(yhat, abs=5e-4)
+        assert r_yhat(fit, x) == pytest.approx(yhat, abs=5e-4)
 
 
-def test_ridge_path_is_the_constrained_optimum():
+def test_ridge_path_is_the_constrained_optimum(cake_ridge):
     # independent check: on each sphere no point beats the ridge point (dense random search)
-    data = rsm.datasets.load("cake_ridge")
-    factors = [F("flour", 1.15, 1.35, "cup"), F("sugar", 0.35, 0.55, "cup"),
-               F("butter", 0.15, 0.35, "cup")]
-    fit = rsm.fit(data, "rating", factors, block="Block")
+    fit = cake_ridge
     rng = np.random.default_rng(1)
     u = rng.normal(size=(20000, 3))
     u /= np.linalg.norm(u, axis=1, keepdims=True)
