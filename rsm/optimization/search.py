@@ -70,10 +70,11 @@ def _observed_range(fit, name: str) -> tuple[float, float] | None:
 
 
 class Predictor:
-    """A model's back-transformed prediction at actual settings, without per-call parsing.
-
-    Same numbers as :meth:`ResponseModel.predict` (the monomials and coefficients it uses),
-    for the many small evaluations of a local search.
+    """A model's back-transformed prediction at actual settings, for the many one-point
+    evaluations of a local search: the monomials are one vectorised power-and-product over
+    the parsed exponents, several times cheaper per call than
+    :func:`rsm.terms.model_matrix`'s loop over terms, and agree with
+    :meth:`ResponseModel.predict` to rounding (tests/rsm/test_optimize.py checks it).
     """
 
     def __init__(self, model: ResponseModel, names: Sequence[str]):

@@ -155,3 +155,16 @@ def test_cli_optimize_writes_tables_and_plots(tmp_path, capsys):
     assert pd.read_csv(out[0])["desirability"].iloc[0] > 0
     assert all(open(p, "rb").read(4) == b"\x89PNG" for p in out[1:])
     assert main(args) == 2  # refuses to overwrite without --force
+
+
+def test_search_predictor_agrees_with_the_model():
+    from rsm.optimization.search import Predictor
+
+    rng = np.random.default_rng(4)
+    for path in ("models/zeta_eq6", "models/drag_eq7"):  # actual-unit and transformed models
+        m = rsm.datasets.load(path)
+        x = np.column_stack([rng.uniform(f.low, f.high, 50) for f in m.factors])
+        np.testing.assert_allclose(Predictor(m, m.factor_names)(x), m.predict(x), rtol=1e-12)
+    m = model("conversion", CONVERSION)  # coded coefficients
+    x = rng.uniform(-1.7, 1.7, (50, 3))
+    np.testing.assert_allclose(Predictor(m, NAMES)(x), m.predict(x), rtol=1e-12)
