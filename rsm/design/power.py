@@ -7,8 +7,9 @@ the term's coefficient is ``β = Δ / range(term)`` with the range taken over th
 [−1, 1]ᵏ: 2 for a term with an odd power anywhere (A, AB, A²B, A³), 1 for a term with only
 even powers (A², A²B²). With ν = n − p residual degrees of freedom and
 ``λ = β² / [(XᵀX)⁻¹]ⱼⱼ`` (σ = 1), the power is ``P(F′(1, ν, λ) > F₁₋α(1, ν))``, the
-noncentral-F tail (Montgomery, *Design and Analysis of Experiments*, §3.7 / §6.6; Stat-Ease,
-Design-Expert documentation, "Power calculations" — signal-to-noise ratio 2 at 5 % α).
+noncentral-F tail (Montgomery, *Design and Analysis of Experiments*, §3.7 / §6.6). The
+defaults are the convention Design-Expert reports (signal-to-noise ratio 2 at 5 % α); that
+its effect-size scaling of even-power terms is the one above is not verified against it.
 
 Examples
 --------
