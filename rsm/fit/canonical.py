@@ -167,7 +167,7 @@ class CanonicalAnalysis:
         origin = self.stationary_coded if self.ridge_point_coded is None else (
             self.ridge_point_coded)
         coded = origin + dist[:, None] * self.eigenvectors[:, which]
-        return SurfacePath(self.model, dist, coded, f"canonical path along eigenvector "
+        return SurfacePath(self.model, dist, coded, f"Canonical path along eigenvector "
                            f"{which + 1} (λ = {self.eigenvalues[which]:.6g}) from the "
                            + ("ridge point" if self.ridge_point_coded is not None
                               else "stationary point"))
@@ -197,6 +197,9 @@ class CanonicalAnalysis:
 def canonical(model: ResponseModel, region: tuple[np.ndarray, np.ndarray] | None = None,
               threshold: float | None = None) -> CanonicalAnalysis:
     """Canonical analysis of a second-order model (see the module docstring).
+
+    With an exactly singular ``B`` (e.g. a model without some squares) the stationary point is
+    the one nearest the centre (the minimum-norm solution of ``2Bx = −b``).
 
     ``region`` is the coded box ``(low, high)`` the design spans (default ±1);
     ``threshold`` the |eigenvalue| below which an eigenvalue counts as zero
@@ -291,7 +294,7 @@ class SurfacePath:
         widths = [max(len(r[c]) for r in [head, *rows]) for c in range(len(head))]
         table = [" ".join(cell.rjust(w) for cell, w in zip(r, widths, strict=True))
                  for r in [head, *rows]]
-        return "\n".join([f"Path of {self.method} (dist in coded units):", *table])
+        return "\n".join([f"{self.method} (dist in coded units):", *table])
 
 
 def ridge_path(model: ResponseModel, dist: Sequence[float] | None = None,
@@ -345,8 +348,8 @@ def ridge_path(model: ResponseModel, dist: Sequence[float] | None = None,
                                           xtol=1e-14, rtol=1e-14, maxiter=500)
         coded[i] = point(gamma)
     kind = "descent" if descent else "ascent"
-    method = (f"steepest {kind}" if not B.any() else
-              f"steepest {kind} from ridge analysis (Hoerl)")
+    method = (f"Path of steepest {kind}" if not B.any() else
+              f"Path of steepest {kind} from ridge analysis (Hoerl)")
     return SurfacePath(model, dist, coded, method)
 
 

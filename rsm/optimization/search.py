@@ -139,19 +139,29 @@ class Problem:
 
     def objective(self, z: np.ndarray) -> float:
         """−D where D > 0, else the summed shortfall (≥ 0): minimised by the search."""
-        x = self.full(z)
         excess = 0.0
         if self.radius is not None:
-            norm = float(np.linalg.norm(x[0]))
-            if norm > self.radius:
-                excess = norm - self.radius
-                x = x * (self.radius / norm)
+            z, excess = self.project(z)
+        x = self.full(z)
         preds, d, D = self.evaluate(x)
         if D[0] > 0:
             return -float(D[0]) + excess
         actual = to_actual(self.factors, x)
         short = sum(float(g.shortfall(self._values(g, actual, preds))[0]) for g in self.goals)
         return short + excess + 1e-12
+
+    def project(self, z: np.ndarray) -> tuple[np.ndarray, float]:
+        """Free coordinates pulled onto the sphere (held factors stay put) and the excess."""
+        room = self.room()
+        norm = float(np.linalg.norm(z))
+        if norm <= room:
+            return z, 0.0
+        return z * (room / norm), norm - room
+
+    def room(self) -> float:
+        """Radius left to the free factors inside the sphere, given the held ones."""
+        held = sum(v * v for v in self.fixed.values())
+        return float(np.sqrt(max(self.radius**2 - held, 0.0)))
 
     def starts(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """``n`` starting points (free coordinates): the best, mutually distinct points of a
@@ -161,8 +171,7 @@ class Problem:
         if self.radius is None:
             pts = rng.uniform(lo, hi, size=(m, len(lo)))
         else:
-            held = sum(v * v for v in self.fixed.values())
-            room = np.sqrt(max(self.radius**2 - held, 0.0))
+            room = self.room()
             u = rng.normal(size=(m, len(lo)))
             u /= np.linalg.norm(u, axis=1, keepdims=True)
             pts = u * room * rng.uniform(size=(m, 1)) ** (1 / len(lo))
@@ -302,10 +311,7 @@ def _local(problem: Problem, z0: np.ndarray, bounds) -> np.ndarray:
                                     options={"xatol": 1e-8, "fatol": 1e-12,
                                              "maxiter": 2000}).x
     if problem.radius is not None:
-        x = problem.full(z)[0]
-        norm = np.linalg.norm(x)
-        if norm > problem.radius:
-            z = x[problem.free] * (problem.radius / norm)
+        z = problem.project(z)[0]
     return z
 
 

@@ -168,3 +168,18 @@ def test_search_predictor_agrees_with_the_model():
     m = model("conversion", CONVERSION)  # coded coefficients
     x = rng.uniform(-1.7, 1.7, (50, 3))
     np.testing.assert_allclose(Predictor(m, NAMES)(x), m.predict(x), rtol=1e-12)
+
+
+def test_cli_optimize_help_has_examples(capsys):
+    with pytest.raises(SystemExit):
+        main(["optimize", "--help"])
+    text = capsys.readouterr().out
+    assert "examples:" in text and "--goal conversion:maximize:80:97" in text
+    assert "importance=R" in text
+
+
+def test_sphere_keeps_held_factors_fixed(models):
+    res = rsm.optimize(models, [*GOALS, "temperature:equal:value=1.2"], region="sphere",
+                       radius=1.682, starts=3, seed=5)
+    assert np.allclose(res.solutions["temperature"], 1.2, rtol=0, atol=1e-12)
+    assert np.all(np.linalg.norm(res.coded, axis=1) <= 1.682 + 1e-9)
