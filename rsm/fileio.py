@@ -6,6 +6,7 @@ from __future__ import annotations
 import io
 import os
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -25,11 +26,58 @@ def write_text_atomic(path: str | os.PathLike, text: str, force: bool = False) -
 
 def write_bytes_atomic(path: str | os.PathLike, data: bytes, force: bool = False) -> Path:
     """Byte version of :func:`write_text_atomic`."""
-    p = Path(path)
-    if p.exists() and not force:
-        raise RsmError(f"{p} exists; pass force=True (CLI: --force) to overwrite it")
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+    return write_files_atomic({path: data}, force=force)[0]
+
+
+def write_files_atomic(files: Mapping[str | os.PathLike, str | bytes],
+                       force: bool = False) -> list[Path]:
+    """Write several files that belong together (a run sheet and its sidecar): all or none.
+
+    Every target is checked first (a directory in the way, or an existing file
+    without ``force``, refuses before anything is written); the contents are then
+    staged in temporary files beside their targets and renamed into place. When a
+    rename fails, the files already replaced are restored, so the set on disk is
+    either entirely old or entirely new. Text is written as UTF-8.
+
+    >>> import tempfile, pathlib
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     folder = pathlib.Path(d, "runs.csv")
+    ...     folder.mkdir()
+    ...     try:
+    ...         write_files_atomic({folder: "a", pathlib.Path(d, "runs.json"): "{}"})
+    ...     except RsmError as exc:
+    ...         print(str(exc).split(";")[0].endswith("runs.csv is a directory"))
+    ...     sorted(p.name for p in pathlib.Path(d).iterdir())
+    True
+    ['runs.csv']
+    """
+    items = [(Path(p), data.encode("utf-8") if isinstance(data, str) else data)
+             for p, data in files.items()]
+    for p, _ in items:
+        if p.is_dir():
+            raise RsmError(f"{p} is a directory; give a file name for this output")
+        if p.exists() and not force:
+            raise RsmError(f"{p} exists; pass force=True (CLI: --force) to overwrite it")
+        if p.parent.exists() and not p.parent.is_dir():
+            raise RsmError(f"{p}: {p.parent} is a file, not a folder; choose another path")
+    staged: list[tuple[Path, str]] = []
+    try:
+        for p, data in items:
+            staged.append((p, _stage(p, data)))
+        _commit(staged)
+    finally:
+        for _, tmp in staged:
+            Path(tmp).unlink(missing_ok=True)
+    return [p for p, _ in items]
+
+
+def _stage(p: Path, data: bytes) -> str:
+    """``data`` in a synced temporary file beside ``p``; returns the temporary's path."""
+    try:
+        p.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+    except OSError as exc:
+        raise RsmError(f"{p}: cannot write here ({exc.strerror or exc})") from exc
     try:
         # mkstemp creates 0600; give the file the mode a plain open() would have.
         os.chmod(tmp, 0o666 & ~_umask())
@@ -37,11 +85,34 @@ def write_bytes_atomic(path: str | os.PathLike, data: bytes, force: bool = False
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
-        os.replace(tmp, p)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-    return p
+    return tmp
+
+
+def _commit(staged: list[tuple[Path, str]]) -> None:
+    """Rename staged files into place; on a failure put back what was replaced."""
+    done: list[tuple[Path, str | None]] = []
+    try:
+        for p, tmp in staged:
+            backup = None
+            if p.exists():
+                backup = tempfile.mktemp(prefix=f".{p.name}.", suffix=".old", dir=p.parent)
+                os.link(p, backup)
+            done.append((p, backup))
+            os.replace(tmp, p)
+    except BaseException:
+        for p, backup in reversed(done):
+            if backup is None:
+                p.unlink(missing_ok=True)
+            else:
+                os.replace(backup, p)
+        raise
+    finally:
+        for _, backup in done:
+            if backup is not None:
+                Path(backup).unlink(missing_ok=True)
 
 
 def _umask() -> int:

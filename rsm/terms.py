@@ -24,6 +24,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rsm.errors import RsmError
+from rsm.limits import check_size
 
 Term = tuple[int, ...]
 
@@ -45,7 +46,8 @@ def parse_term(label: str, names: Sequence[str]) -> Term:
     """Parse a label like ``dmin*tau^2`` (factor order, ``*``, ``^k``) into exponents.
 
     Repeated factors add up (``tau*tau`` == ``tau^2``); ``Intercept`` or ``1``
-    is the constant. Unknown names raise :class:`RsmError` listing the factors.
+    is the constant. Unknown names raise :class:`RsmError` listing the factors; a
+    total degree above the ``term_degree`` limit (:mod:`rsm.limits`) is refused.
     """
     names = tuple(names)
     exps = [0] * len(names)
@@ -69,6 +71,7 @@ def parse_term(label: str, names: Sequence[str]) -> Term:
         if p < 1:
             raise RsmError(f"term {label!r}: power {p} must be a positive integer")
         exps[names.index(base)] += p
+    check_size(f"term {label!r} (degree {sum(exps)})", sum(exps), "term_degree")
     return tuple(exps)
 
 

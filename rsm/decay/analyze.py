@@ -69,6 +69,12 @@ def analyze(
         raise RsmError(f"method {method!r} is unknown; choose one of {', '.join(METHODS)}")
     trace = trace_or_t if isinstance(trace_or_t, Trace) else Trace(trace_or_t, x)
     t, xs = _window(trace, start, end)
+    amplitude = float(np.max(np.abs(xs))) if xs.size else 0.0
+    if not amplitude < MAX_AMPLITUDE:
+        raise RsmError(
+            f"{_where(trace)}signal amplitude {amplitude:.3g} is beyond {MAX_AMPLITUDE:g}, where "
+            "the estimators' sums of squares overflow; check the signal's unit or rescale it"
+        )
     if np.ptp(xs) <= 1e-12 * max(1.0, float(np.max(np.abs(xs)))):
         raise RsmError(f"{_where(trace)}the signal is constant in the window: nothing decays")
     f0 = dominant_frequency(t, xs)
@@ -87,6 +93,10 @@ def analyze(
         f_start = f0 if method == "nls" or not ref.modes else ref.primary.f_d
         est = _ESTIMATORS[method](t, xs, f_start, ref, n_peaks, refine)
     return _result(trace, t, xs, ref, est, method, refine)
+
+
+#: Largest |signal| analysed: squares and sums of squares of the samples must stay finite.
+MAX_AMPLITUDE = 1e100
 
 
 def _where(trace: Trace) -> str:

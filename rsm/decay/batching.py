@@ -29,6 +29,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from rsm.columns import csv_columns, refuse_duplicates, refuse_reserved
 from rsm.decay.analyze import analyze
 from rsm.decay.readers import read
 from rsm.decay.result import COLUMNS
@@ -38,6 +39,8 @@ from rsm.fileio import write_text_atomic
 RUN_COLUMNS = ("run", "run_id", "id", "run_order", "std_order")
 #: result columns placed right after the run-sheet columns
 FIRST = ("zeta", "zeta_percent", "f_n")
+#: columns the batch writes itself: a run-sheet column with one of these names is refused
+RESULT_COLUMNS = (*COLUMNS, "warnings", "error", "path")
 
 
 def normalise_id(value: object) -> str:
@@ -54,7 +57,7 @@ def normalise_id(value: object) -> str:
     return str(int(text)) if text.isdigit() else text
 
 
-def run_id(path: str, match: str | None) -> str:
+def run_id(path: str, match: str | re.Pattern | None) -> str:
     """Run id of ``path`` (see the module docstring).
 
     Examples
@@ -66,7 +69,8 @@ def run_id(path: str, match: str | None) -> str:
         return normalise_id(Path(path).stem)
     m = re.search(match, str(path))
     if not m:
-        raise RsmError(f"{path}: --match {match!r} does not match this path")
+        pattern = match.pattern if isinstance(match, re.Pattern) else match
+        raise RsmError(f"{path}: --match {pattern!r} does not match this path")
     if "run" in m.re.groupindex:
         return normalise_id(m.group("run"))
     return normalise_id(m.group(1) if m.re.groups else m.group(0))
@@ -134,7 +138,7 @@ def batch(
     ['', 'no trace file for this run', ' only 1 data rows; a decay trace needs many cycles']
     >>> tmp.cleanup()
     """
-    items = _items(traces, match)
+    items = _items(traces, _compile_match(match))
     sheet, id_col = _run_sheet(runs, run_column)
     ids = [rid for rid, _ in items]
     if sheet is not None and len(set(ids)) < len(ids):
@@ -142,12 +146,7 @@ def batch(
         raise RsmError(f"several traces map to run ids {dup}; tighten --match")
     out = Path(output) if output is not None else None
     journal = out.with_suffix(out.suffix + ".jsonl") if out is not None else None
-    if out is not None and out.exists() and not (force or resume):
-        raise RsmError(f"{out} exists; pass force=True (CLI: --force) to replace it or "
-                       "resume=True (--resume) to continue the batch that wrote it")
-    done = _load_journal(journal) if (resume and journal is not None) else {}
-    if journal is not None and not resume:
-        journal.unlink(missing_ok=True)
+    done = _claim_output(out, journal, resume, force)
     options = {"method": method, "read": dict(read_options or {}),
                "analyze": dict(analyze_options or {})}
     keys = [f"{rid}\t{path}" for rid, path in items]
@@ -169,6 +168,49 @@ def batch(
     if out is not None:
         write_text_atomic(out, table.to_csv(index=False), force=True)
     return table
+
+
+def _claim_output(out: Path | None, journal: Path | None, resume: bool, force: bool
+                  ) -> dict[str, tuple[dict | None, dict]]:
+    """Decide what may be replaced before anything is written; the journal entries to reuse.
+
+    ``resume`` continues the batch whose journal is beside ``out`` (and only that:
+    an ``out`` without a journal is some other file); a journal is discarded only
+    with ``force``, never silently.
+    """
+    if out is None:
+        return {}
+    if out.is_dir():
+        raise RsmError(f"{out} is a directory; give a file name for the responses table")
+    has_journal = journal.exists()
+    if out.exists() and not force and not (resume and has_journal):
+        why = (f"there is no journal {journal.name} beside it, so it is not the output of an "
+               "interrupted batch; " if resume else "")
+        raise RsmError(f"{out} exists; {why}pass force=True (CLI: --force) to replace it"
+                       + ("" if resume else " or resume=True (--resume) to continue the "
+                          "batch that wrote it"))
+    if resume:
+        return _load_journal(journal)
+    if has_journal:
+        kept = len(_load_journal(journal))
+        if not force:
+            raise RsmError(
+                f"{journal} holds {kept} analysed trace(s) of an earlier batch; pass "
+                "resume=True (CLI: --resume) to continue it, or force=True (--force) to discard "
+                "the journal and analyse everything again")
+        warnings.warn(f"{journal}: discarded the journal of an earlier batch ({kept} "
+                      "trace(s)) because of force=True (--force)", stacklevel=3)
+        journal.unlink()
+    return {}
+
+
+def _compile_match(match: str | None) -> re.Pattern | None:
+    if match is None:
+        return None
+    try:
+        return re.compile(match)
+    except re.error as exc:
+        raise RsmError(f"--match {match!r} is not a valid regular expression: {exc}") from exc
 
 
 def fingerprint(path: str, options: Mapping) -> dict:
@@ -216,6 +258,11 @@ def _run_sheet(runs, run_column):
     elif run_column not in sheet.columns:
         raise RsmError(f"run sheet has no column {run_column!r}; columns are "
                        f"{list(sheet.columns)}")
+    where = "run sheet" if isinstance(runs, pd.DataFrame) else f"run sheet {runs}"
+    refuse_duplicates(sheet.columns, where)
+    refuse_reserved([c for c in sheet.columns if c != run_column], RESULT_COLUMNS, where,
+                    "rename or drop that column (is this a responses table rather than a "
+                    "run sheet?)")
     ids = sheet[run_column].map(normalise_id)
     if ids.duplicated().any():
         raise RsmError(f"run sheet column {run_column!r} repeats ids "
@@ -224,6 +271,12 @@ def _run_sheet(runs, run_column):
 
 
 def _read_sheet(path) -> pd.DataFrame:
+    """The run sheet CSV; checked against its ``.design.json`` when that is beside it."""
+    from rsm.design.design import Design, sheet_paths
+
+    refuse_duplicates(csv_columns(path, comment="#"), f"run sheet {path}")
+    if sheet_paths(path)[1].exists():
+        Design.load(path)  # raises when the sheet no longer agrees with its design file
     try:
         return pd.read_csv(path, comment="#")
     except (OSError, ValueError) as exc:
@@ -268,15 +321,27 @@ def _one(rid: str, path: str, method: str, read_options: Mapping, analyze_option
         try:
             res = analyze(read(path, **read_options), method=method, **analyze_options)
             row.update(res.to_dict())
-            if plots is not None:
-                from rsm.decay.plotting import plot
-
-                plot(res, save=Path(plots) / f"{rid}.png", force=force)
         except Exception as exc:  # a bad file must not stop the batch
             kind = "" if isinstance(exc, RsmError) else f"{type(exc).__name__}: "
             row["error"] = f"{kind}{exc}"
+        else:
+            if plots is not None:
+                _plot(res, Path(plots) / f"{rid}.png", force)
     row["warnings"] = " | ".join(str(w.message) for w in caught)
     return row
+
+
+def _plot(res, png: Path, force: bool) -> None:
+    """The diagnostic PNG; a plot that cannot be written is a warning, not a failed analysis."""
+    from rsm.decay.plotting import plot
+
+    if png.exists() and not force:
+        warnings.warn(f"{png} exists and was kept (pass --force to redraw it)", stacklevel=2)
+        return
+    try:
+        plot(res, save=png, force=force)
+    except (RsmError, OSError) as exc:
+        warnings.warn(f"plot {png} not written: {exc}", stacklevel=2)
 
 
 def _append(journal: Path, key: str, stamp: dict, row: dict) -> None:
@@ -298,13 +363,16 @@ def _load_journal(journal: Path) -> dict[str, tuple[dict | None, dict]]:
             entry = json.loads(line)
         except json.JSONDecodeError:
             continue  # a line cut by the interruption: that trace is analysed again
+        if not (isinstance(entry, dict) and isinstance(entry.get("row"), dict)
+                and isinstance(entry.get("key"), str)):
+            continue  # not a journal entry: analysed again
         row = {k: (math.nan if v is None else v) for k, v in entry["row"].items()}
         done[entry["key"]] = (entry.get("fingerprint"), row)
     return done
 
 
 def _join(results: pd.DataFrame, sheet: pd.DataFrame | None, id_col: str) -> pd.DataFrame:
-    for col in (*COLUMNS, "warnings", "error", "path"):
+    for col in RESULT_COLUMNS:
         if col not in results.columns:
             results[col] = math.nan if col not in ("flags", "warnings", "error") else ""
     results = results.rename(columns={"run": id_col})

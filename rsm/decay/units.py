@@ -53,6 +53,26 @@ def to_si(unit: str) -> tuple[str, float]:
     return hit if hit else (key, 1.0)
 
 
+def given_unit(unit: str) -> str:
+    """A unit the user names (``--unit``) must be one this module converts.
+
+    A unit written in a file's header may be anything (it is kept as it is); a unit a
+    user types is a promise about the data, so a typo or ``furlong`` is refused.
+
+    >>> given_unit("mm")
+    'mm'
+    >>> given_unit("furlong")
+    Traceback (most recent call last):
+    ...
+    rsm.errors.RsmError: unit 'furlong' is not one drillrsm converts; use one of m, mm, ...
+    """
+    key = unit.strip() if isinstance(unit, str) else None
+    if key is None or (key not in _SI and key.lower() not in _SI):
+        raise RsmError(f"unit {unit!r} is not one drillrsm converts; use one of "
+                       f"{', '.join(_SI)}")
+    return unit
+
+
 def time_factor(unit: str, where: str) -> float:
     """Factor turning a time column in ``unit`` into seconds; refuses non-time units.
 

@@ -36,15 +36,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from rsm.columns import ORDER_COLUMNS, csv_columns, refuse_duplicates, refuse_reserved
 from rsm.errors import RsmError
 from rsm.factors import Factor, check_factors, to_actual, to_coded
-from rsm.fileio import write_text_atomic
+from rsm.fileio import write_files_atomic
+from rsm.limits import check_size
 
 #: Identifier of the ``.design.json`` format.
 FORMAT = "drillrsm.design/1"
-
-#: Columns of the run sheet before the factor columns.
-ORDER_COLUMNS = ("std_order", "run_order", "block")
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,6 +92,8 @@ class Design:
 
     def __post_init__(self) -> None:
         factors = check_factors(self.factors)
+        refuse_reserved([f.name for f in factors], ORDER_COLUMNS, "design factors",
+                        "rename the factor")
         coded = np.array(self.coded, dtype=float, copy=True)
         if coded.ndim != 2 or coded.shape[1] != len(factors):
             raise RsmError(
@@ -253,16 +254,13 @@ class Design:
     def save(self, path: str | os.PathLike, force: bool = False) -> tuple[Path, Path]:
         """Write the run sheet ``path`` (CSV) and ``<stem>.design.json`` beside it.
 
-        Refuses to replace either file unless ``force``; both are written atomically.
+        Refuses to replace either file unless ``force``; the two are written together,
+        all or nothing (:func:`rsm.fileio.write_files_atomic`).
         Returns the two paths.
         """
         csv_path, json_path = sheet_paths(path)
-        if not force:
-            for p in (csv_path, json_path):
-                if p.exists():
-                    raise RsmError(f"{p} exists; pass force=True (CLI: --force) to overwrite it")
-        write_text_atomic(json_path, json.dumps(self.to_dict(), indent=1) + "\n", force=True)
-        write_text_atomic(csv_path, self.to_frame().to_csv(index=False), force=True)
+        write_files_atomic({csv_path: self.to_frame().to_csv(index=False),
+                            json_path: json.dumps(self.to_dict(), indent=1) + "\n"}, force=force)
         return csv_path, json_path
 
     @classmethod
@@ -316,6 +314,7 @@ def _check_sheet(design: Design, csv_path: Path) -> None:
             f"{csv_path}: cannot read the run sheet ({exc}); save the design again"
         ) from exc
     expected = design.to_frame()
+    refuse_duplicates(csv_columns(csv_path), str(csv_path))
     missing = [c for c in expected.columns if c not in sheet.columns]
     if missing:
         raise RsmError(f"{csv_path}: columns {missing} are missing; restore the run sheet")
@@ -354,6 +353,7 @@ def build(
     coded = np.asarray(coded, dtype=float)
     n = coded.shape[0]
     block = np.ones(n, dtype=int) if block is None else np.asarray(block, dtype=int)
+    seed = check_seed(seed)
     if randomize and seed is None:
         # Record a fresh seed so even an unseeded design can be reproduced.
         seed = int(np.random.SeedSequence().entropy % (2**32))
@@ -405,6 +405,33 @@ def check_count(value: object, name: str, minimum: int = 0) -> int:
     if value < minimum:
         raise RsmError(f"{name} must be at least {minimum}, got {value}")
     return value
+
+
+#: Rough bytes per run and factor of a design under construction (Python tuples of
+#: floats from itertools.product, the coded and actual arrays, the run-sheet frame).
+BYTES_PER_VALUE = 64
+
+
+def check_design_size(n_runs: float, n_columns: int, what: str) -> None:
+    """Refuse a design of ``n_runs`` rows by ``n_columns`` before building it (:mod:`rsm.limits`).
+
+    >>> check_design_size(2.0**30, 30, "a two-level factorial of 30 factors")
+    Traceback (most recent call last):
+    ...
+    rsm.errors.RsmError: a two-level factorial of 30 factors (1.07e+09 runs) would need about ...
+    """
+    check_size(f"{what} ({n_runs:.3g} runs)", float(n_runs) * max(n_columns, 1) * BYTES_PER_VALUE)
+
+
+def check_seed(seed: object) -> int | None:
+    """A randomisation seed: None (a fresh one is drawn) or a whole number >= 0.
+
+    >>> check_seed(-5)
+    Traceback (most recent call last):
+    ...
+    rsm.errors.RsmError: seed must be at least 0, got -5
+    """
+    return None if seed is None else check_count(seed, "seed")
 
 
 def coded_within(factors: Sequence[Factor], frame: pd.DataFrame, what: str) -> np.ndarray:

@@ -31,7 +31,7 @@ from collections.abc import Sequence
 import numpy as np
 import pydoe
 
-from rsm.design.design import Design, build, check_count
+from rsm.design.design import Design, build, check_count, check_design_size
 from rsm.errors import RsmError
 from rsm.factors import Factor, check_factors
 from rsm.terms import parse_term, sort_terms, term_label
@@ -87,11 +87,16 @@ def factorial(
     replicates = check_count(replicates, "replicates", minimum=1)
     if levels == 2:
         generators = resolve_fraction(fraction, names)
+        n_base = len(names) - (generators.count("=") if generators else 0)
+        check_design_size((2.0**n_base + center) * replicates, len(names),
+                          f"a two-level factorial of {len(names)} factors")
         points = two_level_cube(names, generators)
     elif fraction is not None:
         raise RsmError(f"fraction is for two-level designs; use levels=2 (got levels={levels})")
     else:
         generators = None
+        check_design_size((float(levels) ** len(names) + center) * replicates, len(names),
+                          f"a {levels}-level factorial of {len(names)} factors")
         grid = np.linspace(-1.0, 1.0, levels)
         points = np.array(list(itertools.product(grid, repeat=len(names))))[:, ::-1]
     one = np.vstack([points, np.zeros((center, len(names)))])

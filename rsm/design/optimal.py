@@ -43,7 +43,14 @@ from rsm.design.criteria import (
     i_efficiency,
     pad_blocks,
 )
-from rsm.design.design import Design, check_count, coded_within, randomized_run_order
+from rsm.design.design import (
+    Design,
+    check_count,
+    check_design_size,
+    check_seed,
+    coded_within,
+    randomized_run_order,
+)
 from rsm.errors import RsmError
 from rsm.estimability import alias_check
 from rsm.factors import Factor, check_factors
@@ -116,6 +123,8 @@ def optimal_design(
     grid = check_count(grid, "grid", minimum=2)
     starts = check_count(starts, "starts", minimum=1)
     terms = model_terms(model, names)
+    check_design_size(n_runs, len(terms) + len(names),
+                      f"an optimal design for {len(terms)} model terms")
     fixed, fixed_block, new_block = _fixed_part(factors, augment)
     n_new = n_runs - len(fixed)
     if n_new < 1:
@@ -143,6 +152,7 @@ def optimal_design(
                 f"{n_params - rank} new runs are needed; ask for n_runs >= "
                 f"{len(fixed) + n_params - rank}"
             )
+    seed = check_seed(seed)
     if seed is None:
         seed = int(np.random.SeedSequence().entropy % (2**32))
     rng = np.random.default_rng(seed)

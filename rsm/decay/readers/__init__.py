@@ -14,6 +14,7 @@ from rsm.decay.readers import delimited, fluent, laser, mechanical, syscoupling
 from rsm.decay.readers.detect import FORMATS, detect
 from rsm.decay.readers.text import DecayReadWarning, read_lines
 from rsm.decay.trace import Trace
+from rsm.decay.units import given_unit
 from rsm.errors import RsmError
 
 _PARSERS = {
@@ -63,6 +64,11 @@ def read(
     name = os.fspath(path)
     if format != "auto" and format not in _PARSERS:
         raise RsmError(f"{name}: format {format!r} unknown; use auto or one of {FORMATS}")
+    if unit is not None:
+        try:
+            given_unit(unit)
+        except RsmError as exc:
+            raise RsmError(f"{name}: {exc}") from exc
     lines = read_lines(name)
     fmt = detect(lines) if format == "auto" else format
     return _PARSERS[fmt](name, lines, time=time, signal=signal, unit=unit)

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rsm.columns import refuse_duplicates
 from rsm.decay.trace import Trace
 from rsm.decay.units import time_factor, to_si
 from rsm.errors import RsmError
@@ -141,7 +142,18 @@ def _bad_field(path, line, toks, names, decimal, exc) -> RsmError:
 
 def pick_column(path: str, names: Sequence[str], want: str | int | None, role: str,
                 default: int | None) -> int:
-    """Index of a column chosen by exact name, unique substring, or 0-based index."""
+    """Index of a column chosen by exact name, unique substring, or 0-based index.
+
+    A chosen column whose name the header repeats is refused: which copy holds the
+    data is anybody's guess (:func:`rsm.columns.refuse_duplicates`).
+    """
+    k = _pick(path, names, want, role, default)
+    refuse_duplicates([n for n in names if n == names[k]], f"{path}: {role} column")
+    return k
+
+
+def _pick(path: str, names: Sequence[str], want: str | int | None, role: str,
+          default: int | None) -> int:
     if want is None:
         if default is None:
             raise RsmError(f"{path}: cannot tell which column is the {role}; columns are "
