@@ -58,7 +58,7 @@ if TYPE_CHECKING:
 #: Signals :meth:`SimulationResult.plot` draws by default (the file's plots, spec §10.3).
 DEFAULT_PLOTS = ("bending_moment_j13_x", "hook_load", "contact_force_e11_a_x", "dmin_e13",
                  "damping_e13", "top_speed")
-_JOINT = re.compile(r"^bending_moment_j(\d+)$")
+_JOINT = re.compile(r"bending_moment_j(\d+)")
 #: SI unit of each signal family, by name prefix (the table above).
 UNITS = (("hook_load", "N"), ("support_force", "N"), ("wob", "N"), ("top_speed", "rad/s"),
          ("top_angle", "rad"), ("top_torque", "N·m"), ("tau", "Pa"), ("kappa", "Pa·s^n"),
@@ -81,7 +81,7 @@ def unit_of(signal: str) -> str:
         if signal == prefix or signal.startswith(prefix + "_"):
             return unit
     raise SimulationError(f"no signal {signal!r}")
-_CONTACT = re.compile(r"^contact_force_e\d+_[ab]$")
+_CONTACT = re.compile(r"contact_force_e\d+_[ab]")
 #: Per-interval contact totals added by :func:`drillstring.simulate` (the table above).
 CONTACT_TOTALS = ("contact_impulse", "contact_time", "contact_onsets", "contact_peak")
 #: Format tag of the CSV units sidecar.
@@ -143,7 +143,7 @@ def _sampled_contacts(sig: pd.DataFrame, dt: np.ndarray) -> tuple[float, float, 
     """(onsets, time, impulse, peak) from sampled contact forces (results without totals)."""
     count = duration = impulse = peak = 0.0
     for col in sig.columns:
-        if _CONTACT.match(col):
+        if _CONTACT.fullmatch(col):
             f = sig[col].to_numpy()
             on = f > 0.0
             count += float(np.count_nonzero(on[1:] & ~on[:-1]) + int(on[0]))
@@ -239,12 +239,12 @@ class SimulationResult:
                 peak = float(self.signals[name].abs().max())
                 lines.append(f"{label:<22}{m[name + '_mean']:>12.6g}{m[name + '_std']:>12.6g}"
                              f"{peak:>12.6g}  {self.units[name]}")
-        joints = [c for c in self.signals.columns if _JOINT.match(c)]
+        joints = [c for c in self.signals.columns if _JOINT.fullmatch(c)]
         if joints and self.t.size:
             peaks = self.signals[joints].abs().max()
             worst = str(peaks.idxmax())
             lines.append(f"{'Max |bending moment|':<46}{peaks.max():>12.6g}  "
-                         f"{self.units[worst]} (joint {_JOINT.match(worst).group(1)})")
+                         f"{self.units[worst]} (joint {_JOINT.fullmatch(worst).group(1)})")
         if m:
             lines.append(f"{'Contact onsets':<22}{m['contact_count']:>12.0f}  (all end points; "
                          f"{m['contact_duration']:.3g} s in contact, peak "
@@ -309,7 +309,7 @@ class SimulationResult:
         sig = self.signals.loc[mask]
         out: dict[str, float] = {}
         for col in sig.columns:
-            if _JOINT.match(col):
+            if _JOINT.fullmatch(col):
                 x = sig[col].to_numpy()
                 out[f"{col}_std"] = float(np.std(x))
                 out[f"{col}_p2p"] = float(np.ptp(x))

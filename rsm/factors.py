@@ -17,7 +17,18 @@ from numpy.typing import ArrayLike
 
 from rsm.errors import RsmError
 
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+#: An identifier: letters, digits and '_', not starting with a digit (matched in full,
+#: so a trailing newline is not an identifier either).
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def is_name(text: object) -> bool:
+    r"""True for an identifier-like name (the whole string; ``'a\n'`` is not one).
+
+    >>> is_name("dmin"), is_name("a\n"), is_name("2x")
+    (True, False, False)
+    """
+    return isinstance(text, str) and _NAME.fullmatch(text) is not None
 
 
 @dataclass(frozen=True)
@@ -51,7 +62,7 @@ class Factor:
     unit: str = ""
 
     def __post_init__(self) -> None:
-        if not isinstance(self.name, str) or not _NAME.match(self.name):
+        if not is_name(self.name):
             raise RsmError(
                 f"factor name {self.name!r} is not an identifier; use letters, digits "
                 "and '_' only, starting with a letter (e.g. 'dmin', 'rho')"
@@ -59,6 +70,8 @@ class Factor:
         if self.name == "Intercept":
             raise RsmError("factor name 'Intercept' is reserved for the model constant; rename it")
         try:
+            if isinstance(self.low, bool) or isinstance(self.high, bool):
+                raise TypeError("a Boolean is not a number")
             low, high = float(self.low), float(self.high)
         except (TypeError, ValueError) as exc:
             raise RsmError(

@@ -41,6 +41,7 @@ from rsm.errors import RsmError
 DEFAULTS = {"memory": 2.0**31, "term_degree": 12.0}
 ENVIRONMENT = {"memory": "DRILLRSM_MAX_MEMORY", "term_degree": "DRILLRSM_MAX_DEGREE"}
 UNITS = {"memory": "bytes", "term_degree": ""}
+_MEASURE = {"memory": "would need about", "term_degree": "has degree"}
 
 _overrides: dict[str, float] = {}
 
@@ -73,14 +74,16 @@ def check_size(what: str, estimate: float, name: str = "memory",
     if not estimate <= cap:  # NaN or inf estimates are refused too
         unit = f" {UNITS[name]}" if UNITS[name] else ""
         raise error(
-            f"{what} would need about {estimate:.3g}{unit}, above the {name} limit of "
+            f"{what} {_MEASURE[name]} {estimate:.3g}{unit}, above the {name} limit of "
             f"{cap:.3g}{unit}; ask for less, or raise the limit with the environment "
             f"variable {ENVIRONMENT[name]}={_suggest(estimate)} (rsm.limits.raised() in Python)"
         )
 
 
 def _suggest(estimate: float) -> str:
-    return f"{estimate * 1.1:.2g}" if math.isfinite(estimate) else "<number>"
+    if not math.isfinite(estimate):
+        return "<number>"
+    return f"{estimate * 1.1:.2g}" if estimate > 1e6 else str(math.ceil(estimate))
 
 
 @contextlib.contextmanager

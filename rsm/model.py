@@ -23,6 +23,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import numbers
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -41,6 +42,8 @@ from rsm.terms import Term, intercept, model_matrix, parse_term, sort_terms, ter
 from rsm.transform import Transform
 
 SCHEMA_ID = "drillrsm.model/1"
+#: Largest |entry| accepted in ``covariance_coded`` (variances of 1e300 are a broken file).
+MAX_VARIANCE = 1e100
 
 
 @dataclass(frozen=True)
@@ -102,8 +105,48 @@ class ResponseModel:
         object.__setattr__(self, "coefficients_actual", {t: actual[t] for t in order})
         if self.coefficients_coded is None:
             object.__setattr__(self, "terms", tuple(order))
+        if not self.coefficients_actual:
+            raise RsmError(f"model for {self.response!r} has no terms; give at least the "
+                           "'Intercept' coefficient")
+        if self.covariance_coded is not None:
+            object.__setattr__(self, "covariance_coded", self._checked_covariance())
         if not isinstance(self.transform, Transform):
             raise RsmError(f"transform must be an rsm.Transform, got {self.transform!r}")
+
+    def _checked_covariance(self) -> tuple[tuple[float, ...], ...]:
+        """``covariance_coded`` as a finite, symmetric, positive semi-definite p×p matrix.
+
+        Sampled coefficients (uncertainty sweeps) would be wrong with no warning otherwise.
+        """
+        p = len(self.terms)
+        what = f"covariance_coded of {self.response!r}"
+        if self.coefficients_coded is None:
+            raise RsmError(f"{what}: a covariance needs the coded coefficients it belongs to")
+        rows = self.covariance_coded
+        if not isinstance(rows, Sequence) or len(rows) != p or any(
+                not isinstance(r, Sequence) or len(r) != p for r in rows):
+            raise RsmError(f"{what} must be a {p}×{p} matrix (one row and column per term, "
+                           "in 'terms' order)")
+        try:
+            cov = np.array([[float(v) for v in r] for r in rows], dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise RsmError(f"{what} must hold numbers only") from exc
+        if not np.all(np.isfinite(cov)):
+            raise RsmError(f"{what} holds a NaN or infinite entry")
+        scale = float(np.max(np.abs(cov))) if cov.size else 0.0
+        if scale > MAX_VARIANCE:
+            raise RsmError(f"{what} holds entries up to {scale:.3g}, beyond {MAX_VARIANCE:g} "
+                           "(no fitted coefficient is that uncertain); check the file")
+        if not np.allclose(cov, cov.T, rtol=0.0, atol=1e-9 * scale):
+            i, j = np.unravel_index(int(np.argmax(np.abs(cov - cov.T))), cov.shape)
+            raise RsmError(f"{what} is not symmetric: entry [{i}][{j}] = {cov[i, j]:.6g} but "
+                           f"[{j}][{i}] = {cov[j, i]:.6g}")
+        low = float(np.min(np.linalg.eigvalsh(cov))) if cov.size else 0.0
+        if low < -1e-9 * scale or np.any(np.diag(cov) < 0):
+            raise RsmError(f"{what} is not positive semi-definite (smallest eigenvalue "
+                           f"{low:.3g}; variances {np.diag(cov).min():.3g} and up); a "
+                           "covariance matrix from a fit never is — check the file")
+        return tuple(tuple(float(v) for v in r) for r in cov)
 
     @property
     def factor_names(self) -> tuple[str, ...]:
@@ -163,7 +206,13 @@ class ResponseModel:
                 poly = nxt
             for mono, c in poly.items():
                 acc[mono] = acc.get(mono, 0) + c
-        return {term_label(m, names): acc[m] / denominator for m in sort_terms(list(acc))}
+        try:
+            return {term_label(m, names): acc[m] / denominator for m in sort_terms(list(acc))}
+        except OverflowError as exc:
+            raise RsmError(
+                f"model for {self.response!r}: its coefficients in actual units overflow a "
+                "float (too high a power over too wide a factor range); give "
+                "coefficients_actual, or lower the term degree") from exc
 
     def frame_to_array(self, data: pd.DataFrame | Mapping[str, ArrayLike] | ArrayLike
                        ) -> np.ndarray:
@@ -308,6 +357,8 @@ class ResponseModel:
             raise RsmError(f"{p}: cannot read the model file ({exc.strerror or exc})") from exc
         except json.JSONDecodeError as exc:
             raise RsmError(f"{p}: not valid JSON (line {exc.lineno}, column {exc.colno})") from exc
+        except RecursionError as exc:
+            raise RsmError(f"{p}: JSON nested too deeply to be a model file") from exc
         return cls.from_dict(d, source=str(p))
 
     def data_hash(self) -> str:
@@ -335,6 +386,8 @@ def _normalise(coeffs: Mapping[str, float], names: Sequence[str], which: str) ->
     for label, value in coeffs.items():
         lbl = term_label(parse_term(label, names), names)
         try:
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
+                raise TypeError("a JSON number is needed")  # the schema's "type": "number"
             v = float(value)
         except (TypeError, ValueError) as exc:
             raise RsmError(f"{which} coefficient of {label!r} is not a number: {value!r}") from exc

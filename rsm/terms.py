@@ -71,7 +71,8 @@ def parse_term(label: str, names: Sequence[str]) -> Term:
         if p < 1:
             raise RsmError(f"term {label!r}: power {p} must be a positive integer")
         exps[names.index(base)] += p
-    check_size(f"term {label!r} (degree {sum(exps)})", sum(exps), "term_degree")
+    check_size(f"term {text if len(text) < 40 else text[:36] + '...'!r}", sum(exps),
+               "term_degree")
     return tuple(exps)
 
 

@@ -89,13 +89,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _read_table(path: str):
     import pandas as pd
 
+    from rsm.columns import csv_columns, refuse_duplicates
     from rsm.errors import RsmError
 
+    refuse_duplicates(csv_columns(path), path)
     try:
         return pd.read_csv(path)
     except FileNotFoundError as exc:
         raise RsmError(f"{path}: data file not found") from exc
-    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
+    except pd.errors.EmptyDataError as exc:
+        raise RsmError(f"{path}: the file is empty; a data table has a header line and one "
+                       "row per run") from exc
+    except (OSError, pd.errors.ParserError, UnicodeDecodeError) as exc:
         raise RsmError(f"{path}: not a readable CSV table ({exc})") from exc
 
 

@@ -35,7 +35,7 @@ _SI = {
     "mm/s²": ("m/s^2", 1e-3),
 }
 
-_UNIT_IN_HEADER = re.compile(r"^(.*?)\s*[\[(]\s*([^\])]*?)\s*[\])]\s*$")
+_UNIT_IN_HEADER = re.compile(r"(.*?)\s*[\[(]\s*([^\])]*?)\s*[\])]\s*")
 
 
 def to_si(unit: str) -> tuple[str, float]:
@@ -99,7 +99,7 @@ def split_header(name: str) -> tuple[str, str]:
     >>> split_header("flow-time")
     ('flow-time', '')
     """
-    m = _UNIT_IN_HEADER.match(name.strip())
+    m = _UNIT_IN_HEADER.fullmatch(name.strip())
     if m and m.group(1):
         return m.group(1).strip(), m.group(2).strip()
     return name.strip(), ""

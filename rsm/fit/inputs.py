@@ -20,6 +20,7 @@ import hashlib
 import math
 import numbers
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -27,6 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 
+from rsm.columns import refuse_duplicates
 from rsm.errors import RsmError
 from rsm.factors import Factor, check_factors, to_coded
 from rsm.transform import Transform
@@ -142,6 +144,11 @@ def prepare(
         raise RsmError(f"transform must be an rsm.Transform, got {transform!r}")
     if len(data) == 0:
         raise RsmError("the data has no rows")
+    if response in {f.name for f in factors}:
+        raise RsmError(f"{response!r} is both a factor and the response; a response cannot "
+                       "explain itself — choose another response column or drop that factor")
+    used = [f.name for f in factors] + [response] + ([block] if block else [])
+    refuse_duplicates([c for c in data.columns if c in used], "the data")
     # each column is read from the frame once (for the checks and the data hash)
     raw = {f.name: _column(data, f.name, "factor") for f in factors}
     raw[response] = _column(data, response, "response")
@@ -158,18 +165,57 @@ def prepare(
             f"(allowed: {limit:g}); check the value or declare the factor's low/high "
             "(or pass the design, whose axial distance sets the limit)"
         )
+    _warn_if_crowded(factors, actual)
     try:
         transform.check_domain(y, name=response)
     except RsmError as exc:
         raise RsmError(f"response column {response!r}: {exc}") from exc
+    z = np.asarray(transform.forward(y), dtype=float)
+    _check_response_spread(z, y, response, transform)
     labels, levels = _blocks(data, block)
-    used = [f.name for f in factors] + [response] + ([block] if block else [])
     digest = hashlib.sha256(csv_text(data, used, raw).encode()).hexdigest()
     return FitData(
         factors=factors, response=response, actual=actual, coded=coded, y=y,
-        z=np.asarray(transform.forward(y), dtype=float), transform=transform, block=block,
+        z=z, transform=transform, block=block,
         block_labels=labels, block_levels=levels, data_hash=digest,
     )
+
+
+#: A factor whose data span less than this fraction of its declared range is warned about.
+CROWDED_SPAN = 0.1
+#: Largest |response| (transformed) fitted: its sums of squares must stay finite.
+MAX_RESPONSE = 1e100
+
+
+def _warn_if_crowded(factors: Sequence[Factor], actual: np.ndarray) -> None:
+    """Warn when a factor's data fill only a sliver of its box (a unit slip: m against mm)."""
+    if len(actual) < 2:
+        return
+    for j, f in enumerate(factors):
+        lo, hi = float(actual[:, j].min()), float(actual[:, j].max())
+        share = (hi - lo) / (f.high - f.low)
+        if share < CROWDED_SPAN:
+            unit = f" {f.unit}" if f.unit else ""
+            warnings.warn(
+                f"factor {f.name!r}: the data span {lo:g} to {hi:g}, {100 * share:.3g} % of the "
+                f"declared range [{f.low:g}, {f.high:g}]{unit}; are they in another unit? "
+                "Runs crowded into a corner of the box make the model ill-conditioned",
+                stacklevel=4)
+
+
+def _check_response_spread(z: np.ndarray, y: np.ndarray, response: str,
+                           transform: Transform) -> None:
+    """A response that does not vary, or whose squares overflow, cannot be fitted."""
+    scale = float(np.max(np.abs(z)))
+    what = response if transform.is_identity else transform.label(response)
+    if not scale < MAX_RESPONSE:
+        i = int(np.argmax(np.abs(z)))
+        raise RsmError(f"response {what!r}: data row {i + 1} is {y[i]:g}, beyond "
+                       f"{MAX_RESPONSE:g} where sums of squares overflow; rescale the response "
+                       "(another unit) or fix that run")
+    if np.ptp(z) <= 1e-12 * max(scale, 1e-300):
+        raise RsmError(f"response {what!r} has no variation (every run is {y[0]:g}); there is "
+                       "nothing for a model to explain — check the response column")
 
 
 def csv_text(data: pd.DataFrame, columns: Sequence[str],

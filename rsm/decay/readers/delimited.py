@@ -20,8 +20,8 @@ from rsm.decay.trace import Trace
 from rsm.decay.units import split_header
 
 _COMMENT = ("#", "%", "//")
-_NUMBER = re.compile(r"^[+-]?(\d+([.,]\d*)?|[.,]\d+)([eE][+-]?\d+)?$")
-_DECIMAL_COMMA = re.compile(r"^[+-]?\d*,\d+([eE][+-]?\d+)?$")
+_NUMBER = re.compile(r"[+-]?(\d+([.,]\d*)?|[.,]\d+)([eE][+-]?\d+)?")
+_DECIMAL_COMMA = re.compile(r"[+-]?\d*,\d+([eE][+-]?\d+)?")
 _TIME_NAMES = ("time", "t", "flow-time", "zeit", "timestamp", "time_s")
 #: header names of row-counter columns, never the signal
 INDEX_NAMES = ("", "#", "index", "steps", "step", "substeps", "sample", "no.", "nr")
@@ -47,7 +47,7 @@ def _split(line: str, delim: str) -> list[str]:
 
 
 def _is_numeric(tokens: list[str]) -> bool:
-    return bool(tokens) and all(_NUMBER.match(tok) for tok in tokens)
+    return bool(tokens) and all(_NUMBER.fullmatch(tok) for tok in tokens)
 
 
 def _sniff(sample: list[str]) -> tuple[str, str]:
@@ -61,7 +61,7 @@ def _sniff(sample: list[str]) -> tuple[str, str]:
     decimal = "."
     if delim != ",":
         toks = [tok for ln in sample for tok in _split(ln, delim)]
-        if any(_DECIMAL_COMMA.match(tok) for tok in toks):
+        if any(_DECIMAL_COMMA.fullmatch(tok) for tok in toks):
             decimal = ","
     return delim, decimal
 
