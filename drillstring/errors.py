@@ -31,3 +31,11 @@ class AccuracyWarning(UserWarning):
     Issued by :func:`drillstring.simulate` when the fixed-step fast scheme runs with
     frequent wall contact (its metrics then drift from the error-controlled reference).
     """
+
+
+class ModelRangeWarning(UserWarning):
+    """A fitted model's output left the range a fixed value of the same quantity may take.
+
+    Issued by :func:`drillstring.simulate` naming the element and the time (e.g. a damping
+    model predicting ζ above 100 % of critical, or a non-finite R).
+    """

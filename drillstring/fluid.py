@@ -90,6 +90,8 @@ RESPONSE_KINDS = {
                 "ns/m": OUT_COEFFICIENT},
     "drag": {"n": OUT_FORCE},
 }
+#: Prefix of an explicit "import and run this generated module" on the command line.
+PY_PREFIX = "py:"
 #: The published models (paper Eq. 6 and Eq. 7) in the bundled datasets.
 PUBLISHED = {"eq6": "models/zeta_eq6", "eq7": "models/drag_eq7"}
 
@@ -97,8 +99,9 @@ PUBLISHED = {"eq6": "models/zeta_eq6", "eq7": "models/drag_eq7"}
 def resolve_model(source: Any) -> ResponseModel:
     """An ``rsm.ResponseModel`` from a model, a FitResult/module with ``.model``, or a path.
 
-    ``"eq6"`` / ``"eq7"`` name the published models in the bundled datasets; a path
-    ending in ``.py`` is a generated module (:func:`load_module`).
+    ``"eq6"`` / ``"eq7"`` name the published models in the bundled datasets. A path
+    ending in ``.py`` is refused: a value that a sweep spec or an override can carry
+    never executes code; import a generated module explicitly with :func:`load_module`.
     """
     from rsm.errors import RsmError
     from rsm.model import ResponseModel
@@ -130,8 +133,14 @@ def resolve_model(source: Any) -> ResponseModel:
                 f"published model {source!r} is not available ({exc}); pass the model "
                 "object or a model JSON path instead"
             ) from exc
-    if isinstance(source, str | os.PathLike) and Path(source).suffix == ".py":
-        return resolve_model(load_module(source))
+    if isinstance(source, str | os.PathLike) and (
+            Path(source).suffix == ".py" or str(source).startswith(PY_PREFIX)):
+        raise SimulationError(
+            f"{source}: a configuration value is data and never runs code, so a Python file "
+            f"is not imported from it; to use a generated module, load it explicitly: "
+            f"drillrsm simulate --damping {PY_PREFIX}FILE.py (or --drag), or in Python "
+            "drillstring.fluid.load_module(path), and pass the module — or give the model "
+            "JSON it was generated from")
     if isinstance(source, str | os.PathLike):
         try:
             return ResponseModel.load(Path(source))
@@ -147,7 +156,9 @@ def resolve_model(source: Any) -> ResponseModel:
 def load_module(path: str | os.PathLike) -> ModuleType:
     """Import a generated model module (``rsm.codegen.write_module``) from its file.
 
-    Any error the module raises while importing becomes a
+    This runs the file's code: call it only for a file you trust (the CLI does so
+    only for an explicit ``--damping py:FILE.py``). Any error the module raises
+    while importing — ``SystemExit`` included — becomes a
     :class:`~drillstring.SimulationError` naming the file and the error.
 
     >>> import tempfile
@@ -167,7 +178,7 @@ def load_module(path: str | os.PathLike) -> ModuleType:
         raise SimulationError(f"{p}: generated model module not found")
     try:
         return import_file(p)
-    except Exception as exc:  # any import-time failure of user code is reported, not raised
+    except (Exception, SystemExit) as exc:  # user code failing at import is reported
         raise SimulationError(
             f"{p}: importing the model module raised {type(exc).__name__}: {exc}; fix or "
             "regenerate it") from exc

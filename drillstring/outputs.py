@@ -344,16 +344,16 @@ class SimulationResult:
         ...     sorted(p.name for p in path.parent.iterdir())
         ['run.csv', 'run.units.json']
         """
-        from rsm.fileio import write_bytes_atomic, write_text_atomic
+        from rsm.fileio import write_bytes_atomic, write_files_atomic
 
         p = check_result_path(path, force=force)
         frame = self.frame()
         if _format(p) == "csv":
-            written = _wrap(lambda: write_text_atomic(p, frame.to_csv(index=False), force=force))
             units = json.dumps({"format": UNITS_FORMAT, "units": frame.attrs["units"]},
                                indent=1, ensure_ascii=False)
-            _wrap(lambda: write_text_atomic(units_path(p), units + "\n", force=force))
-            return written
+            # the table and its units sidecar: both or neither
+            return _wrap(lambda: write_files_atomic(
+                {p: frame.to_csv(index=False), units_path(p): units + "\n"}, force=force)[0])
         import io
 
         import pyarrow as pa

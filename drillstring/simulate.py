@@ -13,21 +13,27 @@ Examples
 
 from __future__ import annotations
 
+import math
+import re
 import warnings
 
 import numpy as np
 import pandas as pd
 
-from drillstring.errors import AccuracyWarning, SimulationError
+from drillstring.config import ZETA_MAX
+from drillstring.errors import AccuracyWarning, ModelRangeWarning, SimulationError
 from drillstring.integrate import integrate, signals_at
-from drillstring.kernel.build import build_model
+from drillstring.kernel.build import build_model, critical_damping
 from drillstring.outputs import CONTACT_TOTALS, SimulationResult
+from rsm.limits import check_size
 
 #: Wall-contact onsets per simulated second (after the first second) above which a run of the
 #: fast scheme warns (:class:`~drillstring.errors.AccuracyWarning`). Over 30 s, metrics
 #: after 5 s: within 2 % of the reference at 0.14 onsets/s (DM, random inputs), 10.6 % and
 #: 20.7 % off at 4/s and 11/s (FD and DM at 120 rpm; 2.7 % at h = 2 ms).
 FAST_CONTACT_RATE = 0.5
+#: The lateral damper signals (N·s/m) of every element, both directions.
+_DAMPER = re.compile(r"damping_e\d+(_y)?")
 
 
 def simulate(config, t_end: float | None = None, method: str = "auto", rtol: float = 1e-5,
@@ -46,6 +52,7 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     t_end = float(config.t_end if t_end is None else t_end)
     rate = float(config.output_rate if output_rate is None else output_rate)
     km = build_model(config, t_end)
+    _check_output_size(km, t_end, rate)
     sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
                     progress=progress, y0=y0, h=h)
     sig = np.zeros((sol.t.size, len(km.signal_names)))
@@ -63,12 +70,43 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
         config=config.to_dict())
     if method == "rosw-fixed":
         _warn_if_contact_rich(result, t_end)
+    if config.models.damping == "model":
+        _warn_if_damping_unphysical(result, critical_damping(config))
     if sol.message is not None:
         raise SimulationError(f"simulation stopped: {sol.message}; the result up to "
                               f"t = {sol.t[-1] if sol.t.size else 0:.6g} s is in exc.partial. "
                               "Try a smaller rtol, a drag guard or other inputs.",
                               partial=result)
     return result
+
+
+def _check_output_size(km, t_end: float, rate: float) -> None:
+    """Refuse an output that cannot fit in memory before integrating (:mod:`rsm.limits`)."""
+    if not (math.isfinite(t_end) and math.isfinite(rate)):
+        return  # integrate() names the bad value
+    samples = math.floor(t_end * rate + 1e-9) + 1
+    # states and signals per sample, each held twice on the way to the result frame
+    per_sample = 2 * 8 * (len(km.state_names) + len(km.signal_names) + len(CONTACT_TOTALS))
+    check_size(f"the output of t_end = {t_end:g} s at output_rate = {rate:g} Hz "
+               f"({samples:.3g} samples)", samples * per_sample, error=SimulationError)
+
+
+def _warn_if_damping_unphysical(result: SimulationResult, c_crit: float) -> None:
+    """Warn when the damping model's R leaves the range a fixed ζ is allowed (0-100 %)."""
+    columns = [c for c in result.signals.columns if _DAMPER.fullmatch(c)]
+    if not columns:
+        return
+    r = result.signals[columns].to_numpy()
+    zeta = 100.0 * r / c_crit
+    bad = ~np.isfinite(zeta) | (zeta > ZETA_MAX) | (zeta < 0.0)
+    if not bad.any():
+        return
+    k, j = np.argwhere(bad)[0]
+    warnings.warn(ModelRangeWarning(
+        f"the damping model gives R = {r[k, j]:.4g} N·s/m (ζ = {zeta[k, j]:.4g} % of critical) "
+        f"in {columns[j]} at t = {result.t[k]:.6g} s ({int(bad.sum())} samples out of range); "
+        f"a fixed ζ must lie in 0-{ZETA_MAX:g} % — the model is extrapolated beyond its data, "
+        "so these results are not physical"), stacklevel=3)
 
 
 def _warn_if_contact_rich(result: SimulationResult, t_end: float) -> None:

@@ -11,3 +11,11 @@ class RsmError(ValueError):
 
     #: The CLI prints these as one-line messages instead of a traceback.
     user_facing = True
+
+
+class BackTransformWarning(UserWarning):
+    """A prediction's polynomial value lies outside the range its transform can produce.
+
+    E.g. η < 0 under a ``sqrt`` transform: no response gives it, and the
+    back-transform η² would turn it silently into a positive prediction.
+    """

@@ -25,6 +25,7 @@ import json
 import math
 import numbers
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -35,7 +36,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
-from rsm.errors import RsmError
+from rsm.errors import BackTransformWarning, RsmError
 from rsm.factors import Factor, check_factors, to_coded
 from rsm.fileio import write_text_atomic
 from rsm.terms import Term, intercept, model_matrix, parse_term, sort_terms, term_label
@@ -246,8 +247,25 @@ class ResponseModel:
         return model_matrix(x, self.actual_term_tuples) @ beta
 
     def predict(self, data: pd.DataFrame | Mapping[str, ArrayLike] | ArrayLike) -> np.ndarray:
-        """Back-transformed response at actual factor values."""
-        return self.transform.inverse(self.linear_predictor(data))
+        """Back-transformed response at actual factor values.
+
+        Where the polynomial leaves the range of the transform (η < 0 for ``sqrt``,
+        η ≤ 0 for the inverse ones) a :class:`~rsm.errors.BackTransformWarning` names
+        the first such point: the model is extrapolated beyond what it can mean.
+
+        >>> import warnings
+        >>> m = ResponseModel(factors=(Factor("x", 0, 1),), response="y",
+        ...                   terms=("Intercept", "x"), transform=Transform("sqrt"),
+        ...                   coefficients_actual={"Intercept": 1.0, "x": -3.0})
+        >>> with warnings.catch_warnings(record=True) as caught:
+        ...     warnings.simplefilter("always")
+        ...     y = m.predict({"x": [0.0, 1.0]})
+        >>> y.tolist(), str(caught[0].message)[:52]
+        ([1.0, 4.0], 'prediction 2 of y: the polynomial gives η = -2, outs')
+        """
+        eta = self.linear_predictor(data)
+        _warn_outside_transform(eta, self.transform, self.response)
+        return self.transform.inverse(eta)
 
     def to_dict(self) -> dict:
         """The JSON form (schema ``drillrsm.model/1``); floats at full precision."""
@@ -365,6 +383,23 @@ class ResponseModel:
         """SHA-256 of the canonical JSON of this model (stable identity for caches)."""
         text = json.dumps(self.to_dict(), sort_keys=True, allow_nan=False)
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _warn_outside_transform(eta: np.ndarray, transform: Transform, response: str) -> None:
+    kind, lam = transform.kind, transform.lam
+    if kind == "sqrt" or (kind == "power" and lam is not None and lam > 0):
+        bad, need = ~(eta >= 0), ">= 0"
+    elif kind in ("inverse-sqrt", "inverse") or (kind == "power" and lam is not None and lam < 0):
+        bad, need = ~(eta > 0), "> 0"
+    else:
+        return
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        warnings.warn(BackTransformWarning(
+            f"prediction {i + 1} of {response}: the polynomial gives η = {eta[i]:.6g}, outside "
+            f"the range of {transform.label(response)} (η {need}); no response value maps "
+            f"there, so the back-transformed {transform.inverse(eta[i]):.6g} is an "
+            f"extrapolation artefact ({int(bad.sum())} of {eta.size} points)"), stacklevel=3)
 
 
 def _field(d: Mapping, key: str, kind: type, example: str, where: str = "",

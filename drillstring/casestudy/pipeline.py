@@ -25,6 +25,7 @@ Examples
 from __future__ import annotations
 
 import json
+import math
 import shutil
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -61,12 +62,27 @@ class Settings:
     force: bool = False
     progress: bool = False
 
+    def __post_init__(self) -> None:
+        # Every option is checked here, before the first stage writes anything.
+        from drillstring.casestudy.simulations import TRANSIENT_S
+
+        if not (math.isfinite(self.t_end) and self.t_end > TRANSIENT_S):
+            raise RsmError(f"--t-end {self.t_end:g}: the simulated time per run must be a "
+                           f"number of seconds above the {TRANSIENT_S:g} s start-up transient "
+                           "that the metrics leave out (e.g. 20)")
+        bad = [r for r in self.rpm if not (math.isfinite(r) and r > 0)]
+        if bad or not self.rpm:
+            raise RsmError(f"--rpm {bad or 'empty'}: give positive finite speeds in rev/min")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise RsmError(f"--seed {self.seed!r}: give a whole number >= 0")
+
     @classmethod
     def make(cls, out, quick: bool = False, rpm: Sequence[float] | None = None,
              t_end: float | None = None, **kw) -> Settings:
         """Settings with the default or ``quick`` speeds and simulated time filled in."""
         return cls(out=Path(out), rpm=tuple(rpm or (QUICK_RPM if quick else DEFAULT_RPM)),
-                   t_end=float(t_end or (QUICK_T_END if quick else DEFAULT_T_END)), **kw)
+                   t_end=float((QUICK_T_END if quick else DEFAULT_T_END) if t_end is None
+                               else t_end), **kw)
 
 
 #: The file each stage reads from an earlier stage (path in the output folder, that stage).

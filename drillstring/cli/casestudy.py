@@ -82,8 +82,6 @@ def run(args: argparse.Namespace) -> int:
     stages = [s.strip() for s in args.stages.split(",") if s.strip()]
     if out.exists() and any(out.iterdir()) and not args.force and stages == list(STAGES):
         raise RsmError(f"{out} is not empty; pass --force to overwrite it or -o another folder")
-    if args.t_end is not None and args.t_end <= 0:
-        raise RsmError(f"--t-end {args.t_end}: give a positive simulated time in seconds")
     settings = Settings.make(
         out, quick=args.quick, rpm=args.rpm, t_end=args.t_end,
         seed=DEFAULT_SEED if args.seed is None else args.seed,

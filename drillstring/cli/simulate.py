@@ -40,15 +40,20 @@ def parse_fluid(text: str) -> dict[str, float]:
     return out
 
 
-def _model_source(text: str) -> str | Path | None:
-    """``fixed:R``, ``zeta:PERCENT``, ``eq6``/``eq7``, ``none``, MODEL.json or MODULE.py.
+def _model_source(text: str) -> object:
+    """``fixed:R``, ``zeta:PERCENT``, ``eq6``/``eq7``, ``none``, MODEL.json or ``py:MODULE.py``.
 
-    Model files are loaded when the run is set up (:func:`drillstring.fluid.resolve_model`).
+    Model files are loaded when the run is set up (:func:`drillstring.fluid.resolve_model`);
+    only the explicit ``py:`` prefix imports (runs) a generated module, here and once.
     """
+    from drillstring.fluid import PY_PREFIX, load_module, resolve_model
+
     if text == "none":
         return None
     if text in ("fixed", "zeta", "eq6", "eq7") or text.startswith(("fixed:", "zeta:")):
         return text
+    if text.startswith(PY_PREFIX):
+        return resolve_model(load_module(text[len(PY_PREFIX):]))
     return Path(text)
 
 
@@ -70,10 +75,10 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    "corrected fixes them (see drillstring.presets). Default: reference-2022")
     p.add_argument("--damping", default="eq6", metavar="SPEC",
                    help="lateral damping: fixed:R (N*s/m), zeta:PERCENT (of C_c = 2*sqrt(k_s*m)),"
-                   " eq6 (published model), MODEL.json or MODULE.py (generated module "
-                   "exposing `model`). Default: eq6")
+                   " eq6 (published model), MODEL.json, or py:MODULE.py to import and run a "
+                   "generated module (Python code: only files you trust). Default: eq6")
     p.add_argument("--drag", default="eq7", metavar="SPEC",
-                   help="axial drag: none, eq7 (published model) or MODEL.json / MODULE.py. "
+                   help="axial drag: none, eq7 (published model), MODEL.json or py:MODULE.py. "
                    "Default: eq7")
     p.add_argument("--buoyancy", action=argparse.BooleanOptionalAction, default=True,
                    help="buoyancy U = V*rho*g per element (default: on)")

@@ -50,6 +50,11 @@ def _element(number: int, n: int, name: str) -> int:
     return number - 1
 
 
+def critical_damping(config: StringConfig) -> float:
+    """The file's "critical damping" C_c = 2·sqrt(k_shear·m) in N·s/m (spec §1, §12-14)."""
+    return 2.0 * math.sqrt(config.geometry.mass / config.compliance.shear)
+
+
 def build_model(config: StringConfig, t_end: float) -> KernelModel:
     """Flatten ``config`` (fluid inputs generated up to ``t_end`` s)."""
     g, c, ct = config.geometry, config.compliance, config.contact
@@ -109,8 +114,7 @@ def build_model(config: StringConfig, t_end: float) -> KernelModel:
     par[L.P_DMIN_MODE] = choice_code("models", "dmin", mo.dmin)
     par[L.P_VOLUME] = g.volume
     par[L.P_BUOYANCY] = 1.0 if mo.buoyancy else 0.0
-    # "critical damping" of the file: 2·sqrt(k_shear·m) (spec §1, §12-14)
-    par[L.P_CC] = 2.0 * math.sqrt(g.mass / c.shear)
+    par[L.P_CC] = critical_damping(config)
     par[L.P_DAMP_MODE] = choice_code("models", "damping", mo.damping)
     par[L.P_DAMP_VALUE] = mo.damping_value
     par[L.P_DAMP_FLOOR] = -math.inf if mo.damping_floor is None else float(mo.damping_floor)

@@ -29,6 +29,13 @@ from typing import Any
 import numpy as np
 
 from drillstring.errors import SimulationError
+from rsm.limits import check_size
+
+#: Rough bytes of one parsed grid value (a Python float in a list) and of one sweep
+#: point (its dict, configuration key and store row): what the size estimate counts.
+BYTES_PER_VALUE = 32
+BYTES_PER_POINT = 2048
+
 
 Value = int | float | str | bool
 Point = dict[str, Value]
@@ -63,6 +70,8 @@ def value_range(start: float, stop: float, step: float, name: str = "value") -> 
             "write START:STOP:STEP with a step of the right sign"
         )
     count = math.floor((stop - start) / step + 1e-9) + 1
+    check_size(f"grid range {name}={start}:{stop}:{step} ({count:.3g} values)",
+               count * BYTES_PER_VALUE, error=SimulationError)
     values = [start + i * step for i in range(count)]
     if all(isinstance(x, int) for x in (start, stop, step)):
         return values
@@ -117,8 +126,14 @@ def parse_grid(spec: str | Sequence[str]) -> dict[str, list[Value]]:
 
 
 def grid_points(grid: Mapping[str, Sequence[Value]]) -> list[Point]:
-    """The full factorial of the grid's values, first name varying slowest."""
+    """The full factorial of the grid's values, first name varying slowest.
+
+    Its size is estimated first and refused above the memory limit (:mod:`rsm.limits`).
+    """
     names = list(grid)
+    count = math.prod(len(grid[n]) for n in names)
+    check_size(f"the sweep grid ({' x '.join(str(len(grid[n])) for n in names)} = "
+               f"{count:.3g} points)", count * BYTES_PER_POINT, error=SimulationError)
     return [dict(zip(names, combo)) for combo in itertools.product(*(grid[n] for n in names))]
 
 
@@ -171,6 +186,7 @@ def sample_points(
         raise SimulationError(f"sampling method {method!r} is unknown; use one of {list(SAMPLERS)}")
     if n < 1:
         raise SimulationError(f"sample count must be at least 1, got {n}")
+    check_size(f"{n:.3g} {method} samples", n * BYTES_PER_POINT, error=SimulationError)
     return SAMPLERS[method](ranges, n, seed)
 
 
@@ -181,6 +197,9 @@ def combine(grid: list[Point] | None, samples: list[Point] | None) -> list[Point
     clash = set(grid[0]) & set(samples[0])
     if clash:
         raise SimulationError(f"parameter(s) {sorted(clash)} are both gridded and sampled")
+    count = len(grid) * len(samples)
+    check_size(f"{len(grid)} grid points x {len(samples)} samples ({count:.3g} points)",
+               count * BYTES_PER_POINT, error=SimulationError)
     return [{**g, **s} for g in grid for s in samples]
 
 

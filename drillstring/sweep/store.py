@@ -91,16 +91,38 @@ def _lock_owner(path: Path) -> dict | None:
 
 
 def _gone(owner: Mapping[str, Any]) -> bool:
-    """True when the lock's process is known to have ended (same host, no such pid)."""
+    """True when the lock's process is known to have ended (same host, no such process).
+
+    A killed process whose parent has not reaped it (a zombie) has ended, and so has
+    one whose pid was reused by a later process (another start time); both are stale.
+    """
     if owner.get("host") != socket.gethostname() or not isinstance(owner.get("pid"), int):
         return False
     try:
         os.kill(owner["pid"], 0)
     except ProcessLookupError:
         return True
-    except PermissionError:
+    except (PermissionError, OverflowError, ValueError):
         return False
-    return False
+    state, started = _process_state(owner["pid"])
+    if state == "Z":
+        return True
+    recorded = owner.get("boot_ticks")
+    return started is not None and isinstance(recorded, int) and recorded != started
+
+
+def _process_state(pid: int) -> tuple[str | None, int | None]:
+    """Linux ``/proc/<pid>/stat``: (state letter, start time in clock ticks since boot)."""
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None, None
+    # the command name (field 2) is in parentheses and may itself hold spaces or ')'
+    fields = text[text.rindex(")") + 2:].split()
+    try:
+        return fields[0], int(fields[19])
+    except (IndexError, ValueError):
+        return None, None
 
 
 def _parquet_bytes(frame: pd.DataFrame) -> bytes:
@@ -154,11 +176,13 @@ class SweepStore:
         """Hold ``sweep.lock`` while a sweep runs, so two sweeps never share a store.
 
         The file is created exclusively and names the host and process; a lock left by a
-        process of this host that no longer runs (a killed sweep) is taken over, any other
-        is refused with a message naming its owner.
+        process of this host that no longer runs (a killed sweep, also one not yet reaped
+        or whose pid was reused) is taken over, any other is refused with a message naming
+        its owner.
         """
         path = self.path / "sweep.lock"
-        me = {"host": socket.gethostname(), "pid": os.getpid(), "started": time.time()}
+        me = {"host": socket.gethostname(), "pid": os.getpid(), "started": time.time(),
+              "boot_ticks": _process_state(os.getpid())[1]}
         for _ in range(2):
             try:
                 fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)

@@ -5,14 +5,23 @@ model into a cache folder, named by the model's hash, and imported from there;
 its ``predict_scalar`` is returned. Writing a real file is what lets numba's
 ``cache=True`` keep the machine code between processes (functions made by
 ``exec`` cannot be cached). The folder is ``$DRILLRSM_CACHE_DIR``, else
-``$XDG_CACHE_HOME/drillrsm/codegen`` (``~/.cache/drillrsm/codegen``), else a
-folder in the system temporary directory.
+``$XDG_CACHE_HOME/drillrsm/codegen`` (``~/.cache/drillrsm/codegen``), else
+``drillrsm-codegen-<uid>`` in the system temporary directory.
+
+A cached file is code that will run, so it is trusted only when it is exactly
+what this process would write: the folder must belong to the user and others
+must not be able to write it (the default folders are made 0700), the file must
+be a regular file of the user's, and its content must equal the generated
+source (compared by SHA-256) — anything else found there is replaced, never
+imported.
 """
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
 import os
+import stat
 import sys
 import tempfile
 import types
@@ -65,22 +74,76 @@ def compiled_module(model: ModelSource,
     key = (str(folder), name)
     if key in _LOADED:
         return _LOADED[key]
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        folder = Path(tempfile.gettempdir()) / "drillrsm-codegen"
-        folder.mkdir(parents=True, exist_ok=True)
+    folder = _private_folder(folder, chosen=_chosen(folder))
     path = folder / f"{name}.py"
-    # Same hash, same equations: an existing file is reused so that numba's
-    # on-disk cache (keyed by the file's timestamp) stays valid.
-    if not path.exists():
-        try:
-            write_text_atomic(path, python_module(m, name))
-        except RsmError:
-            pass  # another process (a sweep worker) wrote the same model first
+    source = python_module(m, name)
+    # The same source is reused as it is, so that numba's on-disk cache (keyed by the
+    # file's timestamp) stays valid; anything else under that name is replaced.
+    if not _holds(path, source):
+        write_text_atomic(path, source, force=True)
+        if not _holds(path, source):
+            raise RsmError(f"{path}: changed while being written; another process is "
+                           "writing this cache folder — retry")
     module = load_module(path, name)
     _LOADED[key] = module
     return module
+
+
+def _chosen(folder: Path) -> bool:
+    """True for a folder the caller or $DRILLRSM_CACHE_DIR named (not a default one)."""
+    return folder != cache_dir() or bool(os.environ.get("DRILLRSM_CACHE_DIR"))
+
+
+def _private_folder(folder: Path, chosen: bool) -> Path:
+    """``folder`` checked (or made) private to this user; a default one falls back to a
+    fresh private temporary folder when it cannot be used."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+        problem = _not_private(folder, fix=not chosen)
+    except OSError as exc:
+        problem = f"cannot be created ({exc.strerror or exc})"
+    if problem is None:
+        return folder
+    if chosen:
+        raise RsmError(f"code cache folder {folder} {problem}; a module imported from it could "
+                       "be replaced by someone else — use a private folder (chmod 700)")
+    fallback = Path(tempfile.gettempdir()) / f"drillrsm-codegen-{os.getuid()}"
+    try:
+        fallback.mkdir(exist_ok=True, mode=0o700)
+        if _not_private(fallback, fix=True) is None:
+            return fallback
+    except OSError:
+        pass
+    return Path(tempfile.mkdtemp(prefix="drillrsm-codegen-"))  # private, this process only
+
+
+def _not_private(folder: Path, fix: bool) -> str | None:
+    """Why ``folder`` cannot hold trusted code (None when it can).
+
+    Others must not be able to write there; ``fix`` (a default folder) makes it 0700.
+    """
+    st = folder.lstat()
+    if not os.path.isdir(folder) or os.path.islink(folder):
+        return "is not a plain folder (a symbolic link?)"
+    if st.st_uid != os.getuid():
+        return f"belongs to user id {st.st_uid}, not to you ({os.getuid()})"
+    if fix and st.st_mode & 0o077:
+        os.chmod(folder, 0o700)
+    elif st.st_mode & 0o022:
+        return f"is writable by other users (mode {st.st_mode & 0o777:o})"
+    return None
+
+
+def _holds(path: Path, source: str) -> bool:
+    """True when ``path`` is a regular file of this user holding exactly ``source``."""
+    try:
+        st = path.lstat()
+        if not stat.S_ISREG(st.st_mode) or st.st_uid != os.getuid():
+            return False
+        found = hashlib.sha256(path.read_bytes()).digest()
+    except OSError:
+        return False
+    return found == hashlib.sha256(source.encode("utf-8")).digest()
 
 
 def compile(model: ModelSource, folder: str | os.PathLike | None = None) -> Dispatcher:

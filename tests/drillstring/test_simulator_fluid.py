@@ -202,18 +202,21 @@ def test_undeclared_units_are_refused_not_guessed(factor_unit, response_unit, ma
         model_arrays(m, units="declared", role="damping")
 
 
-def test_model_modules_load_by_path_and_import_errors_are_reported(tmp_path):
+def test_model_modules_load_explicitly_and_import_errors_are_reported(tmp_path):
     from drillstring.fluid import load_module
     from rsm.codegen import write_module
 
     good = write_module(ZETA, tmp_path / "zeta_gen.py")
     # a generated module carries its model (MODEL): the same Eq. 6 terms and coefficients
-    assert resolve_model(good).coefficients_actual == ZETA.coefficients_actual
+    assert resolve_model(load_module(good)).coefficients_actual == ZETA.coefficients_actual
+    # a path is a configuration value: it never imports (runs) the file
+    with pytest.raises(SimulationError, match="never runs code"):
+        resolve_model(good)
     bad = tmp_path / "badmod.py"
     bad.write_text("raise ImportError('no numba here')\n")
     with pytest.raises(SimulationError, match=r"badmod\.py: importing the model module raised "
                                               r"ImportError: no numba here"):
-        resolve_model(bad)
+        load_module(bad)
     with pytest.raises(SimulationError, match="not found"):
         load_module(tmp_path / "missing.py")
 

@@ -1,4 +1,4 @@
-"""Issue 15, fit inputs and model files: wrong data is refused or warned about, never fitted silently.
+"""Issue 15, fit inputs and model files: wrong data is refused or warned about, never fitted.
 
 Each test is named after the guarantee it checks (docs/guarantees.md lists them).
 """
@@ -145,3 +145,19 @@ def test_names_are_matched_in_full(name):
 def test_a_boolean_factor_limit_is_refused():
     with pytest.raises(RsmError, match="low/high must be numbers"):
         Factor("x", False, 1)
+
+
+def test_a_sqrt_model_predicting_a_negative_eta_warns_instead_of_squaring_silently():
+    from rsm.errors import BackTransformWarning
+
+    m = ResponseModel(factors=(Factor("x", 0, 1),), response="y", terms=("Intercept", "x"),
+                      transform=rsm.Transform("sqrt"),
+                      coefficients_actual={"Intercept": 1.0, "x": -3.0})
+    with pytest.warns(BackTransformWarning, match="η = -2, outside the range of sqrt"):
+        y = m.predict({"x": [0.0, 1.0]})
+    assert y.tolist() == [1.0, 4.0]  # (1 - 3·1)² = 4: what the warning is about
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", BackTransformWarning)
+        m.predict({"x": [0.0, 0.3]})  # η = 1 and 0.1: inside the range, no warning
