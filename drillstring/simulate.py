@@ -34,6 +34,8 @@ from rsm.limits import check_size
 FAST_CONTACT_RATE = 0.5
 #: The lateral damper signals (N·s/m) of every element, both directions.
 _DAMPER = re.compile(r"damping_e\d+(_y)?")
+#: The fluid-model gaps d_min (m) the damping model saw, element by element.
+_GAP = re.compile(r"dmin_e\d+(_y)?")
 
 
 def simulate(config, t_end: float | None = None, method: str = "auto", rtol: float = 1e-5,
@@ -72,6 +74,7 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
         _warn_if_contact_rich(result, t_end)
     if config.models.damping == "model":
         _warn_if_damping_unphysical(result, critical_damping(config))
+        _warn_if_outside_transform(result, config)
     if sol.message is not None:
         raise SimulationError(f"simulation stopped: {sol.message}; the result up to "
                               f"t = {sol.t[-1] if sol.t.size else 0:.6g} s is in exc.partial. "
@@ -107,6 +110,40 @@ def _warn_if_damping_unphysical(result: SimulationResult, c_crit: float) -> None
         f"in {columns[j]} at t = {result.t[k]:.6g} s ({int(bad.sum())} samples out of range); "
         f"a fixed ζ must lie in 0-{ZETA_MAX:g} % — the model is extrapolated beyond its data, "
         "so these results are not physical"), stacklevel=3)
+
+
+def _warn_if_outside_transform(result: SimulationResult, config) -> None:
+    """Warn where the damping model's polynomial η leaves its transform's range.
+
+    η < 0 under ``sqrt`` is squared into a positive ζ by the back-transform; the kernel
+    cannot see that, so η is re-evaluated here from the saved inputs (τ, κ, ρ, v and each
+    element's d_min in both directions), with the kernel's own model arrays.
+    """
+    from drillstring.fluid import model_arrays, resolve_model
+    from drillstring.kernel.layout import M_SCALE, MODEL_INPUTS
+    from rsm.model import outside_transform
+    from rsm.terms import model_matrix
+
+    mo = config.models
+    model = resolve_model(mo.damping_model)
+    if not outside_transform(np.array([-1.0]), model.transform)[0].any():
+        return  # a transform without a restricted range (none, ln, log10)
+    exps, coefs, mpar = model_arrays(model, mo.model_units, "damping")
+    sig = result.signals
+    fluid = [sig[q].to_numpy() * mpar[M_SCALE + MODEL_INPUTS.index(q)]
+             for q in MODEL_INPUTS[1:]]
+    terms = [tuple(int(e) for e in row) for row in exps]
+    for column in (c for c in sig.columns if _GAP.fullmatch(c)):
+        x = np.column_stack([sig[column].to_numpy() * mpar[M_SCALE], *fluid])
+        bad, need = outside_transform(model_matrix(x, terms) @ coefs, model.transform)
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            warnings.warn(ModelRangeWarning(
+                f"the damping model's polynomial leaves the range of its transform "
+                f"{model.transform.label(model.response)} ({need}) for the gap {column} at "
+                f"t = {result.t[k]:.6g} s ({int(bad.sum())} samples); the back-transform "
+                "turns that into a ζ no data support"), stacklevel=3)
+            return
 
 
 def _warn_if_contact_rich(result: SimulationResult, t_end: float) -> None:

@@ -385,19 +385,32 @@ class ResponseModel:
         return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _warn_outside_transform(eta: np.ndarray, transform: Transform, response: str) -> None:
+def outside_transform(eta: np.ndarray, transform: Transform) -> tuple[np.ndarray, str]:
+    """Mask of polynomial values no response maps to under ``transform``, and the range.
+
+    ``sqrt`` (and a power with λ > 0) produce η ≥ 0, the inverse transforms (λ < 0)
+    η > 0; the others any η (a NaN η, from NaN inputs, is not flagged).
+
+    >>> mask, need = outside_transform(np.array([1.0, -0.5]), Transform("sqrt"))
+    >>> mask.tolist(), need
+    ([False, True], 'η >= 0')
+    """
+    eta = np.asarray(eta, dtype=float)
     kind, lam = transform.kind, transform.lam
     if kind == "sqrt" or (kind == "power" and lam is not None and lam > 0):
-        bad, need = ~(eta >= 0), ">= 0"
-    elif kind in ("inverse-sqrt", "inverse") or (kind == "power" and lam is not None and lam < 0):
-        bad, need = ~(eta > 0), "> 0"
-    else:
-        return
+        return eta < 0, "η >= 0"
+    if kind in ("inverse-sqrt", "inverse") or (kind == "power" and lam is not None and lam < 0):
+        return eta <= 0, "η > 0"
+    return np.zeros(eta.shape, dtype=bool), "any η"
+
+
+def _warn_outside_transform(eta: np.ndarray, transform: Transform, response: str) -> None:
+    bad, need = outside_transform(eta, transform)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         warnings.warn(BackTransformWarning(
             f"prediction {i + 1} of {response}: the polynomial gives η = {eta[i]:.6g}, outside "
-            f"the range of {transform.label(response)} (η {need}); no response value maps "
+            f"the range of {transform.label(response)} ({need}); no response value maps "
             f"there, so the back-transformed {transform.inverse(eta[i]):.6g} is an "
             f"extrapolation artefact ({int(bad.sum())} of {eta.size} points)"), stacklevel=3)
 

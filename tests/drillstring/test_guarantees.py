@@ -29,6 +29,7 @@ from rsm.codegen.compile import compiled_module
 from rsm.errors import RsmError
 from rsm.factors import Factor
 from rsm.model import ResponseModel
+from rsm.transform import Transform
 
 #: Imported, this file leaves a marker beside itself: proof that it ran.
 PLANTED = "from pathlib import Path\nPath(__file__).with_suffix('.ran').write_text('ran')\n"
@@ -227,3 +228,19 @@ def test_casestudy_options_are_checked_before_any_stage_writes(tmp_path, capsys,
     assert main(["casestudy", "--quick", "--t-end", t_end, "-o", str(out)]) == 2
     assert "start-up transient" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_sqrt_damping_model_with_negative_eta_is_warned_not_squared_silently():
+    # sqrt(zeta) = 2 - 0.2 tau: at tau = 15 Pa the polynomial is -1, squared to ζ = 1 %
+    model = ResponseModel(factors=FACTORS, response="zeta", response_unit="%",
+                          transform=Transform("sqrt"), terms=("Intercept", "tau"),
+                          coefficients_actual={"Intercept": 2.0, "tau": -0.2})
+    cfg = apply_overrides(presets.reference_2022(damping=model, drag=None, fluid="constant"),
+                          {"tau": 15.0})
+    with pytest.warns(ModelRangeWarning, match=r"range of its transform sqrt\(zeta\) "
+                      r"\(η >= 0\) for the gap dmin_e1 at t = 0 s"):
+        simulate(cfg, t_end=0.02)
+    in_range = apply_overrides(cfg, {"tau": 5.0})  # η = 1: ζ = 1 %, no warning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ModelRangeWarning)
+        simulate(in_range, t_end=0.02)
