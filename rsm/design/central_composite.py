@@ -97,7 +97,7 @@ def central_composite(
     replicates = check_count(replicates, "replicates", minimum=1)
     n_cube_center, n_axial_center = _center_counts(center, k, blocks)
     generators = resolve_fraction(fraction, names)
-    cube = two_level_cube(names, generators)
+    cube = two_level_cube(names, generators, copies=replicates)
     n_runs = len(cube) + 2 * k + n_cube_center + n_axial_center
     value, alpha_name = axial_distance(
         alpha, face, k, len(cube), n_runs, (n_cube_center, n_axial_center) if blocks else None

@@ -87,10 +87,7 @@ def factorial(
     replicates = check_count(replicates, "replicates", minimum=1)
     if levels == 2:
         generators = resolve_fraction(fraction, names)
-        n_base = len(names) - (generators.count("=") if generators else 0)
-        check_design_size((2.0**n_base + center) * replicates, len(names),
-                          f"a two-level factorial of {len(names)} factors")
-        points = two_level_cube(names, generators)
+        points = two_level_cube(names, generators, copies=replicates)
     elif fraction is not None:
         raise RsmError(f"fraction is for two-level designs; use levels=2 (got levels={levels})")
     else:
@@ -216,13 +213,18 @@ def _generators_of_matrix(matrix: np.ndarray) -> list[Generator]:
     return gens
 
 
-def two_level_cube(names: Sequence[str], generators: str | None) -> np.ndarray:
-    """Coded +-1 points of the full or fractional cube in Yates order."""
+def two_level_cube(names: Sequence[str], generators: str | None, copies: int = 1
+                   ) -> np.ndarray:
+    """Coded +-1 points of the full or fractional cube in Yates order.
+
+    Its size (``copies`` of it will be built) is checked first (:mod:`rsm.limits`).
+    """
     k = len(names)
     gens = parse_generators(generators, names) if generators else []
     generated = {t for t, _, _ in gens}
     base = [j for j in range(k) if j not in generated]
     m = len(base)
+    check_design_size(2.0**m * copies, k, f"a two-level cube of {k} factors")
     bits = (np.arange(2**m)[:, None] >> np.arange(m)) & 1
     cube = np.empty((2**m, k))
     cube[:, base] = 2.0 * bits - 1.0

@@ -112,3 +112,9 @@ def test_a_run_sheet_reader_checks_the_sheet_against_its_design_file(tmp_path):
     sheet.to_csv(csv, index=False)
     with pytest.raises(RsmError, match="run sheet was edited"):
         rsm.decay.batch({}, runs=csv)
+
+
+def test_a_30_factor_central_composite_is_refused_with_its_size_before_allocating():
+    factors = [rsm.Factor(f"f{i}", 0, 1) for i in range(30)]
+    with pytest.raises(RsmError, match=r"two-level cube of 30 factors \(1\.07e\+09 runs\)"):
+        rsm.central_composite(factors)
