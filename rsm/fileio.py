@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import os
+import secrets
 import tempfile
 from collections.abc import Mapping
 from pathlib import Path
@@ -93,24 +94,28 @@ def _stage(p: Path, data: bytes) -> str:
 
 def _commit(staged: list[tuple[Path, str]]) -> None:
     """Rename staged files into place; on a failure put back what was replaced."""
-    done: list[tuple[Path, str | None]] = []
+    done: list[tuple[Path, str | None, bool]] = []  # (target, backup of the old file, existed)
     try:
         for p, tmp in staged:
-            backup = None
-            if p.exists():
-                backup = tempfile.mktemp(prefix=f".{p.name}.", suffix=".old", dir=p.parent)
-                os.link(p, backup)
-            done.append((p, backup))
+            existed, backup = p.exists(), None
+            if existed:
+                # a second name for the old file, so it can be put back (link fails on a clash)
+                backup = str(p.with_name(f".{p.name}.{secrets.token_hex(8)}.old"))
+                try:
+                    os.link(p, backup)
+                except OSError:
+                    backup = None  # no hard links here: this one file cannot be put back
+            done.append((p, backup, existed))
             os.replace(tmp, p)
     except BaseException:
-        for p, backup in reversed(done):
-            if backup is None:
-                p.unlink(missing_ok=True)
-            else:
+        for p, backup, existed in reversed(done):
+            if backup is not None:
                 os.replace(backup, p)
+            elif not existed:
+                p.unlink(missing_ok=True)
         raise
     finally:
-        for _, backup in done:
+        for _, backup, _ in done:
             if backup is not None:
                 Path(backup).unlink(missing_ok=True)
 

@@ -56,8 +56,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print the table as JSON records")
     p.add_argument("--resume", action="store_true",
                    help="continue an interrupted batch: skip traces already in the journal "
-                   "(a trace whose file or options changed is analysed again)")
-    p.add_argument("--force", action="store_true", help="replace an existing output file")
+                   "OUTPUT.jsonl (a trace whose file or options changed is analysed again); "
+                   "an OUTPUT without that journal is never replaced by --resume")
+    p.add_argument("--force", action="store_true",
+                   help="replace an existing output file, discard its journal and redraw "
+                   "existing plots (without it, all three are kept)")
     p.add_argument("-j", "--jobs", type=int, default=1,
                    help="worker processes (default 1; 2 on a 2-core machine is fastest)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

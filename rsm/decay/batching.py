@@ -8,6 +8,11 @@ read options, window, peak count) differ from the journalled run, in which
 case the trace is analysed again. The final table is written atomically. A
 file that cannot be read or analysed becomes a row with its ``error`` and the batch goes on.
 
+What is yours stays yours: ``resume`` never replaces an output that has no journal
+beside it, a journal is discarded only with ``force`` (and a warning), an existing
+plot is kept unless ``force``, and a run-sheet column named like a result column
+(``zeta``, ``error``, ...) is refused rather than overwritten.
+
 Run ids. With a mapping ``{run_id: path}`` the keys are the ids. With paths,
 the id is taken from the path by ``match`` (a regex; its group ``run`` or its
 first group, else the whole match), or is the file stem. Ids are compared as
