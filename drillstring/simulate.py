@@ -49,7 +49,10 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     Rosenbrock-W reference); ``h`` is the fixed step (s) of ``"rosw-fixed"``;
     ``y0`` an initial state (default: the file's all-zero state). A blow-up
     raises :class:`SimulationError` naming time, element and quantity, with
-    the result up to that point in ``exc.partial``.
+    the result up to that point in ``exc.partial``. An output larger than the
+    memory limit (:mod:`rsm.limits`) is refused before integrating; a damping
+    model whose R leaves the fixed-ζ range or whose polynomial leaves its
+    transform's range is reported as a :class:`~drillstring.errors.ModelRangeWarning`.
     """
     t_end = float(config.t_end if t_end is None else t_end)
     rate = float(config.output_rate if output_rate is None else output_rate)
