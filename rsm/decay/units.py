@@ -35,7 +35,7 @@ _SI = {
     "mm/s²": ("m/s^2", 1e-3),
 }
 
-_UNIT_IN_HEADER = re.compile(r"^(.*?)\s*[\[(]\s*([^\])]*?)\s*[\])]\s*$")
+_UNIT_IN_HEADER = re.compile(r"(.*?)\s*[\[(]\s*([^\])]*?)\s*[\])]\s*")
 
 
 def to_si(unit: str) -> tuple[str, float]:
@@ -51,6 +51,26 @@ def to_si(unit: str) -> tuple[str, float]:
     key = unit.strip()
     hit = _SI.get(key) or _SI.get(key.lower())
     return hit if hit else (key, 1.0)
+
+
+def given_unit(unit: str) -> str:
+    """A unit the user names (``--unit``) must be one this module converts.
+
+    A unit written in a file's header may be anything (it is kept as it is); a unit a
+    user types is a promise about the data, so a typo or ``furlong`` is refused.
+
+    >>> given_unit("mm")
+    'mm'
+    >>> given_unit("furlong")
+    Traceback (most recent call last):
+    ...
+    rsm.errors.RsmError: unit 'furlong' is not one drillrsm converts; use one of m, mm, ...
+    """
+    key = unit.strip() if isinstance(unit, str) else None
+    if key is None or (key not in _SI and key.lower() not in _SI):
+        raise RsmError(f"unit {unit!r} is not one drillrsm converts; use one of "
+                       f"{', '.join(_SI)}")
+    return unit
 
 
 def time_factor(unit: str, where: str) -> float:
@@ -79,7 +99,7 @@ def split_header(name: str) -> tuple[str, str]:
     >>> split_header("flow-time")
     ('flow-time', '')
     """
-    m = _UNIT_IN_HEADER.match(name.strip())
+    m = _UNIT_IN_HEADER.fullmatch(name.strip())
     if m and m.group(1):
         return m.group(1).strip(), m.group(2).strip()
     return name.strip(), ""
