@@ -14,6 +14,7 @@ import time
 import warnings
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from drillstring import presets, simulate
@@ -66,7 +67,10 @@ def test_a_sweep_spec_or_set_cannot_make_a_python_file_run(tmp_path):
     code_set = main(["sweep", "--grid", "rpm=30", "--set", "models.damping=model",
                      "--set", f"models.damping_model={evil}", "--t-end", "0.01",
                      "-o", str(tmp_path / "s2"), "--scheduler", "serial", "--no-progress"])
-    assert code != 0 and code_set != 0
+    assert code == code_set == 1  # the point failed, with the reason stored
+    for store in ("s1", "s2"):
+        errors = pd.read_parquet(tmp_path / store / "index.parquet")["error"].tolist()
+        assert len(errors) == 1 and "never runs code" in errors[0]
     assert not evil.with_suffix(".ran").exists()
 
 
