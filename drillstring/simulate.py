@@ -124,7 +124,7 @@ def _warn_if_outside_transform(result: SimulationResult, config) -> None:
     """
     from drillstring.fluid import model_arrays, resolve_model
     from drillstring.kernel.layout import M_SCALE, MODEL_INPUTS
-    from rsm.model import outside_transform
+    from rsm.model import first_outside_transform, outside_transform
     from rsm.terms import model_matrix
 
     mo = config.models
@@ -138,14 +138,14 @@ def _warn_if_outside_transform(result: SimulationResult, config) -> None:
     terms = [tuple(int(e) for e in row) for row in exps]
     for column in (c for c in sig.columns if _GAP.fullmatch(c)):
         x = np.column_stack([sig[column].to_numpy() * mpar[M_SCALE], *fluid])
-        bad, need = outside_transform(model_matrix(x, terms) @ coefs, model.transform)
-        if bad.any():
-            k = int(np.flatnonzero(bad)[0])
+        hit = first_outside_transform(model_matrix(x, terms) @ coefs, model.transform)
+        if hit is not None:
+            k, count, need = hit
             warnings.warn(ModelRangeWarning(
                 f"the damping model's polynomial leaves the range of its transform "
                 f"{model.transform.label(model.response)} ({need}) for the gap {column} at "
-                f"t = {result.t[k]:.6g} s ({int(bad.sum())} samples); the back-transform "
-                "turns that into a ζ no data support"), stacklevel=3)
+                f"t = {result.t[k]:.6g} s ({count} samples); the back-transform turns that "
+                "into a ζ no data support"), stacklevel=3)
             return
 
 

@@ -404,15 +404,28 @@ def outside_transform(eta: np.ndarray, transform: Transform) -> tuple[np.ndarray
     return np.zeros(eta.shape, dtype=bool), "any η"
 
 
-def _warn_outside_transform(eta: np.ndarray, transform: Transform, response: str) -> None:
+def first_outside_transform(eta: np.ndarray, transform: Transform
+                            ) -> tuple[int, int, str] | None:
+    """(index of the first η outside the transform's range, how many are, the range), or None.
+
+    >>> first_outside_transform(np.array([1.0, -0.5, -2.0]), Transform("sqrt"))
+    (1, 2, 'η >= 0')
+    """
     bad, need = outside_transform(eta, transform)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
+    if not bad.any():
+        return None
+    return int(np.flatnonzero(bad)[0]), int(bad.sum()), need
+
+
+def _warn_outside_transform(eta: np.ndarray, transform: Transform, response: str) -> None:
+    hit = first_outside_transform(eta, transform)
+    if hit is not None:
+        i, count, need = hit
         warnings.warn(BackTransformWarning(
             f"prediction {i + 1} of {response}: the polynomial gives η = {eta[i]:.6g}, outside "
             f"the range of {transform.label(response)} ({need}); no response value maps "
             f"there, so the back-transformed {transform.inverse(eta[i]):.6g} is an "
-            f"extrapolation artefact ({int(bad.sum())} of {eta.size} points)"), stacklevel=3)
+            f"extrapolation artefact ({count} of {eta.size} points)"), stacklevel=3)
 
 
 def _field(d: Mapping, key: str, kind: type, example: str, where: str = "",
