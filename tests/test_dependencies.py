@@ -1,0 +1,64 @@
+"""statsmodels is a test-time cross-check: nothing the package runs imports it.
+
+It is listed under the ``test`` extra of pyproject.toml, not in the runtime
+dependencies, so an installation without it must be able to import and run
+every module of ``rsm`` and ``drillstring``.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TEST_ONLY = ("statsmodels",)
+
+
+def _imported_modules(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(a.name.split(".")[0] for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            names.add(node.module.split(".")[0])
+    return names
+
+
+def test_no_package_module_imports_a_test_only_dependency():
+    offenders = [str(p.relative_to(ROOT)) for pkg in ("rsm", "drillstring")
+                 for p in sorted((ROOT / pkg).rglob("*.py"))
+                 if _imported_modules(p) & set(TEST_ONLY)]
+    assert offenders == []
+
+
+def test_statsmodels_is_a_test_extra_not_a_runtime_dependency():
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    runtime = " ".join(project["dependencies"])
+    assert "statsmodels" not in runtime
+    assert any(d.startswith("statsmodels") for d in project["optional-dependencies"]["test"])
+
+
+def test_fitting_and_reporting_run_with_statsmodels_blocked(tmp_path):
+    # A meta-path hook makes `import statsmodels` fail, as on a machine without it.
+    code = f"""
+import sys
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in {TEST_ONLY!r}:
+            raise ImportError('blocked: ' + name)
+sys.meta_path.insert(0, Block())
+import rsm, rsm.report, rsm.plots, drillstring
+import rsm.cli.main, rsm.cli.fit
+data = rsm.datasets.load('montgomery_11_2')
+res = rsm.fit(data, 'Yield', [rsm.Factor('Time', 80, 90, 'min'), rsm.Factor('Temp', 170, 180, 'degF')])
+rsm.report.html(res, {str(tmp_path / 'r.html')!r})
+print('ok')
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().endswith("ok")
