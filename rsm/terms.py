@@ -46,8 +46,12 @@ def parse_term(label: str, names: Sequence[str]) -> Term:
     """Parse a label like ``dmin*tau^2`` (factor order, ``*``, ``^k``) into exponents.
 
     Repeated factors add up (``tau*tau`` == ``tau^2``); ``Intercept`` or ``1``
-    is the constant. Unknown names raise :class:`RsmError` listing the factors; a
-    total degree above the ``term_degree`` limit (:mod:`rsm.limits`) is refused.
+    is the constant; R's ``:`` joins factors like ``*`` (``dmin:tau``). Unknown
+    names raise :class:`RsmError` listing the factors; a total degree above the
+    ``term_degree`` limit (:mod:`rsm.limits`) is refused.
+
+    >>> parse_term("dmin:tau", ("dmin", "tau"))
+    (1, 1)
     """
     names = tuple(names)
     exps = [0] * len(names)
@@ -56,7 +60,7 @@ def parse_term(label: str, names: Sequence[str]) -> Term:
         return tuple(exps)
     if not text:
         raise RsmError("empty term label; write terms like 'tau' or 'dmin*tau^2'")
-    for part in text.split("*"):
+    for part in text.replace(":", "*").split("*"):
         part = part.strip()
         base, _, power = part.partition("^")
         base = base.strip()
@@ -119,27 +123,49 @@ def model_terms(model: str | Sequence[str], names: Sequence[str]) -> list[Term]:
 
     Named spaces: ``mean``, ``linear``, ``2fi`` (linear + two-factor
     interactions), ``quadratic`` (2FI + squares), ``cubic`` (every monomial of
-    degree <= 3). An explicit list always gets the intercept.
+    degree <= 3). Any other string is a term list, as the CLI's ``--model`` takes
+    it (:func:`split_terms`). An explicit list always gets the intercept.
+
+    >>> model_terms("A, B, A:B", ("A", "B")) == model_terms(["A", "B", "A*B"], ("A", "B"))
+    True
     """
     k = len(names)
-    if isinstance(model, str):
-        key = model.lower()
-        if key not in MODEL_ORDERS:
-            raise RsmError(
-                f"unknown model {model!r}; use one of {sorted(MODEL_ORDERS)} or a list of term "
-                "labels such as ['tau', 'dmin*tau']"
-            )
+    if isinstance(model, str) and model.strip().lower() in MODEL_ORDERS:
+        key = model.strip().lower()
         order = MODEL_ORDERS[key]
         terms = all_terms_up_to(k, order)
         if key == "2fi":
             terms = [t for t in terms if max(t, default=0) <= 1]
         return terms
-    terms = [parse_term(lbl, names) for lbl in model]
+    labels = split_terms(model) if isinstance(model, str) else list(model)
+    try:
+        terms = [parse_term(lbl, names) for lbl in labels]
+    except RsmError as exc:
+        if isinstance(model, str) and len(labels) == 1:
+            raise RsmError(
+                f"unknown model {model!r}; use one of {sorted(MODEL_ORDERS)} or term labels "
+                f"such as 'tau,dmin*tau' ({exc})"
+            ) from None
+        raise
     labels = [term_label(t, names) for t in terms]
     dup = sorted({lbl for lbl in labels if labels.count(lbl) > 1 and lbl != "Intercept"})
     if dup:
         raise RsmError(f"terms listed twice: {dup}")
     return sort_terms([intercept(k), *terms])
+
+
+def split_terms(text: str) -> list[str]:
+    """A model written as one string → term labels: commas or R's ``+`` separate terms.
+
+    >>> split_terms("tau, dmin*tau,tau^2")
+    ['tau', 'dmin*tau', 'tau^2']
+    >>> split_terms("A + B + A:B")
+    ['A', 'B', 'A:B']
+    """
+    labels = [t.strip() for t in text.replace("+", ",").split(",")]
+    if not any(labels):
+        raise RsmError(f"model {text!r} names no terms; write e.g. 'tau,dmin*tau' or 'quadratic'")
+    return [t for t in labels if t]
 
 
 def divides(a: Term, b: Term) -> bool:

@@ -54,7 +54,8 @@ sys.meta_path.insert(0, Block())
 import rsm, rsm.report, rsm.plots, drillstring
 import rsm.cli.main, rsm.cli.fit
 data = rsm.datasets.load('montgomery_11_2')
-res = rsm.fit(data, 'Yield', [rsm.Factor('Time', 80, 90, 'min'), rsm.Factor('Temp', 170, 180, 'degF')])
+factors = [rsm.Factor('Time', 80, 90, 'min'), rsm.Factor('Temp', 170, 180, 'degF')]
+res = rsm.fit(data, 'Yield', factors)
 rsm.report.html(res, {str(tmp_path / 'r.html')!r})
 print('ok')
 """

@@ -137,14 +137,6 @@ _KIND_OPTIONS = {
 }
 
 
-def _model_arg(text: str):
-    from rsm.terms import MODEL_ORDERS
-
-    if text.strip().lower() in MODEL_ORDERS:
-        return text.strip()
-    return [t.strip() for t in text.split(",") if t.strip()]
-
-
 def _ccd_center(text: str | None):
     from rsm.errors import RsmError
 
@@ -197,7 +189,7 @@ def build_design(args: argparse.Namespace) -> rsm.Design:
         except (OSError, ValueError) as exc:
             raise rsm.RsmError(f"--candidates {args.candidates}: cannot read it ({exc})") from exc
     return rsm.optimal_design(
-        factors, _model_arg(args.model), args.runs, criterion=args.criterion, augment=augment,
+        factors, args.model, args.runs, criterion=args.criterion, augment=augment,
         candidates=candidates, grid=args.grid, starts=args.starts, **common,
     )
 
@@ -214,7 +206,7 @@ def run(args: argparse.Namespace) -> int:
     if args.fds_plot and not args.evaluate:
         raise rsm.RsmError("--fds-plot needs --evaluate MODEL (the model the FDS is for)")
     if args.evaluate:
-        evaluation = rsm.evaluate(design, _model_arg(args.evaluate),
+        evaluation = rsm.evaluate(design, args.evaluate,
                                   signal_noise=args.signal_noise)
         print(evaluation)
         if args.fds_plot:

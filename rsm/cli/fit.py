@@ -1,15 +1,4 @@
-"""``drillrsm fit``: fit a response surface to a responses table and write the model JSON.
-
-    drillrsm fit data.csv --response NAME
-        (--design runs.design.json | --factor NAME:LOW:HIGH[:UNIT] ...) [--model quadratic]
-        [--select backward --alpha-out 0.1] [--hierarchy enforce]
-        [--block COL] [--transform inverse-sqrt --k 6] -o model.json
-        [--report report.html] [--json]
-
-prints the ANOVA and fit statistics in Design-Expert's layout (or, with ``--json``,
-the ANOVA, statistics and coefficients as JSON on stdout) and writes the model file
-(``drillrsm.model/1``), refusing to overwrite files without ``--force``.
-"""
+"""``drillrsm fit``: fit a response surface to a responses table (ANOVA; model JSON with -o)."""
 
 from __future__ import annotations
 
@@ -24,6 +13,20 @@ if TYPE_CHECKING:
 MODELS = ("mean", "linear", "2fi", "quadratic", "cubic", "reduced-cubic")
 SELECT = ("backward", "forward", "stepwise", "aicc", "bic")
 TRANSFORMS = ("none", "sqrt", "ln", "log10", "inverse-sqrt", "inverse", "power")
+DESCRIPTION = """\
+Fit a response surface to a responses table and print the ANOVA (Type III partial sums of
+squares) and fit statistics in Design-Expert's layout, or with --json the same as JSON.
+Nothing is written unless asked: -o writes the model file (drillrsm.model/1, what codegen and
+the simulator read), --report an HTML report; existing files are kept unless --force."""
+EPILOG = """\
+examples:
+  drillrsm fit runs.csv --response zeta --design runs.design.json
+  drillrsm fit runs.csv --response zeta --response-unit % --design runs.design.json \\
+      --model reduced-cubic --select backward -o zeta.json --report zeta.html
+  drillrsm fit chem.csv --response Yield --factor Time:80:90:min --factor Temp:170:180:degF \\
+      --block Block --model "Time,Temp,Time:Temp,Time^2,Temp^2"
+  drillrsm fit runs.csv --response drag --factor tau:0:10:Pa --factor v:0.5:1:m/s --box-cox
+"""
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -31,10 +34,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "fit",
         help="fit a response surface (ANOVA, backward elimination) and write the model JSON",
-        description=__doc__.split("\n\n", 1)[0],
+        description=DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="example: drillrsm fit runs.csv --response zeta --design runs.design.json "
-        "--model reduced-cubic --select backward -o zeta.json --report zeta.html",
+        epilog=EPILOG,
     )
     parser.add_argument("data", metavar="data.csv",
                         help="responses table: one row per run, factor columns in actual units")
@@ -74,8 +76,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--pred-r2-base", choices=("model", "total"), default="model",
                         help="denominator of predicted R²: SS_model + SS_residual (current "
                         "Design-Expert, default) or the corrected total (older versions)")
-    parser.add_argument("-o", "--output", required=True, metavar="model.json",
-                        help="model JSON to write (drillrsm.model/1)")
+    parser.add_argument("-o", "--output", default=None, metavar="model.json",
+                        help="model JSON to write (drillrsm.model/1); without it nothing is "
+                        "written")
+    parser.add_argument("--box-cox", action="store_true",
+                        help="also print the Box-Cox analysis of the fitted model (best lambda, "
+                        "95%% interval, recommended transform); the report always shows its plot")
     parser.add_argument("--report", metavar="report.html", default=None,
                         help="also write a standalone HTML report with the tables and plots")
     parser.add_argument("--json", action="store_true",
@@ -150,8 +156,6 @@ def run(args: argparse.Namespace) -> int:
         factors = rsm.Design.load(args.design)
     else:
         factors = [rsm.Factor.parse(spec) for spec in args.factor]
-    model = args.model if args.model in MODELS else [t.strip() for t in args.model.split(",")
-                                                      if t.strip()]
     transform = rsm.Transform(args.transform, k=args.k,
                               lam=args.lam if args.transform == "power" else None)
     for path in filter(None, (args.output, args.report)):
@@ -160,24 +164,37 @@ def run(args: argparse.Namespace) -> int:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            result = rsm.fit(data, args.response, factors, model=model, select=args.select,
+            result = rsm.fit(data, args.response, factors, model=args.model, select=args.select,
                              alpha_out=args.alpha_out, alpha_in=args.alpha_in,
                              hierarchy=args.hierarchy, block=args.block, transform=transform,
                              response_unit=args.response_unit, pred_r2_base=args.pred_r2_base)
         except RsmError as exc:
             raise RsmError(f"{args.data}: {exc}") from exc
-    if not args.response_unit:
+    if args.output and not args.response_unit:
         print(f"drillrsm fit: warning: no --response-unit given; the model file will not say "
               f"what unit {args.response!r} is in, and the simulator refuses such a model",
               file=sys.stderr)
     for w in caught:
         print(f"drillrsm fit: warning: {w.message}", file=sys.stderr)
-    out = result.save(args.output, force=args.force)
+    box_cox = None
+    if args.box_cox:
+        from rsm.fit.boxcox import box_cox_of
+
+        box_cox = box_cox_of(result)
+    written = []
+    if args.output:
+        written.append(f"model written to {result.save(args.output, force=args.force)}")
     if args.report:
-        rsm.report.html(result, args.report, force=args.force)
+        written.append(f"report {rsm.report.html(result, args.report, force=args.force)}")
     if args.json:
-        print(json.dumps(as_json(result), indent=2, allow_nan=False))
+        doc = as_json(result)
+        if box_cox is not None:
+            doc["box_cox"] = _clean(box_cox.to_dict())
+        print(json.dumps(doc, indent=2, allow_nan=False))
     else:
         print(result)
-        print(f"\nmodel written to {out}" + (f"; report {args.report}" if args.report else ""))
+        if box_cox is not None:
+            print(f"\n{box_cox}")
+    if written:
+        print("; ".join(written), file=sys.stderr if args.json else sys.stdout)
     return 0

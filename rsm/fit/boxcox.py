@@ -36,6 +36,8 @@ from rsm.transform import LAMBDA, Transform
 
 if TYPE_CHECKING:
     from rsm.design import Design
+    from rsm.fit.inputs import FitData
+    from rsm.fit.result import FitResult
 
 STANDARD = (0.5, 0.0, -0.5, -1.0)
 
@@ -55,6 +57,11 @@ class BoxCoxResult:
     def frame(self) -> pd.DataFrame:
         """The curve as a table: columns ``lambda`` and ``ln_ss``."""
         return pd.DataFrame({"lambda": self.lambdas, "ln_ss": self.ln_ss})
+
+    def to_dict(self) -> dict:
+        """The numbers (no curve) as JSON-ready values; the transform as its own dict."""
+        return {"optimum": self.optimum, "ci": list(self.ci), "k": self.k,
+                "recommended": self.recommended.to_dict()}
 
     def __str__(self) -> str:
         lo, hi = self.ci
@@ -82,9 +89,32 @@ def box_cox(
     >>> bc.recommended.kind, bc.ci[0] <= 1.0 <= bc.ci[1]
     ('none', True)
     """
+    fd = prepare(data, response, factors, block=block)
+    return _box_cox(fd, model, k, lambdas, level)
+
+
+def box_cox_of(result: FitResult, lambdas: Sequence[float] | None = None,
+               level: float = 0.95) -> BoxCoxResult:
+    """Box–Cox analysis of a fresh fit: its runs, its kept terms and its transform's ``k``.
+
+    What Design-Expert's Box–Cox diagnostic shows beside the other residual plots.
+
+    >>> import rsm
+    >>> data = rsm.datasets.load("montgomery_11_2")
+    >>> res = rsm.fit(data, "Yield", [rsm.Factor("Time", 80, 90), rsm.Factor("Temp", 170, 180)])
+    >>> box_cox_of(res).recommended.kind
+    'none'
+    """
+    fd = result.data
+    terms = [t for t in result.terms if t != "Intercept"] or "mean"
+    return _box_cox(fd, terms, result.model.transform.k or 0.0, lambdas, level)
+
+
+def _box_cox(fd: FitData, model: str | Sequence[str], k: float,
+             lambdas: Sequence[float] | None, level: float) -> BoxCoxResult:
     import scipy.optimize  # deferred: keeps `import rsm` fast
 
-    fd = prepare(data, response, factors, block=block)
+    response = fd.response
     w = fd.y + float(k)
     if np.any(w <= 0):
         i = int(np.flatnonzero(w <= 0)[0])

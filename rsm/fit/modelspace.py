@@ -84,13 +84,9 @@ class ModelSpace:
 
 def candidate_terms(model: str | Sequence[str], names: Sequence[str]) -> list[Term]:
     """Terms of a model space before the estimability check."""
-    if not isinstance(model, str):
-        return model_terms(model, names)
-    key = model.lower()
+    key = model.strip().lower() if isinstance(model, str) else None
     if key not in NAMED:
-        raise RsmError(
-            f"unknown model {model!r}; use one of {list(NAMED)} or a list of term labels"
-        )
+        return model_terms(model, names)
     return list(_named_terms("cubic" if key == "reduced-cubic" else key, tuple(names)))
 
 

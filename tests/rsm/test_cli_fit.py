@@ -101,3 +101,41 @@ def test_non_numeric_cell_names_row(tmp_path, capsys):
     assert code == 2
     assert "factor column 'Temp': data row 5 is not a finite number ('hot')" in \
         capsys.readouterr().err
+
+
+def test_without_output_prints_the_anova_and_writes_nothing(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["fit", CHEM, "--response", "Yield", *FACTORS, "--block", "Block"]) == 0
+    captured = capsys.readouterr()
+    assert "ANOVA (Type III partial sum of squares)" in captured.out
+    assert "written" not in captured.out and "--response-unit" not in captured.err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_r_style_model_string_is_the_same_fit_in_the_cli_and_the_api(capsys):
+    # One term algebra: "A,B,A:B" (R), "A+B+A*B" and a list give the same model everywhere.
+    factors = [rsm.Factor("Time", 80, 90, "min"), rsm.Factor("Temp", 170, 180, "degF")]
+    data = pd.read_csv(CHEM)
+    api = rsm.fit(data, "Yield", factors, model="Time, Temp, Time:Temp", block="Block")
+    listed = rsm.fit(data, "Yield", factors, model=["Time", "Temp", "Time*Temp"], block="Block")
+    plus = rsm.fit(data, "Yield", factors, model="Time + Temp + Time*Temp", block="Block")
+    assert api.terms == listed.terms == plus.terms == ["Intercept", "Time", "Temp", "Time*Temp"]
+    assert main(["fit", CHEM, "--response", "Yield", *FACTORS, "--block", "Block", "--json",
+                 "--model", "Time,Temp,Time:Temp"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["terms"] == api.terms
+    coded = {row["term"]: row["coef"] for row in doc["coefficients"]["coded"]}
+    assert coded["Time*Temp"] == pytest.approx(0.125, abs=1e-12)  # R rsm ChemReact x1:x2
+
+
+def test_box_cox_option_prints_the_analysis_of_the_fitted_model(capsys):
+    data = pd.read_csv(CHEM)
+    factors = [rsm.Factor("Time", 80, 90, "min"), rsm.Factor("Temp", 170, 180, "degF")]
+    expected = rsm.box_cox(data, "Yield", factors, model="quadratic", block="Block")
+    assert main(["fit", CHEM, "--response", "Yield", *FACTORS, "--block", "Block",
+                 "--box-cox", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["box_cox"]["optimum"] == pytest.approx(expected.optimum, rel=1e-9)
+    assert doc["box_cox"]["ci"] == pytest.approx(list(expected.ci), rel=1e-9)
+    assert main(["fit", CHEM, "--response", "Yield", *FACTORS, "--box-cox"]) == 0
+    assert "Box-Cox (k = 0): best lambda" in capsys.readouterr().out
