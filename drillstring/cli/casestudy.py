@@ -16,6 +16,7 @@ import argparse
 from pathlib import Path
 
 from drillstring.casestudy import STAGES
+from rsm.cli.options import add_progress, show_progress
 
 DEFAULT_OUTPUT = "casestudy-output"
 
@@ -41,6 +42,13 @@ def register(subparsers) -> argparse.ArgumentParser:
         "SYNTHETIC virtual-FSI decay traces (or your own); decay analysis; the reduced-cubic "
         "refit of ζ; generated code; simulations of the reference string with fixed damping "
         "and with the refitted model; and report.html/report.md with figures.",
+        epilog="examples:\n"
+        "  drillrsm casestudy --quick -o quick-output/\n"
+        "  drillrsm casestudy --rpm 30,50,120 --t-end 20 -o full-output/\n"
+        "  drillrsm casestudy --quick --stages fit,codegen,simulate,report -o quick-output/ "
+        "--force\n"
+        "  drillrsm casestudy --traces fsi/ --runs fsi/runs.csv -o my-study/",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("-o", "--output", default=DEFAULT_OUTPUT, metavar="DIR",
                    help=f"output folder (default: {DEFAULT_OUTPUT}/); existing files are not "
@@ -69,6 +77,7 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="comma-separated stages to run, each reading the previous stages' "
                    f"files in DIR (default: all: {','.join(STAGES)})")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    add_progress(p)
     p.set_defaults(func=run)
     return p
 
@@ -85,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     settings = Settings.make(
         out, quick=args.quick, rpm=args.rpm, t_end=args.t_end,
         seed=DEFAULT_SEED if args.seed is None else args.seed,
-        traces=args.traces, runs=args.runs, force=args.force, progress=True,
+        traces=args.traces, runs=args.runs, force=args.force, progress=show_progress(args),
     )
     report = run_casestudy(settings, stages)
     print(f"case study written to {out}/ (report: {report})")

@@ -16,6 +16,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from rsm.cli.options import add_progress, show_progress
+
 PRESETS = ("reference-2022", "corrected")
 FLUID_NAMES = ("tau", "kappa", "rho", "v")
 FLUID_UNITS = {"tau": "Pa", "kappa": "Pa*s^n", "rho": "kg/m^3", "v": "m/s"}
@@ -40,7 +42,7 @@ def parse_fluid(text: str) -> dict[str, float]:
     return out
 
 
-def _model_source(text: str) -> object:
+def model_source(text: str) -> object:
     """``fixed:R``, ``zeta:PERCENT``, ``eq6``/``eq7``, ``none``, MODEL.json or ``py:MODULE.py``.
 
     Model files are loaded when the run is set up (:func:`drillstring.fluid.resolve_model`);
@@ -66,9 +68,13 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "body-frame joints, penalty wellbore contact, PID top drive, pulse and unbalance) "
         "from rest and write every signal (t in s, forces in N, moments in N*m, lengths in "
         "m, speeds in rad/s) to a Parquet or CSV file by extension.",
-        epilog="Examples: drillrsm simulate --preset reference-2022 --damping fixed:10000 "
-        "--drag none --no-buoyancy --t-end 30 -o fd.parquet --plot figs/ ; drillrsm simulate "
-        "--damping eq6 --drag eq7 --fluid tau=5,kappa=1,rho=1000,v=0.75 -o dm.csv",
+        epilog="examples:\n"
+        "  drillrsm simulate --preset reference-2022 --damping fixed:10000 --drag none \\\n"
+        "      --no-buoyancy --t-end 30 -o fd.parquet --plot figs/\n"
+        "  drillrsm simulate --damping eq6 --drag eq7 --fluid tau=5,kappa=1,rho=1000,v=0.75 "
+        "-o dm.csv\n"
+        "  drillrsm simulate --preset corrected --damping zeta_model.json --rpm 50 -o run.parquet",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--preset", choices=PRESETS, default="reference-2022",
                    help="reference-2022 reproduces the published file with its quirks; "
@@ -109,7 +115,7 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    "hook load, element-11 contact, d_min and R of element 13, top speed)")
     p.add_argument("--force", action="store_true",
                    help="overwrite an existing output file (and its plot PNG)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress(p)
     p.set_defaults(func=run)
     return p
 
@@ -127,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
         raise SimulationError(f"{png} exists; pass --force to overwrite it, or another --plot DIR")
     make = presets.reference_2022 if args.preset == "reference-2022" else presets.corrected
     fluid = "noise" if args.fluid is None else "constant"
-    cfg = make(damping=_model_source(args.damping), drag=_model_source(args.drag),
+    cfg = make(damping=model_source(args.damping), drag=model_source(args.drag),
                buoyancy=args.buoyancy, fluid=fluid)
     overrides = dict(args.fluid or {})
     # t_end and the output rate go through the config so its range checks apply
@@ -137,7 +143,7 @@ def run(args: argparse.Namespace) -> int:
     cfg = apply_overrides(cfg, overrides)
     try:
         result = simulate(cfg, method=args.method, rtol=args.rtol,
-                          progress=not args.no_progress)
+                          progress=show_progress(args))
     except SimulationError as exc:
         if exc.partial is None:
             raise

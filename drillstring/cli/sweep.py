@@ -16,6 +16,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from rsm.cli.options import DeprecatedAlias, add_progress, show_progress
+
 PRESETS = ("reference-2022", "corrected")
 #: Override names the uncertainty samples set (dotted paths of StringConfig).
 MODEL_FIELDS = {"damping": "models.damping_model", "drag": "models.drag_model"}
@@ -54,9 +56,15 @@ def register(subparsers) -> argparse.ArgumentParser:
         "skipped, so a killed sweep loses only its in-flight points. Failed points are stored "
         "with their error and the sweep goes on. Exit status 0 when every point succeeded, 1 "
         "when some failed, 2 for bad input.",
-        epilog="Units are those of the configuration fields: rpm in rev/min, rho kg/m^3, tau Pa, "
-        "kappa Pa*s^n, v m/s, t_end s, zeta percent. Example: drillrsm sweep --grid "
-        "rpm=30:120:10,rho=1000,1200 --set t_end=20 -o store/ --report store/report.html",
+        epilog="Units are those of the configuration fields: rpm in rev/min, rho kg/m^3, tau Pa,\n"
+        "kappa Pa*s^n, v m/s, t_end s, zeta percent.\n\n"
+        "examples:\n"
+        "  drillrsm sweep --grid rpm=30:120:10,rho=1000,1200 --set t_end=20 -o store/ \\\n"
+        "      --report store/report.html\n"
+        "  drillrsm sweep --grid rpm=30,50 --t-end 5 --uncertainty 20 \\\n"
+        "      --damping zeta_model.json -o store-uq/ --report uncertainty.html\n"
+        "  drillrsm sweep spec.toml -o store/ --scheduler tcp://10.0.0.5:8786",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("spec", nargs="?", type=Path, metavar="SPEC.toml",
                    help="sweep spec file: preset, t_end, [base], [grid], [samples], "
@@ -96,14 +104,21 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, metavar="N",
                    help="worker processes of the local cluster (default: the machine's cores)")
     p.add_argument("--uncertainty", type=int, metavar="N",
-                   help="propagate fit uncertainty: N draws of the --damping-model/--drag-model "
+                   help="propagate fit uncertainty: N draws of the --damping/--drag MODEL.json "
                    "coefficients from their fitted covariance, simulated at every point; "
                    "reports median and interval per point")
-    p.add_argument("--damping-model", type=Path, metavar="JSON",
-                   help="fitted ζ model (drillrsm.model/1 JSON with covariance_coded, as "
-                   "written by drillrsm fit); used as the damping model of every point")
-    p.add_argument("--drag-model", type=Path, metavar="JSON",
-                   help="fitted axial-drag model (as --damping-model) for every point")
+    p.add_argument("--damping", metavar="SPEC",
+                   help="lateral damping of every point, as in drillrsm simulate: fixed:R "
+                   "(N*s/m), zeta:PERCENT, eq6, MODEL.json or MODULE.py; a MODEL.json written "
+                   "by drillrsm fit (with covariance_coded) is what --uncertainty samples. "
+                   "Default: the preset's (eq6)")
+    p.add_argument("--drag", metavar="SPEC",
+                   help="axial drag of every point, as in drillrsm simulate: none, eq7, "
+                   "MODEL.json or MODULE.py (sampled by --uncertainty like --damping). "
+                   "Default: the preset's (eq7)")
+    for kind in ("damping", "drag"):
+        p.add_argument(f"--{kind}-model", dest=kind, action=DeprecatedAlias, new=f"--{kind}",
+                       metavar="JSON", help=f"deprecated name of --{kind}")
     p.add_argument("--level", type=float, default=None,
                    help="central interval level of --uncertainty (default: the spec's, else "
                    "0.95)")
@@ -117,16 +132,16 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="allow --no-resume to replace stored points and --report to overwrite")
     p.add_argument("--report", type=Path, metavar="PATH.html",
                    help="write an HTML report with PNG figures beside it")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress(p)
     p.set_defaults(func=run)
     return p
 
 
-def _base_config(preset: str, overrides: dict):
+def _base_config(preset: str, overrides: dict, sources: dict):
     from drillstring import presets
     from drillstring.config import apply_overrides
 
-    config = getattr(presets, preset.replace("-", "_"))()
+    config = getattr(presets, preset.replace("-", "_"))(**sources)
     return apply_overrides(config, overrides) if overrides else config
 
 
@@ -140,19 +155,24 @@ def run(args: argparse.Namespace) -> int:
     overrides.update(dict(args.overrides))
     if args.t_end is not None:
         overrides["t_end"] = args.t_end
-    models = {}
+    from drillstring.cli.simulate import model_source
+
+    models, sources = {}, {}
     unc = spec["uncertainty"]
     for kind, field in MODEL_FIELDS.items():
-        path = getattr(args, f"{kind}_model") or unc.get(kind)
-        if path:
+        text = getattr(args, kind) or unc.get(kind)
+        source = None if text is None else model_source(str(text))
+        if isinstance(source, Path) and source.suffix.lower() == ".json":
             from rsm.model import ResponseModel
 
-            models[field] = ResponseModel.load(path)
+            models[field] = ResponseModel.load(source)
+        elif text is not None:
+            sources[kind] = source
     if MODEL_FIELDS["damping"] in models:
         overrides["models.damping"] = "model"
     for field, model in models.items():
         overrides[field] = model
-    config = _base_config(args.preset or spec["preset"], overrides)
+    config = _base_config(args.preset or spec["preset"], overrides, sources)
 
     points = spec["points"]
     if args.grid:
@@ -166,14 +186,14 @@ def run(args: argparse.Namespace) -> int:
     common = dict(store=args.store, points=points,
                   scheduler=args.scheduler or run_opts.get("scheduler"),
                   workers=args.workers if args.workers is not None else run_opts.get("workers"),
-                  resume=args.resume, force=args.force, progress=not args.no_progress,
+                  resume=args.resume, force=args.force, progress=show_progress(args),
                   connect_timeout=args.connect_timeout)
     n_unc = args.uncertainty if args.uncertainty is not None else unc.get("n")
     if n_unc:
         if not models:
             raise SimulationError(
-                "--uncertainty needs a fitted model to sample: --damping-model and/or "
-                "--drag-model JSON (or damping/drag in the spec's [uncertainty] table)"
+                "--uncertainty needs a fitted model to sample: --damping and/or "
+                "--drag MODEL.json (or damping/drag in the spec's [uncertainty] table)"
             )
         if args.series:
             raise SimulationError("--series applies to plain sweeps, not to --uncertainty runs")

@@ -27,6 +27,12 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
         description="Generate code from a fitted model file (drillrsm.model/1 JSON; data only, "
         "never executed). Coefficients are written in actual units at full precision and "
         "evaluated in Horner form.",
+        epilog="examples:\n"
+        "  drillrsm codegen zeta_model.json --target python -o zeta_model.py\n"
+        "  drillrsm codegen zeta_model.json --target c -o zeta_model.h\n"
+        "  drillrsm codegen drag_eq7.json --audit --box dmin=0.03646 --bound 1930\n"
+        "  drillrsm codegen zeta_model.json --target latex",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("model", help="model JSON file (from `drillrsm fit` or written by hand)")
     p.add_argument(

@@ -7,6 +7,8 @@ import glob
 import json
 import sys
 
+from rsm.cli.options import add_progress, show_progress
+
 EPILOG = """\
 zeta is a FRACTION (0.02 = 2 % of critical damping); f_n in Hz.
 
@@ -63,7 +65,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "existing plots (without it, all three are kept)")
     p.add_argument("-j", "--jobs", type=int, default=1,
                    help="worker processes (default 1; 2 on a 2-core machine is fastest)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress(p)
     p.set_defaults(func=run)
 
 
@@ -89,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
     table = batch(
         expand(args.traces), method=args.method, output=args.output, runs=args.runs,
         match=args.match, run_column=args.run_column, resume=args.resume, force=args.force,
-        plots=args.plots, progress=not args.no_progress and sys.stderr.isatty(),
+        plots=args.plots, progress=show_progress(args),
         read_options=read_options, jobs=args.jobs, analyze_options=analyze_options,
     )
     if args.json:

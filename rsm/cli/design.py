@@ -31,13 +31,33 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="design an experiment (BBD, CCD, factorial, optimal) and write its run sheet",
         description="Build an experimental design in real units and write its run sheet "
         "(CSV) plus <stem>.design.json beside it. Choose the KIND, then see KIND --help.",
+        epilog=_examples("bbd", "ccd", "factorial", "optimal"),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     kinds = parser.add_subparsers(dest="kind", metavar="KIND", required=True)
     for name, text in KINDS.items():
         common = _common_options(FACTOR_HELP + _FACTOR_NOTE.get(name, ""))
-        sub = kinds.add_parser(name, parents=[common], help=text, description=f"Build a {text}.")
+        sub = kinds.add_parser(name, parents=[common], help=text, description=f"Build a {text}.",
+                               epilog=_examples(name),
+                               formatter_class=argparse.RawDescriptionHelpFormatter)
         _KIND_OPTIONS[name](sub)
         sub.set_defaults(func=run)
+
+
+EXAMPLES = {
+    "bbd": "drillrsm design bbd --factor tau:0:10:Pa --factor kappa:0.5:1.5:Pa*s^n "
+           "--factor v:0.5:1:m/s -o runs.csv",
+    "ccd": "drillrsm design ccd --face faced --factor dmin:30:40:mm --factor tau:0:10:Pa "
+           "--seed 1 -o runs.csv --evaluate quadratic",
+    "factorial": "drillrsm design factorial --fraction V --factor A:0:1 --factor B:0:1 "
+                 "--factor C:0:1 --factor D:0:1 --factor E:0:1 -o runs.csv",
+    "optimal": "drillrsm design optimal --augment runs.design.json --model cubic --runs 50 "
+               "-o augmented.csv",
+}
+
+
+def _examples(*kinds: str) -> str:
+    return "examples:\n" + "\n".join(f"  {EXAMPLES[k]}" for k in kinds)
 
 
 FACTOR_HELP = ("a factor with its low/high (coded -1/+1) levels and unit, e.g. tau:0:10:Pa; "

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -293,6 +294,7 @@ class FitResult:
         0      76.302  75.501  77.104
         """
         point = self.model.predict(frame)
+        warn_outside(self.fitted_box(), self.model.frame_to_array(frame))
         if interval is None:
             return point
         if interval not in ("confidence", "prediction"):
@@ -345,6 +347,18 @@ class FitResult:
         (:func:`rsm.fit.confirm.confirm`)."""
         return confirm(self.model, point, n=n, level=level, proportion=proportion,
                        confidence=confidence, observed=observed, method=method)
+
+    def fitted_box(self) -> dict[str, tuple[float, float]]:
+        """Per factor, the range the model was fitted over (actual units).
+
+        The coded −1..+1 box (low..high), widened to the runs when they are
+        known (a CCD's axial points); predicting outside it is extrapolation.
+        """
+        box = {f.name: (f.low, f.high) for f in self.model.factors}
+        if self.has_data:
+            for name, lo, hi in zip(box, self.data.actual.min(0), self.data.actual.max(0)):
+                box[name] = (min(box[name][0], float(lo)), max(box[name][1], float(hi)))
+        return box
 
     # ------------------------------------------------------------- needs the data
     def _require_data(self, what: str) -> FitData:
@@ -401,6 +415,28 @@ class FitResult:
 
     def __str__(self) -> str:
         return format_result(self)
+
+
+def warn_outside(box: Mapping[str, tuple[float, float]], x: np.ndarray) -> None:
+    """Warn (UserWarning) when a point of ``x`` (columns in ``box`` order) lies outside ``box``.
+
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     warn_outside({"tau": (0.0, 10.0)}, np.array([[5.0], [12.0]]))
+    >>> str(w[0].message).split(": ")[1]
+    'tau = 12 (range 0 to 10)'
+    """
+    lo, hi = (np.array([b[i] for b in box.values()]) for i in (0, 1))
+    span = np.maximum(hi - lo, 1e-300)
+    outside = (x < lo - 1e-9 * span) | (x > hi + 1e-9 * span)
+    rows = np.flatnonzero(outside.any(axis=1))
+    if rows.size:
+        first = x[rows[0]]
+        where = ", ".join(f"{n} = {first[j]:g} (range {lo[j]:g} to {hi[j]:g})"
+                          for j, n in enumerate(box) if outside[rows[0], j])
+        warnings.warn(f"{rows.size} of {len(x)} prediction point(s) lie outside the fitted "
+                      f"range (extrapolation): {where}", UserWarning, stacklevel=3)
 
 
 def _num(v) -> str:

@@ -1,0 +1,57 @@
+"""Options every ``drillrsm`` subcommand spells the same way.
+
+:func:`add_progress` adds ``--progress/--no-progress``: a progress bar on
+standard error when it is a terminal, unless asked otherwise (:func:`show_progress`).
+:class:`DeprecatedAlias` keeps an old option name working with a warning.
+
+Examples
+--------
+>>> import argparse
+>>> p = argparse.ArgumentParser(prog="drillrsm x")
+>>> add_progress(p)
+>>> show_progress(p.parse_args(["--progress"])), show_progress(p.parse_args(["--no-progress"]))
+(True, False)
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def add_progress(parser: argparse.ArgumentParser) -> None:
+    """``--progress`` / ``--no-progress`` (default: a bar only when stderr is a terminal)."""
+    parser.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                        help="show a progress bar on standard error (default: only when it is "
+                        "a terminal, so logs and pipes stay clean)")
+
+
+def show_progress(args: argparse.Namespace) -> bool:
+    """Whether to draw progress bars: ``--progress``/``--no-progress``, else stderr is a tty."""
+    return sys.stderr.isatty() if args.progress is None else bool(args.progress)
+
+
+class DeprecatedAlias(argparse.Action):
+    """An old option name: stores into the new option's ``dest`` and warns on stderr.
+
+    >>> p = argparse.ArgumentParser(prog="drillrsm sweep")
+    >>> _ = p.add_argument("--damping")
+    >>> _ = p.add_argument("--damping-model", dest="damping", action=DeprecatedAlias,
+    ...                    new="--damping", help=argparse.SUPPRESS)
+    >>> import contextlib, io
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err):
+    ...     p.parse_args(["--damping-model", "m.json"]).damping
+    'm.json'
+    >>> print(err.getvalue().strip())
+    drillrsm sweep: warning: --damping-model is deprecated; use --damping
+    """
+
+    def __init__(self, option_strings, dest, new: str, **kwargs):
+        self.new = new
+        super().__init__(option_strings, dest, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"{parser.prog}: warning: {option_string} is deprecated; use {self.new}",
+              file=sys.stderr)
+        setattr(namespace, self.dest, values)
