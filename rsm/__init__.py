@@ -8,10 +8,13 @@ Stages (each also a ``drillrsm`` subcommand):
   :func:`optimal_design`, :func:`evaluate` → :class:`Design`
 * decay traces: :mod:`rsm.decay` (``read``, ``analyze``, ``batch``)
 * fitting: :func:`fit` → :class:`FitResult` (canonical, ridge and steepest-ascent
-  analyses, confirmation intervals); :func:`box_cox`; :func:`load_model`
+  analyses, confirmation intervals); :func:`box_cox`; :func:`load_model`;
+  :func:`effects` (two-level factorial effects with Lenth's margins)
 * optimisation: :func:`optimize` with desirability :class:`Goal` objects
 * code generation: :mod:`rsm.codegen`
-* plots and reports: :mod:`rsm.plots`, :mod:`rsm.report`; data: :mod:`rsm.datasets`
+* plots and reports: :mod:`rsm.plots` (diagnostics, contour, surface), :mod:`rsm.model_graphs`
+  (perturbation, one factor, interaction), :mod:`rsm.effect_graphs` (half-normal, Pareto),
+  :mod:`rsm.report`; data: :mod:`rsm.datasets`
 
 Examples
 --------
@@ -47,9 +50,10 @@ _LAZY = {
     "evaluate": "rsm.design",
     "optimize": "rsm.optimization",
     "Goal": "rsm.optimization",
+    "effects": "rsm.fit.effects",
 }
-_SUBMODULES = ("decay", "codegen", "plots", "report", "datasets", "design", "terms",
-               "optimization")
+_SUBMODULES = ("decay", "codegen", "plots", "model_graphs", "effect_graphs", "report", "datasets",
+               "design", "terms", "optimization")
 
 __all__ = [
     "RsmError", "Factor", "ResponseModel", "Transform", "FitResult", "box_cox", "fit",

@@ -126,15 +126,19 @@ def _umask() -> int:
     return mask
 
 
-def figure_png(fig: Figure, dpi: int = 110, tight: bool = False) -> bytes:
+#: Resolution of every PNG the package writes: print quality (journals ask for 200–300 dpi).
+PRINT_DPI = 200
+
+
+def figure_png(fig: Figure, dpi: int = PRINT_DPI, tight: bool = False) -> bytes:
     """A matplotlib figure rendered to PNG bytes (for embedding or writing)."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight" if tight else None)
     return buf.getvalue()
 
 
-def write_figure(fig: Figure, path: str | os.PathLike, force: bool = False, dpi: int = 110,
-                 tight: bool = False) -> Path:
+def write_figure(fig: Figure, path: str | os.PathLike, force: bool = False,
+                 dpi: int = PRINT_DPI, tight: bool = False) -> Path:
     """Save a figure as PNG atomically; refuses to replace a file unless ``force``.
 
     >>> import tempfile

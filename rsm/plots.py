@@ -1,6 +1,7 @@
 """Fit plots, Design-Expert's diagnostics set: predicted vs actual, normal probability of the
-externally studentized residuals, residuals vs predicted and vs run order, Cook's distance,
-the Box–Cox curve, and contour / 3D surface plots for any two factors.
+externally studentized residuals, residuals vs predicted, vs run order and vs each factor,
+leverage, Cook's distance, the Box–Cox curve, and contour / 3D surface plots for any two
+factors. Every axis says its unit (a fitted-scale response is labelled with its transform).
 
 Every function returns a :class:`matplotlib.figure.Figure` built without pyplot (no global
 state, no display needed); save it with ``fig.savefig("x.png")``.
@@ -40,9 +41,23 @@ def _figure(size=(5.0, 4.0)) -> tuple[Figure, object]:
     return fig, fig.add_subplot()
 
 
-def _response_label(result: FitResult) -> str:
+def response_label(result: FitResult, fitted_scale: bool = False) -> str:
+    """``Yield [%]``; on the fitted scale of a transformed model, the transform (``ln(F)``).
+
+    >>> import rsm
+    >>> m = rsm.ResponseModel(factors=(rsm.Factor("A", 0, 1),), response="F", terms=("Intercept",),
+    ...                       coefficients_coded={"Intercept": 1.0}, response_unit="N",
+    ...                       transform=rsm.Transform("ln"))
+    >>> r = rsm.FitResult.from_model(m)
+    >>> response_label(r), response_label(r, fitted_scale=True)
+    ('F [N]', 'ln(F) (F in N)')
+    """
     m = result.model
-    return m.transform.label(m.response) if not m.transform.is_identity else m.response
+    unit = m.response_unit
+    if fitted_scale and not m.transform.is_identity:
+        label = m.transform.label(m.response)
+        return f"{label} ({m.response} in {unit})" if unit else label
+    return f"{m.response} [{unit}]" if unit else m.response
 
 
 def predicted_vs_actual(result: FitResult) -> Figure:
@@ -53,8 +68,8 @@ def predicted_vs_actual(result: FitResult) -> Figure:
     lo = float(min(d["actual"].min(), d["predicted"].min()))
     hi = float(max(d["actual"].max(), d["predicted"].max()))
     ax.plot([lo, hi], [lo, hi], color="0.4", lw=1)
-    ax.set_xlabel(f"Actual {_response_label(result)}")
-    ax.set_ylabel("Predicted")
+    ax.set_xlabel(f"Actual {response_label(result, fitted_scale=True)}")
+    ax.set_ylabel(f"Predicted {response_label(result, fitted_scale=True)}")
     ax.set_title("Predicted vs. Actual")
     return fig
 
@@ -74,8 +89,8 @@ def normal_probability(result: FitResult) -> Figure:
         ax.plot(xs, z1 + slope * (xs - q1), color="0.4", lw=1)
     ticks = [1, 5, 10, 20, 30, 50, 70, 80, 90, 95, 99]
     ax.set_yticks(scipy.stats.norm.ppf(np.array(ticks) / 100), [str(t) for t in ticks])
-    ax.set_xlabel("Externally Studentized Residuals")
-    ax.set_ylabel("Normal % Probability")
+    ax.set_xlabel("Externally Studentized Residuals [1]")
+    ax.set_ylabel("Normal Probability [%]")
     ax.set_title("Normal Plot of Residuals")
     return fig
 
@@ -90,14 +105,15 @@ def _residual_plot(
     for s in (-OUTLIER_LIMIT, OUTLIER_LIMIT):
         ax.axhline(s, color="C3", lw=1, ls="--")
     ax.set_xlabel(xlabel)
-    ax.set_ylabel("Externally Studentized Residuals")
+    ax.set_ylabel("Externally Studentized Residuals [1]")
     ax.set_title(title)
     return fig
 
 
 def residuals_vs_predicted(result: FitResult) -> Figure:
     """Externally studentized residuals against predicted values, with ±3 limits."""
-    return _residual_plot(result, result.diagnostics["predicted"].to_numpy(), "Predicted",
+    return _residual_plot(result, result.diagnostics["predicted"].to_numpy(),
+                          f"Predicted {response_label(result, fitted_scale=True)}",
                           "Residuals vs. Predicted", connect=False)
 
 
@@ -116,7 +132,7 @@ def cooks_distance(result: FitResult) -> Figure:
     ax.plot(d.index, d["cooks_d"], "o", ms=4, color="C0")
     ax.axhline(1.0, color="C3", lw=1, ls="--")
     ax.set_xlabel("Run Number")
-    ax.set_ylabel("Cook's Distance")
+    ax.set_ylabel("Cook's Distance [1]")
     ax.set_title("Cook's Distance")
     return fig
 
@@ -129,9 +145,10 @@ def box_cox_plot(bc: BoxCoxResult) -> Figure:
     for x in bc.ci:
         ax.axvline(x, color="C3", lw=1)
     ax.axvline(bc.optimum, color="C2", lw=1.5)
-    ax.set_xlabel("Lambda")
-    ax.set_ylabel("ln(ResidualSS)")
-    ax.set_title(f"Box-Cox (best λ {bc.optimum:.3g}; recommend {bc.recommended.kind})")
+    ax.set_xlabel("Lambda λ [1]")
+    ax.set_ylabel("ln(Residual SS) [1]")
+    ax.set_title(f"Box-Cox: best λ {bc.optimum:.3g}, 95 % CI [{bc.ci[0]:.3g}, {bc.ci[1]:.3g}]\n"
+                 f"recommended transform: {bc.recommended.kind}", fontsize=10)
     return fig
 
 
@@ -176,8 +193,9 @@ def contour(result: FitResult, x: str, y: str, hold: Mapping[str, float] | None 
     fx, fy, gx, gy, z, held = _grid(result, x, y, hold, points)
     fig, ax = _figure((5.5, 4.5))
     cs = ax.contourf(gx, gy, z, levels=levels, cmap="viridis")
-    ax.contour(gx, gy, z, levels=levels, colors="k", linewidths=0.4)
-    fig.colorbar(cs, ax=ax, label=result.response)
+    lines = ax.contour(gx, gy, z, levels=cs.levels, colors="k", linewidths=0.4)
+    ax.clabel(lines, lines.levels[1:-1:2], fontsize=7, fmt="%.4g", inline_spacing=2)
+    fig.colorbar(cs, ax=ax, label=response_label(result))
     if result.has_data:
         names = [f.name for f in result.model.factors]
         pts = result.data.actual
@@ -197,22 +215,51 @@ def surface(result: FitResult, x: str, y: str, hold: Mapping[str, float] | None 
     ax.plot_surface(gx, gy, z, cmap="viridis", linewidth=0, antialiased=True)
     ax.set_xlabel(fx.label())
     ax.set_ylabel(fy.label())
-    ax.set_zlabel(result.response)
+    ax.set_zlabel(response_label(result))
     ax.set_title(result.response + (f" ({held})" if held else ""))
     return fig
 
 
+def residuals_vs_factor(result: FitResult, factor: str) -> Figure:
+    """Externally studentized residuals against one factor (actual units), with ±3 limits.
+
+    A pattern (a curve, a funnel) says the model misses something in that factor.
+    """
+    names = [f.name for f in result.model.factors]
+    if factor not in names:
+        raise RsmError(f"{factor!r} is not a factor of this model; factors: {names}")
+    f = result.model.factors[names.index(factor)]
+    return _residual_plot(result, result.data.actual[:, names.index(factor)], f.label(),
+                          f"Residuals vs. {factor}", connect=False)
+
+
+def leverage(result: FitResult) -> Figure:
+    """Leverage h_ii per run, with the average p/n and the 2p/n attention line."""
+    d = result.diagnostics
+    n, p = len(d), float(d["leverage"].sum())  # trace of the hat matrix = fitted columns
+    fig, ax = _figure()
+    ax.vlines(d.index, 0, d["leverage"], color="C0")
+    ax.plot(d.index, d["leverage"], "o", ms=4, color="C0")
+    ax.axhline(p / n, color="0.4", lw=1, label=f"average p/n = {p / n:.3g}")
+    ax.axhline(min(2 * p / n, 1.0), color="C3", lw=1, ls="--", label="2p/n")
+    ax.set_ylim(0, 1.05)
+    ax.set_xlabel("Run Number")
+    ax.set_ylabel("Leverage h_ii [1]")
+    ax.set_title("Leverage vs. Run")
+    ax.legend(fontsize=7, loc="upper right")
+    return fig
+
+
 def diagnostic_figures(result: FitResult) -> dict[str, Figure]:
-    """The standard set, keyed by title: what the HTML report embeds."""
+    """Design-Expert's diagnostics set, keyed by title (what the HTML report embeds)."""
     figs = {
         "Normal plot of residuals": normal_probability(result),
         "Residuals vs. predicted": residuals_vs_predicted(result),
         "Residuals vs. run": residuals_vs_run(result),
         "Predicted vs. actual": predicted_vs_actual(result),
+        "Leverage vs. run": leverage(result),
         "Cook's distance": cooks_distance(result),
     }
-    names = [f.name for f in result.model.factors]
-    if len(names) >= 2:
-        figs[f"Contour: {names[0]} × {names[1]}"] = contour(result, names[0], names[1])
-        figs[f"Surface: {names[0]} × {names[1]}"] = surface(result, names[0], names[1])
+    for f in result.model.factors:
+        figs[f"Residuals vs. {f.name}"] = residuals_vs_factor(result, f.name)
     return figs

@@ -439,7 +439,12 @@ def warn_outside(box: Mapping[str, tuple[float, float]], x: np.ndarray) -> None:
                       f"range (extrapolation): {where}", UserWarning, stacklevel=3)
 
 
-def _num(v) -> str:
+def format_number(v) -> str:
+    """A table number as Design-Expert prints it: 6 significant digits, tiny ones in e-notation.
+
+    >>> format_number(28.24779), format_number(3), format_number(None), format_number(2.5e-6)
+    ('28.2478', '3', '', '2.5000e-06')
+    """
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return ""
     if isinstance(v, int | np.integer):
@@ -447,10 +452,38 @@ def _num(v) -> str:
     return f"{v:.6g}" if abs(v) >= 1e-4 or v == 0 else f"{v:.4e}"
 
 
-def _pval(p) -> str:
+def format_p(p) -> str:
+    """A p-value as Design-Expert prints it: 4 decimals, ``< 0.0001`` below that.
+
+    >>> format_p(1.2e-9), format_p(0.10221), format_p(float("nan"))
+    ('< 0.0001', '0.1022', '')
+    """
     if p is None or math.isnan(p):
         return ""
     return "< 0.0001" if p < 1e-4 else f"{p:.4f}"
+
+
+#: Column headers of :func:`anova_display`, Design-Expert's.
+ANOVA_HEADERS = {"SS": "Sum of Squares", "df": "df", "MS": "Mean Square", "F": "F-value",
+                 "p": "p-value", "note": ""}
+
+
+def anova_display(anova: pd.DataFrame) -> pd.DataFrame:
+    """The ANOVA as the strings Design-Expert shows, with its notes.
+
+    The Model row says "significant" or "not significant" (p < 0.05); Lack of
+    Fit keeps its own note (Design-Expert warns at p < 0.10); term notes
+    (e.g. "hierarchy") stay.
+    """
+    rows = {}
+    for src, row in anova.iterrows():
+        note = row.get("note", "") or ""
+        if src == "Model" and not math.isnan(row["p"]):
+            note = "significant" if row["p"] < 0.05 else "not significant"
+        df = row["df"]
+        rows[src] = [format_number(row["SS"]), "" if df != df else str(int(df)),
+                     format_number(row["MS"]), format_number(row["F"]), format_p(row["p"]), note]
+    return pd.DataFrame.from_dict(rows, orient="index", columns=list(ANOVA_HEADERS.values()))
 
 
 def format_anova(anova: pd.DataFrame, title: str) -> str:
@@ -459,14 +492,17 @@ def format_anova(anova: pd.DataFrame, title: str) -> str:
                     f"{'F-value':>12}{'p-value':>11}  "]
     nested = {"Lack of Fit", "Pure Error"}
     top = {"Block", "Model", "Residual", "Cor Total"}
-    for src, row in anova.iterrows():
+    for src, (ss, df, ms, f, p, note) in anova_display(anova).iterrows():
         name = f"  {src}" if src in nested or src not in top else str(src)
-        note = row.get("note", "") or ""
-        if src == "Model" and not math.isnan(row["p"]):
-            note = "significant" if row["p"] < 0.05 else "not significant"
-        lines.append(f"{name:<22}{_num(row['SS']):>16}{int(row['df']):>5}{_num(row['MS']):>14}"
-                     f"{_num(row['F']):>12}{_pval(row['p']):>11}  {note}".rstrip())
+        lines.append(f"{name:<22}{ss:>16}{df:>5}{ms:>14}{f:>12}{p:>11}  {note}".rstrip())
     return "\n".join(lines)
+
+
+def stats_display(stats: Mapping) -> pd.DataFrame:
+    """Design-Expert's "Fit Statistics" as a two-column table of labels and printed values."""
+    return pd.DataFrame(
+        {"value": {label: "undefined" if stats.get(key) is None else format_number(stats[key])
+                   for key, label in STAT_LABELS}})
 
 
 def format_stats(stats: Mapping) -> str:
@@ -474,9 +510,7 @@ def format_stats(stats: Mapping) -> str:
     if not stats:
         return ""
     lines = ["Fit Statistics"]
-    for key, label in STAT_LABELS:
-        v = stats.get(key)
-        lines.append(f"  {label:<16}{'undefined' if v is None else _num(v):>14}")
+    lines += [f"  {label:<16}{value:>14}" for label, value in stats_display(stats)["value"].items()]
     if stats.get("note"):
         lines.append(f"  Note: {stats['note']}")
     return "\n".join(lines)
