@@ -65,3 +65,92 @@ def test_published_model_loads_prints_and_reports(tmp_path):
     assert "1/sqrt(F_axial + 6) =" in text
     with pytest.raises(rsm.RsmError, match="actual-unit coefficients only"):
         res.coefficients(coded=True)
+
+
+def _visible_text(doc: str) -> str:
+    """The page without its embedded images and markup."""
+    return re.sub(r"<[^>]+>", " ", re.sub(r'src="data:[^"]*"', "", doc))
+
+
+@pytest.fixture(scope="module")
+def chem_report(tmp_path_factory):
+    f = [rsm.Factor("Time", 80, 90, "min"), rsm.Factor("Temp", 170, 180, "degF")]
+    res = rsm.fit(rsm.datasets.load("chemreact"), "Yield", f, block="Block", response_unit="%")
+    path = tmp_path_factory.mktemp("report") / "chem.html"
+    return res, path, rsm.report.html(res, path).read_text()
+
+
+def test_report_prints_p_values_and_notes_as_design_expert(chem_report):
+    _, _, doc = chem_report
+    text = _visible_text(doc)
+    assert "&lt; 0.0001" in text  # Model p 3.3e-8 (R rsm) is printed as Design-Expert does
+    assert not re.search(r"\d\.\d+e-\d", text)  # no 1e-8 style numbers anywhere
+    anova = doc.split('id="anova', 1)[1].split("</section>", 1)[0]
+    assert re.search(r"Model</td>.*?significant</td>", anova, re.S)
+    # ChemReact lack of fit p 0.6851 (R rsm): not significant
+    assert re.search(r"Lack of Fit</td>.*?0\.6851</td>\s*<td>not significant", anova, re.S)
+    assert "The Model F-value of" in text and "implies the model is significant" in text
+
+
+def test_report_has_no_internal_names(chem_report):
+    _, _, doc = chem_report
+    text = _visible_text(doc)
+    for internal in ("adj_r2", "pred_r2", "std_error", "ci_low", "lof_p", "cv_percent",
+                     "adeq_precision", "None", "nan", "Block[", "remark"):
+        assert internal not in text, internal
+
+
+def test_report_opens_with_an_overview_of_model_statistics_equation_and_plot(chem_report):
+    res, _, doc = chem_report
+    sections = re.findall(r'<section id="([^"]+)"><h2>(.*?)</h2>(.*?)</section>', doc, re.S)
+    slug, title, body = sections[0]
+    assert title == "Overview"
+    assert "R²" in body and "Predicted R²" in body and "Adeq Precision" in body
+    assert "Yield =" in body and "* Time^2" in body  # the equation in actual factors
+    assert body.count("data:image/png") == 1 and "Contour" in body
+    assert '<nav class="toc">' in doc and 'href="#overview"' in doc
+
+
+def test_report_tables_scroll_and_figures_fit_the_column(chem_report):
+    _, _, doc = chem_report
+    assert doc.count("<table") == doc.count('<div class="scroll"><table')
+    assert "figure img { max-width: 100%; height: auto;" in doc
+    assert 'name="viewport"' in doc
+
+
+def test_report_writes_every_figure_as_a_print_resolution_png(chem_report):
+    from PIL import Image
+
+    _, path, doc = chem_report
+    folder = path.with_name("chem_figures")
+    pngs = sorted(folder.glob("*.png"))
+    assert len(pngs) == doc.count("data:image/png")
+    names = {p.stem for p in pngs}
+    assert {"box-cox", "perturbation", "leverage-vs-run", "residuals-vs-time",
+            "interaction-time-temp", "contour-time-temp"} <= names
+    for p in pngs:
+        dpi = Image.open(p).info["dpi"]
+        assert min(dpi) >= 199.9, (p.name, dpi)
+
+
+def test_report_refuses_to_overwrite_its_figures(chem_report, tmp_path):
+    res, _, _ = chem_report
+    (tmp_path / "r_figures").mkdir()
+    (tmp_path / "r_figures" / "mine.png").write_bytes(b"x")
+    with pytest.raises(rsm.RsmError, match="already holds figures"):
+        rsm.report.html(res, tmp_path / "r.html")
+    assert not (tmp_path / "r.html").exists()
+    rsm.report.html(res, tmp_path / "r.html", force=True)
+    assert (tmp_path / "r_figures" / "mine.png").read_bytes() == b"x"
+
+
+def test_report_of_a_two_level_factorial_shows_effects(tmp_path):
+    f = [rsm.Factor(n, -1, 1) for n in "ABCD"]
+    runs = rsm.factorial(f, randomize=False).to_frame()
+    # Montgomery (8th ed.) Example 6.2 filtration rate; the reduced model A, C, D, AC, AD
+    runs["rate"] = [45, 71, 48, 65, 68, 60, 80, 65, 43, 100, 45, 104, 75, 86, 70, 96]
+    res = rsm.fit(runs, "rate", f, model="A,C,D,A:C,A:D", response_unit="gal/h")
+    doc = rsm.report.html(res, tmp_path / "f.html").read_text()
+    effects = doc.split('id="effects', 1)[1]
+    assert "PSE 2.625" in effects and "ME 6.748" in effects and "SME 13.7" in effects
+    assert "Half-normal plot" in effects and "Pareto chart" in effects
