@@ -50,6 +50,7 @@ table.data { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
 table.data th, table.data td { padding: 0.2em 0.5em; border-bottom: 1px solid #eee;
   text-align: right; }
 table.data td { white-space: nowrap; }
+table.data td.long { white-space: normal; min-width: 16em; text-align: left; }
 table.data th { vertical-align: bottom; }
 table.data th:first-child, table.data td:first-child { text-align: left; }
 dl.facts { display: grid; grid-template-columns: repeat(auto-fill, minmax(13em, 1fr));
@@ -63,6 +64,8 @@ figure img { max-width: 100%; height: auto; display: block; }
 figcaption { text-align: center; font-size: 0.85em; color: #444; }
 .note { color: #a33; }
 """
+#: Table cells with at least this many characters wrap (see :func:`table_html`).
+LONG_CELL = 32
 #: CSS pixels per inch: a figure is shown at the size it was drawn (and shrinks to fit).
 CSS_PX_PER_INCH = 96
 
@@ -89,6 +92,8 @@ def table_html(frame: pd.DataFrame, float_format: str = "{:.6g}", index: bool = 
         frame, index = frame.reset_index(), False
     table = frame.to_html(classes="data", border=0, escape=True, index=index,
                           formatters={c: fmt for c in frame.columns}, na_rep="")
+    # numbers stay on one line; long text (reasons, errors) wraps instead of widening the table
+    table = re.sub(rf"<td>([^<]{{{LONG_CELL},}})</td>", r'<td class="long">\1</td>', table)
     return f'<div class="scroll">{table}</div>'
 
 
@@ -141,10 +146,10 @@ def figures_html(items: Sequence[str]) -> str:
 def slug(text: str) -> str:
     """A file- and anchor-safe name: ``"Cook's distance"`` → ``cook-s-distance``.
 
-    >>> slug("Contour: Time × Temp")
-    'contour-time-temp'
+    >>> slug("Contour: Time × Temp"), slug("amplitude_m_vs_rpm")
+    ('contour-time-temp', 'amplitude_m_vs_rpm')
     """
-    return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or "figure"
+    return re.sub(r"[^a-z0-9_]+", "-", text.lower()).strip("-") or "figure"
 
 
 class FigureWriter:

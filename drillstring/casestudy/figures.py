@@ -106,15 +106,15 @@ def comparison_figure(runs: dict[tuple[str, float], pd.DataFrame], signal: str, 
 
 def metrics_figure(metrics: pd.DataFrame, fluctuation: str, interaction: str, path: Path):
     """Bending-moment fluctuation, contact onsets and WOB against rotary speed."""
-    fig, axes = _subplots(1, 3, figsize=(12, 3.6))
+    fig, axes = _subplots(1, 3, figsize=(10, 3.4))
     for case, part in metrics.groupby("case"):
         part = part.sort_values("rpm")
         kw = {"color": COLORS.get(case), "marker": "o", "label": LABELS.get(case, case)}
         axes[0].plot(part["rpm"], part[fluctuation], **kw)
         axes[1].plot(part["rpm"], part[interaction], **kw)
         axes[2].errorbar(part["rpm"], part["wob_mean"], yerr=part["wob_std"], capsize=3, **kw)
-    for ax, label in zip(axes, ("joint-10 bending moment std [N·m]", "wellbore contact onsets",
-                                "WOB mean ± std [N]")):
+    for ax, label in zip(axes, ("joint-10 bending moment std [N·m]",
+                                "wellbore contact onsets [count]", "WOB mean ± std [N]")):
         ax.set_xlabel("rotary speed [rpm]")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)

@@ -1,15 +1,25 @@
 """Stage 7 of the case study: report.md, report.html and figures/*.png from the stage files.
 
-The report is built as a list of blocks (headings, paragraphs, tables,
-figures) rendered twice, as Markdown and as a self-contained HTML page whose
-images are the PNG files in ``figures/``. Every number in it is read from the
-files of this run.
+The report is built as a list of blocks (headings, paragraphs, key figures,
+preformatted text, tables, figures) rendered twice, as Markdown and as a
+self-contained HTML page whose images are the PNG files in ``figures/`` (at
+print resolution). An overview comes first (the refitted model, its key
+statistics, the equation and the main figure); tables show Design-Expert's
+p-values and labelled columns with units, never internal names. Every number in
+it is read from the files of this run.
 
 Examples
 --------
->>> blocks = [("h2", "Fit"), ("p", "R² = 0.99"), ("table", pd.DataFrame({"a": [1.5]}))]
->>> print(to_markdown(blocks).splitlines()[0])
+>>> blocks = [("h2", "Fit"), ("facts", {"R²": "0.99"}), ("table", pd.DataFrame({"a": [1.5]}))]
+>>> print(to_markdown(blocks))
 ## Fit
+<BLANKLINE>
+- **R²**: 0.99
+<BLANKLINE>
+| a |
+|---|
+| 1.5 |
+<BLANKLINE>
 """
 
 from __future__ import annotations
@@ -31,6 +41,11 @@ Block = tuple
 
 
 def _fmt(v) -> str:
+    """A table cell: 4 significant digits, whole numbers from 10⁴ up (no ``1e+04``).
+
+    >>> [_fmt(v) for v in (35820.4, 0.0015, 2.5e-5, True, float("nan"))]
+    ['35820', '0.0015', '2.5e-05', 'yes', '']
+    """
     if isinstance(v, bool | np.bool_):
         return "yes" if v else "no"
     if isinstance(v, int | np.integer):
@@ -38,7 +53,7 @@ def _fmt(v) -> str:
     if isinstance(v, float | np.floating):
         if math.isnan(v):
             return ""
-        return f"{v:.4g}"
+        return f"{v:.0f}" if abs(v) >= 1e4 else f"{v:.4g}"
     return str(v)
 
 
@@ -50,6 +65,10 @@ def to_markdown(blocks: list[Block]) -> str:
             out.append("#" * int(kind[1]) + " " + rest[0])
         elif kind == "p":
             out.append(rest[0])
+        elif kind == "facts":
+            out.append("\n".join(f"- **{k}**: {v}" for k, v in rest[0].items()))
+        elif kind == "pre":
+            out.append(f"```\n{rest[0]}\n```")
         elif kind == "table":
             frame = rest[0]
             cols = [str(c) for c in frame.columns]
@@ -74,26 +93,78 @@ def to_html(blocks: list[Block]) -> str:
         if kind == "h1":
             title = rest[0]
         elif kind == "h2":
-            if heading is not None or body:
-                sections.append(report.section(heading or "", "\n".join(body)))
+            if heading is not None:
+                sections.append(report.section(heading, "\n".join(body)))
+            elif body:  # the introduction, before the first section
+                sections.append("\n".join(body))
             heading, body = rest[0], []
         elif kind == "h3":
             body.append(f"<h3>{report.esc(rest[0])}</h3>")
         elif kind == "p":
             body.append(f"<p>{report.esc(rest[0])}</p>")
+        elif kind == "facts":
+            body.append(report.facts_html(rest[0]))
+        elif kind == "pre":
+            body.append(report.text_html(rest[0]))
         elif kind == "table":
-            body.append(report.table_html(rest[0], index=False))
+            body.append(report.table_html(rest[0].map(_fmt), index=False))
         elif kind == "figure":
-            body.append(report.figure_html(rest[2], rest[1]))
-    sections.append(report.section(heading or "", "\n".join(body)))
+            body.append(report.figure_html(rest[2], f"{rest[1]} ({rest[0]})"))
+    sections.append(report.section(heading, "\n".join(body)) if heading is not None
+                    else "\n".join(body))
     return report.page(title, sections)
+
+
+#: Columns of the comparison with Eq. 6 as the report names them.
+COMPARISON_COLUMNS = {
+    "term": "Term", "published": "Eq. 6 (published)", "refit": "Refit",
+    "rel_diff_percent": "Relative difference [%]", "ci_low": "95% CI Low",
+    "ci_high": "95% CI High",
+    "t": "t-value", "kept": "Kept", "within_tolerance": "Within tolerance",
+}
+#: metrics.csv columns of the simulation tables, labelled with their units.
+BENDING_COLUMNS = {
+    "case": "Case", "rpm": "Speed [rpm]", "lateral_damping_mean": "Mean lateral damping R [N·s/m]",
+    "dmin_mean_mm": "Mean gap d_min [mm]", FLUCTUATION: "M_b joint 10 std [N·m]",
+    "bending_moment_j10_p2p": "M_b joint 10 peak-to-peak [N·m]",
+    INTERACTION: "Wellbore contact onsets [count]", "contact_duration": "Contact duration [s]",
+    "end_displacement_max_mm": "Largest end-point displacement [mm]",
+    "clearance_mm": "Radial clearance [mm]",
+}
+LOAD_COLUMNS = {
+    "case": "Case", "rpm": "Speed [rpm]", "hook_load_mean": "Hook load mean [N]",
+    "hook_load_std": "Hook load std [N]", "wob_mean": "WOB mean [N]", "wob_std": "WOB std [N]",
+}
+
+
+def anova_table(anova: pd.DataFrame) -> pd.DataFrame:
+    """anova.csv (``source`` column) as Design-Expert prints it: ``< 0.0001``, notes, headers.
+
+    >>> a = pd.DataFrame({"source": ["Model"], "SS": [2360.0], "df": [23], "MS": [102.6],
+    ...                   "F": [12690.0], "p": [1.05e-92], "note": [""]})
+    >>> anova_table(a).iloc[0].tolist()
+    ['Model', '2360', '23', '102.6', '12690', '< 0.0001', 'significant']
+    """
+    from rsm.fit.result import anova_display
+
+    shown = anova_display(anova.set_index("source").fillna({"note": ""}))
+    shown.columns = [c or "Note" for c in shown.columns]
+    return shown.rename_axis("Source").reset_index()
+
+
+def _fit_notes(result) -> list[str]:
+    from rsm.report import interpretation
+
+    notes = interpretation(result)
+    return [notes[k] for k in ("model", "lack_of_fit", "r2", "precision") if k in notes]
 
 
 def _read_optional(path: Path) -> pd.DataFrame | None:
     return pd.read_csv(path) if path.is_file() else None
 
 
-def _decay_examples(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block]:
+def _decay_examples(out: Path, responses: pd.DataFrame, fig_dir: Path,
+                    truth: pd.DataFrame | None) -> list[Block]:
     """Decay plots (trace + fitted envelope) of the runs with the lowest, median and highest ζ."""
     import rsm.decay
 
@@ -103,7 +174,10 @@ def _decay_examples(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[B
     picks = good.iloc[[0, len(good) // 2, len(good) - 1]].drop_duplicates("run")
     blocks: list[Block] = []
     for _, row in picks.iterrows():
-        result = rsm.decay.analyze(rsm.decay.read(out / "traces" / row["trace"]))
+        # the virtual lab's traces are mid-span deflections in m (traces/README.md); a user's
+        # own traces are plotted in the unit their files declare
+        unit = {"unit": "m"} if truth is not None else {}
+        result = rsm.decay.analyze(rsm.decay.read(out / "traces" / row["trace"], **unit))
         name = f"decay_run{int(row['run']):03d}.png"
         fig = figures.save_png(rsm.decay.plot(result), fig_dir / name)
         blocks.append(("figure", f"figures/{name}",
@@ -119,7 +193,8 @@ def _design_blocks(out: Path, fig_dir: Path) -> list[Block]:
                                            "design stage was run.")]
     design = pd.read_csv(design_csv)
     meta = json.loads((out / "design.design.json").read_text(encoding="utf-8"))
-    factors = pd.DataFrame(meta["factors"])
+    factors = pd.DataFrame(meta["factors"]).rename(columns={
+        "name": "Factor", "low": "Low (coded −1)", "high": "High (coded +1)", "unit": "Unit"})
     blocks = [("h2", "1. Design"),
               ("p", f"{len(design)} runs: a face-centred central composite design (full 2⁵ "
                     f"cube, 10 axial points, centre points) in block 1"
@@ -134,12 +209,13 @@ def _design_blocks(out: Path, fig_dir: Path) -> list[Block]:
 
 def _fit_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block]:
     import rsm
+    from rsm.fit.result import stats_display
 
     result = rsm.load_model(out / "zeta_model.json")
     summary = json.loads((out / "fit.json").read_text(encoding="utf-8"))
-    anova = pd.read_csv(out / "anova.csv")
-    stats = pd.DataFrame([summary["fit_statistics"]]).drop(columns=["note", "pred_r2_base"],
-                                                             errors="ignore")
+    anova = anova_table(pd.read_csv(out / "anova.csv"))
+    stats = stats_display(summary["fit_statistics"]).rename_axis("Statistic").reset_index()
+    stats.columns = ["Statistic", "Value"]
     truth = _read_optional(out / "traces" / "truth.csv")
     good = responses[np.isfinite(responses["zeta_percent"])]
     fig = figures.zeta_fit_figure(good, result.predict(good), truth, fig_dir / "zeta_fit.png")
@@ -148,7 +224,8 @@ def _fit_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block
         ("p", f"rsm.fit(model='reduced-cubic', select='backward', alpha_out=0.1, "
               f"hierarchy='enforce') on {summary['n_runs_used']} of {summary['n_runs_total']} "
               f"runs; {len(summary['terms'])} terms kept (intercept included)."),
-        ("h3", "ANOVA (Type III)"), ("table", anova),
+        ("h3", "ANOVA (Type III partial sum of squares)"), ("table", anova),
+        *[("p", t) for t in _fit_notes(result)],
         ("h3", "Fit statistics"), ("table", stats),
         ("figure", "figures/zeta_fit.png", "Refitted ζ against the decay estimates", fig),
     ]
@@ -159,6 +236,43 @@ def _fit_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block
                                f"{err.mean():+.3f} pp, standard deviation {err.std():.3f} pp, "
                                f"largest {err.abs().max():.3f} pp over {len(err)} runs."))
     return blocks
+
+
+def _overview_blocks(out: Path, metrics: pd.DataFrame | None, main: Block) -> list[Block]:
+    """The summary a reader needs first: the refitted model, its statistics, equation, main plot."""
+    import rsm
+    from rsm.fit.result import format_number, format_p
+
+    result = rsm.load_model(out / "zeta_model.json")
+    summary = json.loads((out / "fit.json").read_text(encoding="utf-8"))
+    a, s = result.anova, result.stats
+    facts = {"Runs used": f"{summary['n_runs_used']} of {summary['n_runs_total']}",
+             "Terms kept": f"{len(summary['terms']) - 1} + intercept"}
+    for row, limit in (("Model", 0.05), ("Lack of Fit", 0.10)):
+        if row in a.index and not math.isnan(a.loc[row, "p"]):
+            p = a.loc[row, "p"]
+            facts[row] = f"p {format_p(p)} ({'significant' if p < limit else 'not significant'})"
+    for key, label in (("r2", "R²"), ("adj_r2", "Adjusted R²"), ("pred_r2", "Predicted R²"),
+                       ("adeq_precision", "Adeq Precision"), ("std_dev", "Std. Dev. [pp]")):
+        facts[label] = "undefined" if s.get(key) is None else format_number(s[key])
+    gap, tol = summary["max_prediction_gap_pp"], summary["prediction_tolerance_pp"]
+    facts["Refit vs Eq. 6"] = (f"max {gap:.3f} pp (tolerance {tol:g} pp): "
+                               + ("PASS" if gap <= tol else "FAIL"))
+    if metrics is not None:
+        for finding, name in zip(check_findings(metrics), ("Finding 1", "Finding 2a", "Finding 2b"),
+                                 strict=True):
+            facts[name] = finding.outcome
+    return [
+        ("h2", "Overview"),
+        ("p", f"Damping ratio ζ in percent of critical, refitted as a reduced cubic in d_min "
+              f"(mm), τ (Pa), κ (Pa·s^n), ρ (kg/m³) and v (m/s) by backward elimination "
+              f"(alpha out 0.1, hierarchy enforced); the findings are judged on "
+              f"{'the simulations below' if metrics is not None else 'no simulation (not run)'}."),
+        ("facts", facts),
+        ("p", "Refitted equation (actual factors, d_min in mm):"),
+        ("pre", result.equation(coded=False)),
+        main,
+    ]
 
 
 def _comparison_blocks(out: Path) -> list[Block]:
@@ -186,10 +300,13 @@ def _comparison_blocks(out: Path) -> list[Block]:
         f"over the box (20,000 random points and the 32 corners; tolerance {tol:g} pp): "
         + ("PASS." if gap <= tol else "FAIL."),
     ]
-    shown = table[["term", "published", "refit", "rel_diff", "ci_low", "ci_high", "t", "kept",
-                   "within_tolerance", "reason"]]
+    shown = table.assign(rel_diff_percent=100 * table["rel_diff"])[list(COMPARISON_COLUMNS)]
+    shown = shown.rename(columns=COMPARISON_COLUMNS)
+    reasons = [("p", f"{row.term}: {row.reason}.") for row in table.itertuples()
+               if isinstance(row.reason, str) and row.reason]
     return ([("h2", "5. Refit vs published Eq. 6 (d_min in mm)")]
-            + [("p", v) for v in verdicts] + [("table", shown)])
+            + [("p", v) for v in verdicts] + [("table", shown)]
+            + ([("h3", "Coefficients outside the tolerance band")] + reasons if reasons else []))
 
 
 def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[Block]:
@@ -206,10 +323,9 @@ def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[
                                       fig_dir / "fig20_apparent_weight.png")
     vs_rpm = figures.metrics_figure(metrics, FLUCTUATION, INTERACTION,
                                     fig_dir / "metrics_vs_rpm.png")
-    shown = metrics[["case", "rpm", "lateral_damping_mean", "dmin_mean_mm", FLUCTUATION,
-                     "bending_moment_j10_p2p", INTERACTION, "contact_duration",
-                     "end_displacement_max_mm", "clearance_mm", "hook_load_mean",
-                     "hook_load_std", "wob_mean", "wob_std"]]
+    shown = metrics.sort_values(["rpm", "case"])
+    bending = shown[list(BENDING_COLUMNS)].rename(columns=BENDING_COLUMNS)
+    loads = shown[list(LOAD_COLUMNS)].rename(columns=LOAD_COLUMNS)
     fluid = ", ".join(f"{k} = {v:g}" for k, v in FLUID.items())
     return [
         ("h2", "7. Simulations of the reference string"),
@@ -225,14 +341,15 @@ def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[
         ("figure", "figures/fig20_apparent_weight.png",
          "Apparent weight (hook load), fixed vs model", fig20),
         ("figure", "figures/metrics_vs_rpm.png", "Metrics against rotary speed", vs_rpm),
-        ("h3", "Lateral damping, bending moment, wellbore contact and WOB statistics"),
-        ("p", "lateral_damping_mean: mean lateral damper R in N·s/m; dmin_mean_mm: mean gap "
-              "d_min; bending moments in N·m; contact_duration in s summed over the 44 end "
-              "points; end_displacement_max_mm: the largest lateral distance of an element end "
-              "point from the wellbore axis (contact where it reaches clearance_mm); hook load "
-              "and WOB in N. Note that, as in the paper's two 20-sim files, the cases differ in "
-              "buoyancy and drag as well as in damping."),
-        ("table", shown),
+        ("h3", "Lateral damping, bending moment and wellbore contact"),
+        ("p", "Contact duration is summed over the 44 element end points; the largest "
+              "end-point displacement is the lateral distance of an element end point from the "
+              "wellbore axis (contact where it reaches the radial clearance). Note that, as in "
+              "the paper's two 20-sim files, the cases differ in buoyancy and drag as well as in "
+              "damping."),
+        ("table", bending),
+        ("h3", "Hook load and weight on bit"),
+        ("table", loads),
     ]
 
 
@@ -254,6 +371,11 @@ def build_blocks(out: Path) -> list[Block]:
               "ratio → reduced-cubic refit → generated code → simulations, fixed damping vs the "
               "fitted model."),
     ]
+    fit = _fit_blocks(out, responses, fig_dir)
+    simulations = _simulation_blocks(out, metrics, fig_dir) if metrics is not None else []
+    main = [b for b in simulations + fit if b[0] == "figure"
+            and b[1] in ("figures/metrics_vs_rpm.png", "figures/zeta_fit.png")][0]
+    blocks += _overview_blocks(out, metrics, main)
     if metrics is not None:
         blocks.append(("h2", "Findings"))
         blocks += [("p", f"{f.claim} Here: {f.evidence} → {f.verdict}.")
@@ -267,15 +389,13 @@ def build_blocks(out: Path) -> list[Block]:
                      f"{responses['zeta_percent'].min():.3g}–"
                      f"{responses['zeta_percent'].max():.3g} %, f_n "
                      f"{responses['f_n'].min():.3g}–{responses['f_n'].max():.3g} Hz.")]
-    blocks += _decay_examples(out, responses, fig_dir)
-    blocks += _fit_blocks(out, responses, fig_dir)
+    blocks += _decay_examples(out, responses, fig_dir, truth)
+    blocks += fit
     blocks += _comparison_blocks(out)
     generated = sorted(p.name for p in out.glob("zeta_model.*") if p.suffix != ".json")
     blocks += [("h2", "6. Generated code"),
                ("p", "From zeta_model.json by rsm.codegen: " + ", ".join(generated) + ".")]
-    if metrics is not None:
-        blocks += _simulation_blocks(out, metrics, fig_dir)
-    return blocks
+    return blocks + simulations
 
 
 def write_report(out: str | Path, force: bool = False) -> Path:

@@ -1,8 +1,9 @@
 """Sweep reports: metric-vs-parameter plots (with intervals for uncertainty runs) and tables.
 
 :func:`write_report` writes one standalone HTML page (built from :mod:`rsm.report`'s
-blocks, figures embedded) and saves every figure as a PNG beside it
-(``<stem>_<metric>_vs_<parameter>.png``): for a plain sweep, each metric
+blocks, figures embedded) that opens with a summary, and saves every figure as a
+print-resolution PNG in a folder beside it (``<stem>_figures/<metric>_vs_<parameter>.png``):
+for a plain sweep, each metric
 against each numeric swept parameter, one line per combination of the other
 parameters; for an uncertainty run, the median over coefficient samples with
 the central interval as a band (or, with no swept parameter, a histogram
@@ -22,7 +23,6 @@ import numpy as np
 import pandas as pd
 
 from drillstring.errors import SimulationError
-from rsm.fileio import write_figure
 
 #: Above this many combinations of the other parameters a plot shows their median.
 MAX_LINES = 8
@@ -144,15 +144,86 @@ def plot_distribution(frame: pd.DataFrame, metric: str, interval: pd.Series, lev
     return fig
 
 
+def summary_facts(result: Any) -> dict[str, str]:
+    """The key figures a sweep report opens with: counts, swept ranges (with units), metrics.
+
+    >>> from types import SimpleNamespace
+    >>> frame = pd.DataFrame({"status": ["ok", "ok", "failed"], "rpm": [30.0, 60.0, 90.0],
+    ...                       "amplitude_m": [1.0, 2.0, None]})
+    >>> res = SimpleNamespace(frame=frame, parameters=("rpm",), metrics=["amplitude_m"],
+    ...                       summary="3 points", store=SimpleNamespace(path="s"))
+    >>> summary_facts(res)["rpm [rev/min]"]
+    '30 to 90 (3 values)'
+    """
+    from drillstring.sweep.uncertainty import SAMPLE, UncertaintyResult
+
+    uncertain = isinstance(result, UncertaintyResult)
+    sweep_result = result.sweep if uncertain else result
+    frame = sweep_result.frame
+    facts = {"Store": str(sweep_result.store.path), "Points": str(sweep_result.summary)}
+    for name in result.parameters:
+        values = frame[name].dropna().unique()
+        if pd.api.types.is_numeric_dtype(frame[name]) and len(values) > 1:
+            facts[parameter_label(name)] = (f"{np.min(values):g} to {np.max(values):g} "
+                                            f"({len(values)} values)")
+        else:
+            facts[parameter_label(name)] = ", ".join(str(v) for v in values[:6])
+    if uncertain:
+        samples = frame[SAMPLE].nunique() if SAMPLE in frame else 0
+        facts["Coefficient samples"] = f"{samples} per point"
+        facts["Interval"] = f"central {result.level:.0%}"
+    facts["Metrics"] = str(len(result.metrics))
+    return facts
+
+
+def metric_summary(result: Any) -> pd.DataFrame:
+    """One row per metric: its range over the succeeded points (with its unit), or for an
+    uncertainty run the medians' range and the widest interval."""
+    from drillstring.sweep.uncertainty import UncertaintyResult
+
+    rows = []
+    if isinstance(result, UncertaintyResult):
+        intervals = result.intervals()
+        for metric in result.metrics:
+            part = intervals[intervals["metric"] == metric]
+            if part.empty:
+                continue
+            widest = part.loc[part["width"].idxmax()]
+            where = ", ".join(f"{p} = {widest[p]:g}" for p in result.parameters)
+            rows.append({"Metric": metric_label(metric), "Lowest median": part["median"].min(),
+                         "Highest median": part["median"].max(),
+                         f"Widest {result.level:.0%} interval": widest["width"],
+                         "at": where or "(one point)"})
+        return pd.DataFrame(rows)
+    ok = result.frame[result.frame["status"] == "ok"]
+    for metric in result.metrics:
+        x = pd.to_numeric(ok[metric], errors="coerce").dropna()
+        if len(x):
+            rows.append({"Metric": metric_label(metric), "Minimum": x.min(), "Median": x.median(),
+                         "Maximum": x.max()})
+    return pd.DataFrame(rows)
+
+
 def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> Path:
     """Write the HTML report of a :class:`SweepResult` or :class:`UncertaintyResult` to ``path``.
 
-    A standalone page (figures embedded, built from :mod:`rsm.report`'s blocks) with
-    each figure also saved as a PNG beside it. Returns the HTML path; refuses to
-    overwrite an existing report unless ``force``.
+    A standalone page that opens with a summary (counts, swept ranges, each metric's
+    range or widest interval), then the figures (embedded, and each written as a
+    print-resolution PNG into ``<stem>_figures/`` beside the page) and the tables.
+    Returns the HTML path; refuses to overwrite the page or any of its PNGs unless
+    ``force``.
     """
     from drillstring.sweep.uncertainty import UncertaintyResult
-    from rsm.report import page, section, table_html, write_page
+    from rsm.report import (
+        FigureWriter,
+        facts_html,
+        figures_folder,
+        figures_html,
+        page,
+        section,
+        table_html,
+        write_page,
+    )
 
     out = Path(path)
     if out.exists() and not force:
@@ -162,7 +233,7 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
     frame = sweep_result.frame
     params = list(result.parameters)
     metrics = sweep_result.metrics
-    plots: list[tuple[Any, str, str]] = []  # (figure, title, PNG name part)
+    plots: list[tuple[Any, str, str]] = []  # (figure, title, PNG name)
     if uncertain:
         level = result.level
         intervals = result.intervals()
@@ -175,33 +246,38 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
                 fig = plot_distribution(frame, metric,
                                         intervals[intervals["metric"] == metric].iloc[0], level)
                 plots.append((fig, f"{metric} distribution", metric))
-        table_title, table = f"{level:.0%} intervals over coefficient samples", intervals
+        table_title = f"{level:.0%} intervals over coefficient samples"
+        table = intervals.rename(columns={"metric": "Metric", "n": "Samples", "mean": "Mean",
+                                          "std": "Std", "median": "Median", "lower": "Lower",
+                                          "upper": "Upper", "width": "Width"})
     else:
         ok = frame[frame["status"] == "ok"]
         for metric in metrics:
             for x in _numeric(ok, params) if len(ok) else []:
                 fig = plot_sweep(frame, x, metric, params)
                 plots.append((fig, f"{metric} vs {x}", f"{metric}_vs_{x}"))
-        table_title, table = "Points", frame[["status", *params, *metrics]]
-    pngs = [out.with_name(f"{out.stem}_{name}.png") for _, _, name in plots]
-    existing = [p.name for p in pngs if p.exists()]
+        table_title = "Points"
+        table = frame[["status", *params, *metrics]].rename(
+            columns={"status": "Status", **{p: parameter_label(p) for p in params},
+                     **{m: metric_label(m) for m in metrics}})
+    folder = figures_folder(out)
+    existing = [f"{folder.name}/{name}.png" for _, _, name in plots
+                if (folder / f"{name}.png").exists()]
     if existing and not force:
         raise SimulationError(f"{out.parent}: figures {existing} exist; pass force=True "
                               "(CLI: --force) to overwrite them or choose another report path")
-    figures = [_figure(fig, png, title, force)
-               for (fig, title, _), png in zip(plots, pngs, strict=True)]
+    writer = FigureWriter(folder, force=True)  # checked just above
+    figures = [writer.html(fig, title, name) for fig, title, name in plots]
     failed = frame.loc[frame["status"] == "failed", [*params, "error"]]
-    sections = [section("Figures", "\n".join(figures))] if figures else []
+    summary = metric_summary(result)
+    sections = [section("Summary", facts_html(summary_facts(result))
+                        + (table_html(summary, index=False) if len(summary) else ""))]
+    if figures:
+        sections.append(section("Figures", figures_html(figures)))
     sections.append(section(table_title, table_html(table, index=False)))
     if len(failed):
-        sections.append(section("Failed points", table_html(failed, index=False)))
+        sections.append(section("Failed points", table_html(
+            failed.rename(columns={"error": "Error"}), index=False)))
+    title = "Uncertainty report" if uncertain else "Sweep report"
     subtitle = f"Store {sweep_result.store.path}: {sweep_result.summary}."
-    return write_page(out, page("Sweep report", sections, subtitle=subtitle), force=True)
-
-
-def _figure(fig, png: Path, title: str, force: bool) -> str:
-    """Save ``fig`` as the PNG ``png`` beside the report; return it as embedded HTML."""
-    from rsm.report import figure_html
-
-    write_figure(fig, png, force=force, tight=True)
-    return figure_html(fig, caption=f"{title} ({png.name})")
+    return write_page(out, page(title, sections, subtitle=subtitle), force=True)

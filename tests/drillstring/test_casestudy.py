@@ -355,3 +355,43 @@ def test_a_stage_without_its_input_writes_nothing(tmp_path, capsys):
     err = capsys.readouterr().err
     assert str(out / "responses.csv") in err and "'responses' stage" in err
     assert not out.exists()
+
+
+def _visible(html: str) -> str:
+    import re
+
+    return re.sub(r"<[^>]+>", " ", re.sub(r'src="data:[^"]*"', "", html))
+
+
+def test_report_opens_with_an_overview_of_the_refit(quick):
+    md = (quick / "report.md").read_text(encoding="utf-8")
+    headings = [line for line in md.splitlines() if line.startswith("## ")]
+    assert headings[:2] == ["## Overview", "## Findings"]
+    overview = md.split("## Overview", 1)[1].split("## Findings", 1)[0]
+    stats = json.loads((quick / "fit.json").read_text(encoding="utf-8"))
+    assert "- **Predicted R²**: " in overview and "- **Adeq Precision**: " in overview
+    assert "- **Model**: p < 0.0001 (significant)" in overview
+    assert f"- **Runs used**: {stats['n_runs_used']} of {stats['n_runs_total']}" in overview
+    assert "zeta_percent =" in overview and "* dmin*tau^2" in overview  # the refitted equation
+    assert "![Metrics against rotary speed](figures/metrics_vs_rpm.png)" in overview
+
+
+def test_report_tables_print_as_design_expert_without_internal_names(quick):
+    md = (quick / "report.md").read_text(encoding="utf-8")
+    text = _visible((quick / "report.html").read_text(encoding="utf-8"))
+    anova = md.split("### ANOVA", 1)[1].split("###", 1)[0]
+    assert "< 0.0001" in anova and "significant" in anova
+    assert "e-9" not in anova and "e-7" not in anova and "e+0" not in md
+    for internal in ("adj_r2", "pred_r2", "std_dev", "cv_percent", "rel_diff", "ci_low",
+                     "within_tolerance", "lateral_damping_mean", "dmin_mean_mm",
+                     "bending_moment_j10_std", "end_displacement_max_mm", "hook_load_mean",
+                     "| name |", "None"):
+        assert internal not in md and internal not in text, internal
+    assert "Mean lateral damping R [N·s/m]" in md and "Hook load mean [N]" in md
+
+
+def test_report_figures_are_print_resolution_pngs(quick):
+    from PIL import Image
+
+    for png in (quick / "figures").glob("*.png"):
+        assert min(Image.open(png).info["dpi"]) >= 199.9, png.name

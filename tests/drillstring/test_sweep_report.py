@@ -18,14 +18,22 @@ def test_report_of_a_two_parameter_sweep(tmp_path):
     page = write_report(res, tmp_path / "report.html")
     text = page.read_text()
     assert "9 points: 6 succeeded, 3 failed, 0 skipped" in text
-    pngs = sorted(p.name for p in tmp_path.glob("report_*.png"))
+    # The PNGs live in a folder of their own beside the page, at print resolution.
+    assert not list(tmp_path.glob("*.png"))
+    pngs = sorted(p.name for p in (tmp_path / "report_figures").glob("*.png"))
     # Two metrics against the two swept parameters.
-    assert pngs == ["report_amplitude_m_vs_rpm.png", "report_amplitude_m_vs_zeta.png",
-                    "report_analytic_m_vs_rpm.png", "report_analytic_m_vs_zeta.png"]
-    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in tmp_path.glob("*.png"))
+    assert pngs == ["amplitude_m_vs_rpm.png", "amplitude_m_vs_zeta.png",
+                    "analytic_m_vs_rpm.png", "analytic_m_vs_zeta.png"]
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+               for p in (tmp_path / "report_figures").glob("*.png"))
     # Each figure is embedded in the page (rsm.report blocks) and named by its PNG.
     assert text.count("data:image/png;base64,") == len(pngs)
-    assert set(re.findall(r"\((report_[a-z_]+\.png)\)", text)) == set(pngs)
+    assert set(re.findall(r"\(report_figures/([a-z_]+\.png)\)", text)) == set(pngs)
+    # The page opens with a summary: counts, swept ranges with units, each metric's range.
+    first = re.search(r'<section id="([^"]+)"><h2>(.*?)</h2>', text).group(2)
+    assert first == "Summary"
+    assert "<dt>rpm [rev/min]</dt><dd>60 to 180 (3 values)</dd>" in text
+    assert "<td>amplitude_m</td>" in text or "amplitude_m" in text.split("</section>", 1)[0]
     assert "Failed points" in text and "undamped rotor has no steady state" in text
     # Resonance row of the table: e / (2 zeta) = 10 mm at zeta 0.05 (simulation-notes.md §5.7).
     assert "<td>0.01</td>" in text
@@ -48,21 +56,22 @@ def test_report_of_an_uncertainty_run_shows_intervals(tmp_path):
     page = write_report(res, tmp_path / "u.html")
     text = page.read_text()
     assert "95% intervals over coefficient samples" in text
-    assert (tmp_path / "u_zeta_vs_rho.png").exists()
+    assert (tmp_path / "u_figures" / "zeta_vs_rho.png").exists()
+    assert "<h1>Uncertainty report</h1>" in text and "Widest 95% interval" in text
     single = propagate(config, {"damping": model}, 6, store=tmp_path / "t",
                        point=fluid_damped_rotor, scheduler="serial", progress=False)
     write_report(single, tmp_path / "one.html")
-    assert (tmp_path / "one_zeta.png").exists()
+    assert (tmp_path / "one_figures" / "zeta.png").exists()
 
 
 def test_report_refuses_to_overwrite_figures_without_force(tmp_path):
     res = sweep(BASE, grid="rpm=60,120", point=imbalance_response, store=tmp_path / "s",
                 scheduler="serial", progress=False)
     page = write_report(res, tmp_path / "r.html")
-    png = tmp_path / "r_amplitude_m_vs_rpm.png"
+    png = tmp_path / "r_figures" / "amplitude_m_vs_rpm.png"
     before = png.read_bytes()
     page.unlink()  # the page is gone, its figures are not: still the user's files
-    with pytest.raises(SimulationError, match=r"r_amplitude_m_vs_rpm\.png.*force"):
+    with pytest.raises(SimulationError, match=r"r_figures/amplitude_m_vs_rpm\.png.*force"):
         write_report(res, page)
     assert not page.exists() and png.read_bytes() == before
     write_report(res, page, force=True)
