@@ -204,6 +204,35 @@ def metric_summary(result: Any) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+#: Metrics per table of a sweep's points: a page-wide table, never a ten-thousand-pixel one.
+METRICS_PER_TABLE = 6
+#: Up to this many points, the points table has one column per point (a row per metric).
+TRANSPOSE_POINTS = 8
+
+
+def point_tables(frame: pd.DataFrame, params: list[str]) -> list[str]:
+    """The points table as HTML tables that fit a page, labelled with units.
+
+    Few points: one table, a row per metric and a column per point. Many points:
+    a row per point, the metrics split over tables of :data:`METRICS_PER_TABLE`.
+    """
+    from rsm.report import table_html
+
+    metrics = [c for c in frame.columns if c not in ("status", *params)]
+    labels = {"status": "Status", **{p: parameter_label(p) for p in params},
+              **{m: metric_label(m) for m in metrics}}
+    if len(frame) <= TRANSPOSE_POINTS:
+        heads = [", ".join(f"{p}={row[p]:g}" if isinstance(row[p], float) else f"{p}={row[p]}"
+                           for p in params) or f"point {i + 1}"
+                 for i, (_, row) in enumerate(frame.iterrows())]
+        wide = frame[["status", *metrics]].rename(columns=labels).T
+        wide.columns = heads
+        return [table_html(wide.rename_axis("Metric"))]
+    chunks = [metrics[i:i + METRICS_PER_TABLE] for i in range(0, len(metrics), METRICS_PER_TABLE)]
+    return [table_html(frame[["status", *params, *chunk]].rename(columns=labels), index=False)
+            for chunk in chunks or [[]]]
+
+
 def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> Path:
     """Write the HTML report of a :class:`SweepResult` or :class:`UncertaintyResult` to ``path``.
 
@@ -257,9 +286,7 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
                 fig = plot_sweep(frame, x, metric, params)
                 plots.append((fig, f"{metric} vs {x}", f"{metric}_vs_{x}"))
         table_title = "Points"
-        table = frame[["status", *params, *metrics]].rename(
-            columns={"status": "Status", **{p: parameter_label(p) for p in params},
-                     **{m: metric_label(m) for m in metrics}})
+        table = frame[["status", *params, *metrics]]
     folder = figures_folder(out)
     existing = [f"{folder.name}/{name}.png" for _, _, name in plots
                 if (folder / f"{name}.png").exists()]
@@ -274,7 +301,8 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
                         + (table_html(summary, index=False) if len(summary) else ""))]
     if figures:
         sections.append(section("Figures", figures_html(figures)))
-    sections.append(section(table_title, table_html(table, index=False)))
+    tables = [table_html(table, index=False)] if uncertain else point_tables(table, params)
+    sections.append(section(table_title, "".join(tables)))
     if len(failed):
         sections.append(section("Failed points", table_html(
             failed.rename(columns={"error": "Error"}), index=False)))
