@@ -276,9 +276,10 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
                                         intervals[intervals["metric"] == metric].iloc[0], level)
                 plots.append((fig, f"{metric} distribution", metric))
         table_title = f"{level:.0%} intervals over coefficient samples"
-        table = intervals.rename(columns={"metric": "Metric", "n": "Samples", "mean": "Mean",
-                                          "std": "Std", "median": "Median", "lower": "Lower",
-                                          "upper": "Upper", "width": "Width"})
+        shown = {**{p: parameter_label(p) for p in params}, "metric": "Metric",
+                 "n": "Samples", "median": "Median", "lower": "Lower", "upper": "Upper",
+                 "width": "Width"}
+        table = intervals[list(shown)].rename(columns=shown)
     else:
         ok = frame[frame["status"] == "ok"]
         for metric in metrics:

@@ -83,7 +83,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="also print the Box-Cox analysis of the fitted model (best lambda, "
                         "95%% interval, recommended transform); the report always shows its plot")
     parser.add_argument("--report", metavar="report.html", default=None,
-                        help="also write a standalone HTML report with the tables and plots")
+                        help="also write a standalone HTML report with the tables and plots "
+                        "(each figure also as a 200 dpi PNG in <stem>_figures/ beside it)")
     parser.add_argument("--json", action="store_true",
                         help="print the ANOVA, fit statistics and coefficients as JSON on stdout "
                         "instead of the text tables")
