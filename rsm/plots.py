@@ -177,8 +177,8 @@ def _grid(result: FitResult, x: str, y: str, hold: Mapping[str, float] | None, p
     frame = pd.DataFrame({n: np.full(gx.size, hold.get(n, f.center)) for n, f in factors.items()})
     frame[x], frame[y] = gx.ravel(), gy.ravel()
     z = np.asarray(result.predict(frame)).reshape(gx.shape)
-    held = ", ".join(f"{n} = {hold.get(n, f.center):g}" for n, f in factors.items()
-                     if n not in (x, y))
+    held = ", ".join(f"{n} = {hold.get(n, f.center):g}" + (f" {f.unit}" if f.unit else "")
+                     for n, f in factors.items() if n not in (x, y))
     return fx, fy, gx, gy, z, held
 
 

@@ -55,7 +55,7 @@ def test_drillrsm_sweep_command_runs_resumes_and_reports(tmp_path, capsys):
     assert main([*argv, "--report", str(tmp_path / "r.html")]) == 0
     out = capsys.readouterr().out
     assert "2 points: 2 succeeded, 0 failed, 0 skipped" in out
-    assert (tmp_path / "r_bending_moment_j11_std_vs_rpm.png").exists()
+    assert (tmp_path / "r_figures" / "bending_moment_j11_std_vs_rpm.png").exists()
     assert main(argv) == 0
     assert "2 points: 0 succeeded, 0 failed, 2 skipped" in capsys.readouterr().out
     frame = pd.read_parquet(store / "index.parquet")
