@@ -30,6 +30,7 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
         epilog="examples:\n"
         "  drillrsm codegen zeta_model.json --target python -o zeta_model.py\n"
         "  drillrsm codegen zeta_model.json --target c -o zeta_model.h\n"
+        "  drillrsm codegen zeta_model.json --target fmu -o zeta.fmu\n"
         "  drillrsm codegen drag_eq7.json --audit --box dmin=0.03646 --bound 1930\n"
         "  drillrsm codegen zeta_model.json --target latex",
         formatter_class=argparse.RawDescriptionHelpFormatter,
