@@ -1,20 +1,25 @@
-"""statsmodels is a test-time cross-check: nothing the package runs imports it.
+"""statsmodels (and every other ``test`` extra, e.g. fmpy) is test-time only: nothing the
+package runs imports it.
 
-It is listed under the ``test`` extra of pyproject.toml, not in the runtime
-dependencies, so an installation without it must be able to import and run
+They are listed under the ``test`` extra of pyproject.toml, not in the runtime
+dependencies, so an installation without them must be able to import and run
 every module of ``rsm`` and ``drillstring``.
 """
 
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
 import tomllib
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-TEST_ONLY = ("statsmodels",)
+_PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+#: Import names of the test extras ("fmpy>=0.3.20" -> "fmpy").
+TEST_ONLY = tuple(re.split(r"[<>=!~\[ ;]", d, maxsplit=1)[0].replace("-", "_").lower()
+                  for d in _PROJECT["optional-dependencies"]["test"])
 
 
 def _imported_modules(path: Path) -> set[str]:
@@ -36,10 +41,9 @@ def test_no_package_module_imports_a_test_only_dependency():
 
 
 def test_statsmodels_is_a_test_extra_not_a_runtime_dependency():
-    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
-    runtime = " ".join(project["dependencies"])
+    runtime = " ".join(_PROJECT["dependencies"])
     assert "statsmodels" not in runtime
-    assert any(d.startswith("statsmodels") for d in project["optional-dependencies"]["test"])
+    assert "statsmodels" in TEST_ONLY and "fmpy" in TEST_ONLY
 
 
 def test_fitting_and_reporting_run_with_statsmodels_blocked(tmp_path):
@@ -51,12 +55,13 @@ class Block:
         if name.split('.')[0] in {TEST_ONLY!r}:
             raise ImportError('blocked: ' + name)
 sys.meta_path.insert(0, Block())
-import rsm, rsm.report, rsm.plots, drillstring
+import rsm, rsm.report, rsm.plots, rsm.model_graphs, rsm.effect_graphs, drillstring
 import rsm.cli.main, rsm.cli.fit
 data = rsm.datasets.load('montgomery_11_2')
 factors = [rsm.Factor('Time', 80, 90, 'min'), rsm.Factor('Temp', 170, 180, 'degF')]
 res = rsm.fit(data, 'Yield', factors)
-rsm.report.html(res, {str(tmp_path / 'r.html')!r})
+rsm.report.html(res, {str(tmp_path / 'r.html')!r}, plots=False)
+rsm.fileio.figure_png(rsm.model_graphs.perturbation(res), dpi=50)
 print('ok')
 """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
