@@ -116,6 +116,9 @@ def fit(
         "residual_df": ls.df_resid,
         "sigma": float(np.sqrt(sigma2)),
         "n_runs": fd.n,
+        # the factors' range over the runs (actual units), so a saved model knows its region
+        "fitted_range": {n: [float(lo), float(hi)] for n, lo, hi in
+                         zip(fd.names, fd.actual.min(0), fd.actual.max(0), strict=True)},
         "fit_statistics": stats,
         "anova": row_records(anova, ANOVA_COLUMNS, anova.values(), "source"),
         # all-numeric rows upcast to float, df included, as records(coef_table) gives them

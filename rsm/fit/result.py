@@ -351,13 +351,15 @@ class FitResult:
     def fitted_box(self) -> dict[str, tuple[float, float]]:
         """Per factor, the range the model was fitted over (actual units).
 
-        The coded −1..+1 box (low..high), widened to the runs when they are
-        known (a CCD's axial points); predicting outside it is extrapolation.
+        The coded −1..+1 box (low..high), widened to the runs (a CCD's axial
+        points; a saved model keeps their range as ``statistics["fitted_range"]``);
+        predicting outside it is extrapolation.
         """
         box = {f.name: (f.low, f.high) for f in self.model.factors}
-        if self.has_data:
-            for name, lo, hi in zip(box, self.data.actual.min(0), self.data.actual.max(0)):
-                box[name] = (min(box[name][0], float(lo)), max(box[name][1], float(hi)))
+        runs = self.model.statistics.get("fitted_range", {})
+        for name, (lo, hi) in box.items():
+            r_lo, r_hi = runs.get(name, (lo, hi))
+            box[name] = (min(lo, float(r_lo)), max(hi, float(r_hi)))
         return box
 
     # ------------------------------------------------------------- needs the data

@@ -29,8 +29,20 @@ def test_extrapolation_warns_naming_the_factor(fit):
         fit.predict({"Time": [70.0], "Temp": [175.0]}, interval="prediction")
 
 
-def test_a_loaded_model_checks_its_coded_box(fit, tmp_path):
+def test_a_loaded_model_keeps_the_region_of_its_runs(fit, tmp_path):
     loaded = rsm.load_model(fit.save(tmp_path / "m.json"))
-    assert loaded.fitted_box() == {"Time": (80.0, 90.0), "Temp": (170.0, 180.0)}
+    assert loaded.fitted_box() == fit.fitted_box()  # floats round-trip exactly through JSON
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        loaded.predict({"Time": [92.0], "Temp": [175.0]})  # an axial run's setting
+    with pytest.warns(UserWarning, match="Time = 93"):
+        loaded.predict({"Time": [93.0], "Temp": [175.0]})
+
+
+def test_a_hand_written_model_checks_its_coded_box():
+    m = rsm.ResponseModel(factors=tuple(FACTORS), response="Yield", terms=("Intercept", "Time"),
+                          coefficients_coded={"Intercept": 80.0, "Time": 1.0})
+    res = rsm.FitResult.from_model(m)
+    assert res.fitted_box() == {"Time": (80.0, 90.0), "Temp": (170.0, 180.0)}
     with pytest.warns(UserWarning, match="Time = 92"):
-        loaded.predict({"Time": [92.0], "Temp": [175.0]})
+        res.predict({"Time": [92.0], "Temp": [175.0]})
