@@ -109,12 +109,12 @@ def register(subparsers) -> argparse.ArgumentParser:
                    "reports median and interval per point")
     p.add_argument("--damping", metavar="SPEC",
                    help="lateral damping of every point, as in drillrsm simulate: fixed:R "
-                   "(N*s/m), zeta:PERCENT, eq6, MODEL.json or MODULE.py; a MODEL.json written "
+                   "(N*s/m), zeta:PERCENT, eq6, MODEL.json or py:MODULE.py; a MODEL.json written "
                    "by drillrsm fit (with covariance_coded) is what --uncertainty samples. "
                    "Default: the preset's (eq6)")
     p.add_argument("--drag", metavar="SPEC",
                    help="axial drag of every point, as in drillrsm simulate: none, eq7, "
-                   "MODEL.json or MODULE.py (sampled by --uncertainty like --damping). "
+                   "MODEL.json or py:MODULE.py (a MODEL.json is sampled by --uncertainty). "
                    "Default: the preset's (eq7)")
     for kind in ("damping", "drag"):
         p.add_argument(f"--{kind}-model", dest=kind, action=DeprecatedAlias, new=f"--{kind}",
