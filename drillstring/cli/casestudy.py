@@ -16,6 +16,7 @@ import argparse
 from pathlib import Path
 
 from drillstring.casestudy import STAGES
+from rsm.cli.options import add_progress, show_progress
 
 DEFAULT_OUTPUT = "casestudy-output"
 
@@ -42,6 +43,14 @@ def register(subparsers) -> argparse.ArgumentParser:
         "(--source virtual) or your own; ζ and f_n of every run; the reduced-cubic "
         "refit of ζ; generated code; simulations of the reference string with fixed damping "
         "and with the refitted model; and report.html/report.md with figures.",
+        epilog="examples:\n"
+        "  drillrsm casestudy --quick -o quick-output/\n"
+        "  drillrsm casestudy --rpm 30,50,120 --t-end 20 -o full-output/\n"
+        "  drillrsm casestudy --quick --stages fit,codegen,simulate,report -o quick-output/ "
+        "--force\n"
+        "  drillrsm casestudy --traces fsi/ --runs fsi/runs.csv -o my-study/\n"
+        "  drillrsm casestudy --source virtual --quick -o virtual-output/",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("-o", "--output", default=DEFAULT_OUTPUT, metavar="DIR",
                    help=f"output folder (default: {DEFAULT_OUTPUT}/); existing files are not "
@@ -76,6 +85,7 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="comma-separated stages to run, each reading the previous stages' "
                    f"files in DIR (default: all: {','.join(STAGES)})")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    add_progress(p)
     p.set_defaults(func=run)
     return p
 
@@ -89,8 +99,6 @@ def run(args: argparse.Namespace) -> int:
     stages = [s.strip() for s in args.stages.split(",") if s.strip()]
     if out.exists() and any(out.iterdir()) and not args.force and stages == list(STAGES):
         raise RsmError(f"{out} is not empty; pass --force to overwrite it or -o another folder")
-    if args.t_end is not None and args.t_end <= 0:
-        raise RsmError(f"--t-end {args.t_end}: give a positive simulated time in seconds")
     from drillstring.casestudy.cfd_source import default_source
 
     source = args.source or default_source()
@@ -103,7 +111,8 @@ def run(args: argparse.Namespace) -> int:
     settings = Settings.make(
         out, quick=args.quick, rpm=args.rpm, t_end=args.t_end,
         seed=DEFAULT_SEED if args.seed is None else args.seed,
-        traces=args.traces, runs=args.runs, force=args.force, progress=True, source=source,
+        traces=args.traces, runs=args.runs, force=args.force, progress=show_progress(args),
+        source=source,
     )
     report = run_casestudy(settings, stages)
     print(f"case study written to {out}/ (report: {report})")

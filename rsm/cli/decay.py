@@ -8,6 +8,8 @@ import json
 import sys
 from pathlib import Path
 
+from rsm.cli.options import add_progress, show_progress
+
 EPILOG = """\
 zeta is a FRACTION (0.02 = 2 % of critical damping); f_n in Hz.
 
@@ -62,11 +64,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print the table as JSON records")
     p.add_argument("--resume", action="store_true",
                    help="continue an interrupted batch: skip traces already in the journal "
-                   "(a trace whose file or options changed is analysed again)")
-    p.add_argument("--force", action="store_true", help="replace an existing output file")
+                   "OUTPUT.jsonl (a trace whose file or options changed is analysed again); "
+                   "an OUTPUT without that journal is never replaced by --resume")
+    p.add_argument("--force", action="store_true",
+                   help="replace an existing output file, discard its journal and redraw "
+                   "existing plots (without it, all three are kept)")
     p.add_argument("-j", "--jobs", type=int, default=1,
                    help="worker processes (default 1; 2 on a 2-core machine is fastest)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress(p)
     p.set_defaults(func=run)
 
 
@@ -100,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     table = batch(
         expand(args.traces), method=args.method, output=args.output, runs=args.runs,
         match=args.match, run_column=args.run_column, resume=args.resume, force=args.force,
-        plots=args.plots, progress=not args.no_progress and sys.stderr.isatty(),
+        plots=args.plots, progress=show_progress(args),
         read_options=read_options, jobs=args.jobs, analyze_options=analyze_options,
     )
     if args.json:

@@ -5,6 +5,8 @@
 writes ``runs.csv`` (std_order, run_order, block, one column per factor in
 actual units) and ``runs.design.json`` beside it, refusing to overwrite either
 without ``--force``, and prints a summary (kind, runs, alpha, the paths).
+``--evaluate MODEL`` adds the design evaluation (aliases, VIF, FDS, power at
+signal/noise 2) and ``--fds-plot fds.png`` its FDS graph.
 """
 
 from __future__ import annotations
@@ -29,13 +31,33 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="design an experiment (BBD, CCD, factorial, optimal) and write its run sheet",
         description="Build an experimental design in real units and write its run sheet "
         "(CSV) plus <stem>.design.json beside it. Choose the KIND, then see KIND --help.",
+        epilog=_examples("bbd", "ccd", "factorial", "optimal"),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     kinds = parser.add_subparsers(dest="kind", metavar="KIND", required=True)
     for name, text in KINDS.items():
         common = _common_options(FACTOR_HELP + _FACTOR_NOTE.get(name, ""))
-        sub = kinds.add_parser(name, parents=[common], help=text, description=f"Build a {text}.")
+        sub = kinds.add_parser(name, parents=[common], help=text, description=f"Build a {text}.",
+                               epilog=_examples(name),
+                               formatter_class=argparse.RawDescriptionHelpFormatter)
         _KIND_OPTIONS[name](sub)
         sub.set_defaults(func=run)
+
+
+EXAMPLES = {
+    "bbd": "drillrsm design bbd --factor tau:0:10:Pa --factor kappa:0.5:1.5:Pa*s^n "
+           "--factor v:0.5:1:m/s -o runs.csv",
+    "ccd": "drillrsm design ccd --face faced --factor dmin:30:40:mm --factor tau:0:10:Pa "
+           "--seed 1 -o runs.csv --evaluate quadratic",
+    "factorial": "drillrsm design factorial --fraction V --factor A:0:1 --factor B:0:1 "
+                 "--factor C:0:1 --factor D:0:1 --factor E:0:1 -o runs.csv",
+    "optimal": "drillrsm design optimal --augment runs.design.json --model cubic --runs 50 "
+               "-o augmented.csv",
+}
+
+
+def _examples(*kinds: str) -> str:
+    return "examples:\n" + "\n".join(f"  {EXAMPLES[k]}" for k in kinds)
 
 
 FACTOR_HELP = ("a factor with its low/high (coded -1/+1) levels and unit, e.g. tau:0:10:Pa; "
@@ -57,8 +79,14 @@ def _common_options(factor_help: str) -> argparse.ArgumentParser:
     p.add_argument("--no-randomize", dest="randomize", action="store_false",
                    help="keep the standard order as run order")
     p.add_argument("--evaluate", metavar="MODEL", default=None,
-                   help="also print the design evaluation (aliases, VIF, efficiencies, FDS) "
-                   "for a model: linear, 2fi, quadratic, cubic or comma-separated term labels")
+                   help="also print the design evaluation (aliases, VIF, efficiencies, FDS, "
+                   "power of each term) for a model: linear, 2fi, quadratic, cubic or "
+                   "comma-separated term labels")
+    p.add_argument("--signal-noise", type=float, default=2.0, metavar="S",
+                   help="effect size in sigma units for the power of --evaluate (default 2, "
+                   "Design-Expert's)")
+    p.add_argument("--fds-plot", metavar="fds.png", default=None,
+                   help="with --evaluate: write the fraction-of-design-space graph (PNG)")
     return p
 
 
@@ -129,14 +157,6 @@ _KIND_OPTIONS = {
 }
 
 
-def _model_arg(text: str):
-    from rsm.terms import MODEL_ORDERS
-
-    if text.strip().lower() in MODEL_ORDERS:
-        return text.strip()
-    return [t.strip() for t in text.split(",") if t.strip()]
-
-
 def _ccd_center(text: str | None):
     from rsm.errors import RsmError
 
@@ -189,7 +209,7 @@ def build_design(args: argparse.Namespace) -> rsm.Design:
         except (OSError, ValueError) as exc:
             raise rsm.RsmError(f"--candidates {args.candidates}: cannot read it ({exc})") from exc
     return rsm.optimal_design(
-        factors, _model_arg(args.model), args.runs, criterion=args.criterion, augment=augment,
+        factors, args.model, args.runs, criterion=args.criterion, augment=augment,
         candidates=candidates, grid=args.grid, starts=args.starts, **common,
     )
 
@@ -203,6 +223,16 @@ def run(args: argparse.Namespace) -> int:
         print(line)
     print(f"run sheet: {csv_path}")
     print(f"design file: {json_path}")
+    if args.fds_plot and not args.evaluate:
+        raise rsm.RsmError("--fds-plot needs --evaluate MODEL (the model the FDS is for)")
     if args.evaluate:
-        print(rsm.evaluate(design, _model_arg(args.evaluate)))
+        evaluation = rsm.evaluate(design, args.evaluate,
+                                  signal_noise=args.signal_noise)
+        print(evaluation)
+        if args.fds_plot:
+            from rsm.design.plots import fds_plot
+            from rsm.fileio import write_figure
+
+            write_figure(fds_plot(evaluation), args.fds_plot, force=args.force, dpi=200)
+            print(f"FDS graph: {args.fds_plot}")
     return 0

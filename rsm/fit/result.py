@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -22,6 +23,8 @@ import scipy.special
 
 from rsm.errors import RsmError
 from rsm.factors import to_coded
+from rsm.fit import canonical as canon
+from rsm.fit.confirm import Confirmation, confirm
 from rsm.fit.diagnostics import run_diagnostics
 from rsm.fit.inputs import FitData
 from rsm.fit.modelspace import ModelSpace
@@ -291,6 +294,7 @@ class FitResult:
         0      76.302  75.501  77.104
         """
         point = self.model.predict(frame)
+        warn_outside(self.fitted_box(), self.model.frame_to_array(frame))
         if interval is None:
             return point
         if interval not in ("confidence", "prediction"):
@@ -307,6 +311,56 @@ class FitResult:
         a, b = self.model.transform.inverse(lin - half), self.model.transform.inverse(lin + half)
         return pd.DataFrame({"prediction": point, "lower": np.minimum(a, b),
                              "upper": np.maximum(a, b)})
+
+    # ------------------------------------------------- surface analysis (rsm.fit.canonical)
+    def design_region(self) -> tuple[np.ndarray, np.ndarray]:
+        """Coded box the runs span (per factor min/max; ±1 for a loaded model)."""
+        k = len(self.model.factors)
+        if self._data is None:
+            return np.full(k, -1.0), np.full(k, 1.0)
+        coded = self._data.coded
+        return np.minimum(coded.min(axis=0), -1.0), np.maximum(coded.max(axis=0), 1.0)
+
+    def canonical(self, threshold: float | None = None) -> canon.CanonicalAnalysis:
+        """Canonical analysis of a second-order fit (:func:`rsm.fit.canonical.canonical`)."""
+        return canon.canonical(self.model, self.design_region(), threshold)
+
+    def ridge(self, dist: Sequence[float] | None = None,
+              descent: bool = False) -> canon.SurfacePath:
+        """Ridge analysis of a second-order fit: the best point on spheres of radius ``dist``."""
+        if not canon.surface_parts(self.model)[2].any():
+            raise RsmError("ridge analysis needs a second-order fit (squares or interactions); "
+                           "use steepest() for a first-order fit")
+        return canon.ridge_path(self.model, dist, descent)
+
+    def steepest(self, dist: Sequence[float] | None = None,
+                 descent: bool = False) -> canon.SurfacePath:
+        """Path of steepest ascent (descent): straight for a first-order fit, ridge analysis
+        for a second-order one (as R rsm's ``steepest``)."""
+        return canon.ridge_path(self.model, dist, descent)
+
+    def confirm(self, point: Mapping[str, float], n: int = 1, level: float = 0.95,
+                proportion: float = 0.99, confidence: float | None = None,
+                observed: Sequence[float] | None = None,
+                method: str = "wallis") -> Confirmation:
+        """Prediction interval for the mean of ``n`` confirmation runs and a tolerance interval
+        (:func:`rsm.fit.confirm.confirm`)."""
+        return confirm(self.model, point, n=n, level=level, proportion=proportion,
+                       confidence=confidence, observed=observed, method=method)
+
+    def fitted_box(self) -> dict[str, tuple[float, float]]:
+        """Per factor, the range the model was fitted over (actual units).
+
+        The coded −1..+1 box (low..high), widened to the runs (a CCD's axial
+        points; a saved model keeps their range as ``statistics["fitted_range"]``);
+        predicting outside it is extrapolation.
+        """
+        box = {f.name: (f.low, f.high) for f in self.model.factors}
+        runs = self.model.statistics.get("fitted_range", {})
+        for name, (lo, hi) in box.items():
+            r_lo, r_hi = runs.get(name, (lo, hi))
+            box[name] = (min(lo, float(r_lo)), max(hi, float(r_hi)))
+        return box
 
     # ------------------------------------------------------------- needs the data
     def _require_data(self, what: str) -> FitData:
@@ -365,7 +419,34 @@ class FitResult:
         return format_result(self)
 
 
-def _num(v) -> str:
+def warn_outside(box: Mapping[str, tuple[float, float]], x: np.ndarray) -> None:
+    """Warn (UserWarning) when a point of ``x`` (columns in ``box`` order) lies outside ``box``.
+
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     warn_outside({"tau": (0.0, 10.0)}, np.array([[5.0], [12.0]]))
+    >>> str(w[0].message).split(": ")[1]
+    'tau = 12 (range 0 to 10)'
+    """
+    lo, hi = (np.array([b[i] for b in box.values()]) for i in (0, 1))
+    span = np.maximum(hi - lo, 1e-300)
+    outside = (x < lo - 1e-9 * span) | (x > hi + 1e-9 * span)
+    rows = np.flatnonzero(outside.any(axis=1))
+    if rows.size:
+        first = x[rows[0]]
+        where = ", ".join(f"{n} = {first[j]:g} (range {lo[j]:g} to {hi[j]:g})"
+                          for j, n in enumerate(box) if outside[rows[0], j])
+        warnings.warn(f"{rows.size} of {len(x)} prediction point(s) lie outside the fitted "
+                      f"range (extrapolation): {where}", UserWarning, stacklevel=3)
+
+
+def format_number(v) -> str:
+    """A table number as Design-Expert prints it: 6 significant digits, tiny ones in e-notation.
+
+    >>> format_number(28.24779), format_number(3), format_number(None), format_number(2.5e-6)
+    ('28.2478', '3', '', '2.5000e-06')
+    """
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return ""
     if isinstance(v, int | np.integer):
@@ -373,10 +454,38 @@ def _num(v) -> str:
     return f"{v:.6g}" if abs(v) >= 1e-4 or v == 0 else f"{v:.4e}"
 
 
-def _pval(p) -> str:
+def format_p(p) -> str:
+    """A p-value as Design-Expert prints it: 4 decimals, ``< 0.0001`` below that.
+
+    >>> format_p(1.2e-9), format_p(0.10221), format_p(float("nan"))
+    ('< 0.0001', '0.1022', '')
+    """
     if p is None or math.isnan(p):
         return ""
     return "< 0.0001" if p < 1e-4 else f"{p:.4f}"
+
+
+#: Column headers of :func:`anova_display`, Design-Expert's.
+ANOVA_HEADERS = {"SS": "Sum of Squares", "df": "df", "MS": "Mean Square", "F": "F-value",
+                 "p": "p-value", "note": ""}
+
+
+def anova_display(anova: pd.DataFrame) -> pd.DataFrame:
+    """The ANOVA as the strings Design-Expert shows, with its notes.
+
+    The Model row says "significant" or "not significant" (p < 0.05); Lack of
+    Fit keeps its own note (Design-Expert warns at p < 0.10); term notes
+    (e.g. "hierarchy") stay.
+    """
+    rows = {}
+    for src, row in anova.iterrows():
+        note = row.get("note", "") or ""
+        if src == "Model" and not math.isnan(row["p"]):
+            note = "significant" if row["p"] < 0.05 else "not significant"
+        df = row["df"]
+        rows[src] = [format_number(row["SS"]), "" if df != df else str(int(df)),
+                     format_number(row["MS"]), format_number(row["F"]), format_p(row["p"]), note]
+    return pd.DataFrame.from_dict(rows, orient="index", columns=list(ANOVA_HEADERS.values()))
 
 
 def format_anova(anova: pd.DataFrame, title: str) -> str:
@@ -385,14 +494,17 @@ def format_anova(anova: pd.DataFrame, title: str) -> str:
                     f"{'F-value':>12}{'p-value':>11}  "]
     nested = {"Lack of Fit", "Pure Error"}
     top = {"Block", "Model", "Residual", "Cor Total"}
-    for src, row in anova.iterrows():
+    for src, (ss, df, ms, f, p, note) in anova_display(anova).iterrows():
         name = f"  {src}" if src in nested or src not in top else str(src)
-        note = row.get("note", "") or ""
-        if src == "Model" and not math.isnan(row["p"]):
-            note = "significant" if row["p"] < 0.05 else "not significant"
-        lines.append(f"{name:<22}{_num(row['SS']):>16}{int(row['df']):>5}{_num(row['MS']):>14}"
-                     f"{_num(row['F']):>12}{_pval(row['p']):>11}  {note}".rstrip())
+        lines.append(f"{name:<22}{ss:>16}{df:>5}{ms:>14}{f:>12}{p:>11}  {note}".rstrip())
     return "\n".join(lines)
+
+
+def stats_display(stats: Mapping) -> pd.DataFrame:
+    """Design-Expert's "Fit Statistics" as a two-column table of labels and printed values."""
+    return pd.DataFrame(
+        {"value": {label: "undefined" if stats.get(key) is None else format_number(stats[key])
+                   for key, label in STAT_LABELS}})
 
 
 def format_stats(stats: Mapping) -> str:
@@ -400,9 +512,7 @@ def format_stats(stats: Mapping) -> str:
     if not stats:
         return ""
     lines = ["Fit Statistics"]
-    for key, label in STAT_LABELS:
-        v = stats.get(key)
-        lines.append(f"  {label:<16}{'undefined' if v is None else _num(v):>14}")
+    lines += [f"  {label:<16}{value:>14}" for label, value in stats_display(stats)["value"].items()]
     if stats.get("note"):
         lines.append(f"  Note: {stats['note']}")
     return "\n".join(lines)
@@ -431,6 +541,7 @@ def format_result(result: FitResult) -> str:
     if result.hierarchy_terms:
         parts.append(f"Terms kept for hierarchy: {', '.join(result.hierarchy_terms)}")
     parts.append(format_stats(result.stats))
+    parts.append(canon.summary_text(result.model, result.design_region()))
     if m.coefficients_coded is not None:
         parts.append("Final equation in terms of coded factors:\n" + result.equation(coded=True))
     parts.append("Final equation in terms of actual factors:\n" + result.equation(coded=False))
