@@ -13,24 +13,25 @@ Examples
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 EPILOG = """\
-Needs OpenFOAM v1912 for `run` (Debian: apt-get install -y openfoam); `cases`, `status` and
-`collect` need only Python. Factors in the run sheet: dmin mm, tau Pa, kappa Pa*s^n,
-rho kg/m^3, v m/s. zeta is a FRACTION (zeta_percent beside it), f_n in Hz.
+Needs OpenFOAM v1912 for `run` (Debian: apt-get install -y openfoam); `cases`, `status`,
+`collect` and `export` need only Python. Factors in the run sheet: dmin mm, tau Pa,
+kappa Pa*s^n, rho kg/m^3, v m/s. zeta is a FRACTION (zeta_percent beside it), f_n in Hz.
+`run` is resumable: run it again after a kill; `collect` writes campaign/responses.csv;
+`export` keeps the traces and records only (small, to ship).
 
 examples:
   drillrsm cfd cases datasets/virtual_fsi/design.csv -o campaign/
   drillrsm cfd cases runs.csv -o campaign/ --method free-decay --numerics periods=5 --force
-  nice -n 5 drillrsm cfd run campaign/ --jobs 2        # resumable: run it again after a kill
+  drillrsm cfd run campaign/ --jobs 2
   drillrsm cfd run campaign/ --scheduler tcp://10.0.0.5:8786
   drillrsm cfd status campaign/
-  drillrsm cfd collect campaign/                       # -> campaign/responses.csv
-  drillrsm cfd export campaign/ shipped/ --force        # traces + records, small
-  python -m drillstring.cfd.campaign --jobs 2           # regenerate datasets/openfoam_campaign
-  drillrsm decay campaign/cases --runs campaign/runs.csv --match 'run(\\d+)'  # free decay
+  drillrsm cfd collect campaign/
+  drillrsm cfd export campaign/ shipped/ --force
+  drillrsm decay campaign/cases --runs campaign/runs.csv --match 'run(\\d+)'
+  python -m drillstring.cfd.campaign --jobs 2
 """
 
 
@@ -45,6 +46,7 @@ def parse_numerics(text: str) -> tuple[str, str]:
 def register(subparsers) -> argparse.ArgumentParser:
     """Add the ``cfd`` parser (subcommands cases, run, status, collect)."""
     from drillstring.cfd.case import METHODS, Numerics
+    from rsm.cli.options import add_progress
 
     p = subparsers.add_parser(
         "cfd", help="OpenFOAM campaigns: one case per run, run on Dask, collect zeta and f_n",
@@ -72,6 +74,7 @@ def register(subparsers) -> argparse.ArgumentParser:
                    + ", ".join(f.name for f in Numerics.__dataclass_fields__.values()))
     c.add_argument("--run-column", help="run sheet column holding the run id")
     c.add_argument("--force", action="store_true", help="replace an existing campaign folder")
+    add_progress(c)
     c.add_argument("--update", action="store_true",
                    help="in an existing campaign (same run sheet, method and numerics) rewrite "
                    "only the cases that are not done; done cases keep their results")
@@ -95,20 +98,23 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="run only this case (e.g. run007); repeatable")
     r.add_argument("--no-collect", action="store_true",
                    help="do not write responses.csv at the end")
-    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress(r)
     r.set_defaults(func=run_run)
 
-    s = sub.add_parser("status", help="table of done / failed / pending cases and wall times")
+    s = sub.add_parser("status", help="table of done / failed / pending cases and wall times",
+                       epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     s.add_argument("campaign", type=Path, metavar="DIR")
     s.add_argument("--failed", action="store_true", help="list only the failed cases")
     s.set_defaults(func=run_status)
 
-    k = sub.add_parser("collect", help="responses table of the done cases -> responses.csv")
+    k = sub.add_parser("collect", help="responses table of the done cases -> responses.csv",
+                       epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     k.add_argument("campaign", type=Path, metavar="DIR")
     k.set_defaults(func=run_collect)
 
     e = sub.add_parser("export", help="copy the traces, case records and statuses (and one "
-                       "case's dictionaries) into a folder to ship, e.g. under datasets/")
+                       "case's dictionaries) into a folder to ship, e.g. under datasets/",
+                       epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     e.add_argument("campaign", type=Path, metavar="DIR")
     e.add_argument("target", type=Path, metavar="TARGET")
     e.add_argument("--representative", metavar="CASE",
@@ -120,10 +126,11 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 def run_cases(args: argparse.Namespace) -> int:
     from drillstring.cfd.campaign import write_cases
+    from rsm.cli.options import show_progress
 
     out = write_cases(args.runs, args.output, method=args.method,
                       numerics=dict(args.numerics), force=args.force, update=args.update,
-                      run_column=args.run_column, progress=sys.stderr.isatty())
+                      run_column=args.run_column, progress=show_progress(args))
     n = sum(1 for _ in (out / "cases").iterdir())
     print(f"drillrsm cfd: wrote {n} {args.method} case(s) to {out}/cases; run them with "
           f"`drillrsm cfd run {out}`")
@@ -132,6 +139,7 @@ def run_cases(args: argparse.Namespace) -> int:
 
 def run_run(args: argparse.Namespace) -> int:
     from drillstring.cfd.campaign import collect, run_campaign
+    from rsm.cli.options import show_progress
 
     if args.jobs is not None and args.jobs < 1:
         from drillstring.errors import SimulationError
@@ -139,7 +147,7 @@ def run_run(args: argparse.Namespace) -> int:
         raise SimulationError(f"--jobs {args.jobs}: give at least 1 worker")
     summary = run_campaign(args.campaign, jobs=args.jobs, scheduler=args.scheduler,
                            retry_failed=args.retry_failed, timeout_s=args.timeout,
-                           progress=not args.no_progress, cases=args.case)
+                           progress=show_progress(args), cases=args.case)
     print(f"drillrsm cfd: {args.campaign}: {summary}")
     if not args.no_collect:
         table = collect(args.campaign)
