@@ -13,8 +13,8 @@ from rsm.lazy import lazy_getattr
 
 _LAZY = {
     "StringConfig": "drillstring.config",
-    "SimulationResult": "drillstring.outputs",
-    "load_result": "drillstring.outputs",
+    "SimulationResult": "drillstring.result",
+    "load_result": "drillstring.result",
 }
 _SUBMODULES = ("presets", "config", "fluid", "casestudy")
 
@@ -26,6 +26,5 @@ __getattr__ = lazy_getattr("drillstring", globals(), _LAZY, _SUBMODULES)
 # Eager, so that `drillstring.sweep` is the function even after a submodule such as
 # `drillstring.sweep.store` is imported (importing a submodule binds the package here).
 # The package's own import is light: pandas, Dask and the simulator load when a sweep runs.
-# Likewise `simulate`: the module drillstring.simulate shares the function's name.
-from drillstring.simulate import simulate  # noqa: E402, F401
+from drillstring.run import simulate  # noqa: E402, F401
 from drillstring.sweep import sweep  # noqa: E402, F401

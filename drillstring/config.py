@@ -53,7 +53,7 @@ def _check(section: str, obj: Any, name: str, unit: str, low: float = 0.0,
 
 
 #: Allowed values of the string-valued fields, in the kernel's code order
-#: (:mod:`drillstring.kernel.layout`: a choice's code is its index here).
+#: (:mod:`drillstring.layout`: a choice's code is its index here).
 CHOICES = {
     ("contact", "law"): ("componentwise", "radial"),
     ("contact", "clearance"): ("pipe", "upset"),

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from drillstring.outputs import SimulationResult
+    from drillstring.result import SimulationResult
 
 
 class SimulationError(RuntimeError):

@@ -45,7 +45,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from drillstring.errors import SimulationError
-from drillstring.kernel.layout import (
+from drillstring.layout import (
     M_K,
     M_LAM,
     M_OUT,

@@ -62,21 +62,13 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
 
+from drillstring import layout as L
 from drillstring.errors import SimulationError
-from drillstring.kernel.banded import band_jacobian, band_lu, band_solve, band_storage
-from drillstring.kernel.contact import contact_interval, contact_start
-from drillstring.kernel.layout import (
-    AUX_CONTACTS,
-    MODEL_AUX,
-    MODEL_WK,
-    P_BOTTOM_FRAME,
-    P_PULSE_ELEM,
-    P_PULSE_T0,
-    P_PULSE_T1,
-)
+from drillstring.kernel.banded import band_jacobian
+from drillstring.kernel.contact import contact_start
 from drillstring.kernel.rhs import rhs
+from drillstring.kernel.rosw import RUNAWAY_LIMIT, rosw_chunk
 
 METHODS = ("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense")
 #: Default step (s) of the fixed-step fast scheme.
@@ -130,264 +122,6 @@ def transformed_tableau(alpha, gamma_ij, gamma: float, b, bhat) -> tuple:
 
 ROS34PW2 = transformed_tableau(_ALPHA, _GAMMA_IJ, _GAMMA, _B, _BHAT)
 
-# integrator state vector ``st``
-(ST_T, ST_H, ST_HW, ST_AGE, ST_STEPS, ST_REJECT, ST_JAC, ST_LU, ST_RHS, ST_STATUS, ST_BAD,
- ST_NEED_JAC, ST_FAILS, ST_PSI_J, ST_PIVOTED, ST_CONTACTS, ST_CONTACT_JAC, ST_SUB_END,
- ST_EVENTS) = range(19)
-N_ST = 19
-OK, NON_FINITE, STEP_COLLAPSE, SINGULAR, RUNAWAY = 0, 1, 2, 3, 4
-#: Displacement (m) of any centre of mass that counts as a runaway (energy growth).
-RUNAWAY_LIMIT = 1.0
-# buffer rows
-_K0, _Y, _F, _YN, _YT, _FT, _F1 = 0, 4, 5, 6, 7, 8, 9
-N_BUF = 10
-
-
-@njit(cache=True, error_model="numpy")
-def _first_non_finite(a, b) -> int:
-    """First index where ``a`` or ``b`` is NaN/Inf, −1 if none."""
-    for i in range(a.shape[0]):
-        if not (math.isfinite(a[i]) and math.isfinite(b[i])):
-            return i
-    return -1
-
-
-@njit(cache=True, error_model="numpy")
-def _runaway(lay, y) -> int:
-    n = lay[0]
-    for i in range(n):
-        eo = lay[5 + i]
-        for c in range(3):
-            if abs(y[eo + 6 + c]) > RUNAWAY_LIMIT:
-                return eo + 6 + c
-    return -1
-
-
-@njit(cache=True, error_model="numpy")
-def _rotate(x, pairs, c: float, s: float) -> None:
-    for k in range(pairs.shape[0]):
-        i, j = pairs[k, 0], pairs[k, 1]
-        xi, xj = x[i], x[j]
-        x[i] = c * xi - s * xj
-        x[j] = s * xi + c * xj
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _fixed_step(t: float, t_stop: float, fixed_h: float, sub_end: float, substeps: int,
-                fine, refine: int) -> float:
-    """The fast scheme's next step from ``t``: a part of a split contact step (until
-    ``sub_end`` when it is ≥ 0), h/refine in a start-up or pulse window
-    (:func:`fine_windows`), else h; clipped to ``t_stop``, and snapped to the end of a
-    split or window instead of leaving a sliver.
-    """
-    if sub_end >= 0.0:
-        hstep = min(fixed_h / substeps, sub_end - t)
-        return sub_end - t if sub_end - t - hstep < 1e-6 * hstep else hstep
-    for w in range(fine.shape[0]):
-        if fine[w, 0] - 1e-9 * fixed_h <= t < fine[w, 1] - 1e-9 * fixed_h:
-            hstep = min(fixed_h / refine, fine[w, 1] - t, t_stop - t)
-            return fine[w, 1] - t if fine[w, 1] - t - hstep < 1e-6 * hstep else hstep
-    return min(fixed_h, t_stop - t)
-
-
-@njit(cache=True, error_model="numpy")
-def rosw_chunk(model, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax, fixed_h,
-               jac_every, kl, ku, jb, lu, buf, breaks, st, a_t, c_t, m_t, e_t, c,
-               gamma, facmax, rej_jac, pairs, spin, substeps, fine, refine, pen0, mag0,
-               contacts):
-    """Advance (t, y, f0) to ``t_stop``; write outputs with t_out[k] <= t; return next k.
-
-    ``contacts[k]`` accumulates the contact totals (:func:`contact_interval`) of the
-    steps that end in the output interval (t_out[k−1], t_out[k]].
-    """
-    n = y.shape[0]
-    ns = a_t.shape[0]
-    empty = np.zeros(0)
-    t = st[ST_T]
-    h = st[ST_H]
-    nout = t_out.shape[0]
-    adaptive = fixed_h <= 0.0
-    while t_stop - t > 1e-12 * max(1.0, abs(t)) and st[ST_STATUS] == OK:
-        sub_end = st[ST_SUB_END]
-        in_sub = not adaptive and sub_end - t > 1e-9 * fixed_h
-        if adaptive:
-            hstep = min(h, hmax, t_stop - t)
-        else:
-            hstep = _fixed_step(t, t_stop, fixed_h, sub_end if in_sub else -1.0, substeps,
-                                fine, refine)
-        for bp in breaks:
-            if t + 1e-12 * max(1.0, abs(t)) < bp < t + hstep * (1.0 + 1e-12):
-                hstep = bp - t
-        if st[ST_NEED_JAC] != 0.0:
-            st[ST_RHS] += band_jacobian(t, y, f0, model, kl, ku, jb, buf[_YT], buf[_FT], empty)
-            st[ST_JAC] += 1
-            st[ST_AGE] = 0
-            st[ST_NEED_JAC] = 0.0
-            st[ST_HW] = 0.0
-            st[ST_PSI_J] = y[spin]
-        ratio = st[ST_HW] / hstep
-        if ratio < 0.8 or ratio > 1.25:
-            how = band_lu(jb, gamma * hstep, lu, buf[_YT])
-            if how < 0:
-                st[ST_STATUS] = SINGULAR
-                break
-            st[ST_PIVOTED] += how
-            st[ST_HW] = hstep
-            st[ST_LU] += 1
-        # the Jacobian of a string spun by Δψ since it was formed, by rotational symmetry
-        # about the well axis: T = S·J·Sᵀ, so W⁻¹ = S·W_J⁻¹·Sᵀ (no refactorization)
-        rot_c = math.cos(y[spin] - st[ST_PSI_J])
-        rot_s = math.sin(y[spin] - st[ST_PSI_J])
-        # transformed stages u = Γ·k (Hairer & Wanner IV.7): no products with T needed.
-        # One fused pass per stage over the state (the buffer rows may alias as far as
-        # the compiler knows, so separate passes do not vectorise and cost a load and a
-        # store each).
-        gh = gamma * hstep
-        event = False
-        for s in range(ns):
-            ys, fs, us = buf[_Y], buf[_F], buf[_K0 + s]
-            if s == 0:
-                for i in range(n):
-                    us[i] = gh * f0[i]
-            else:
-                for i in range(n):
-                    yi = y[i]
-                    ui = 0.0
-                    for j in range(s):
-                        uj = buf[_K0 + j, i]
-                        yi += a_t[s, j] * uj
-                        ui -= c_t[s, j] * uj
-                    ys[i] = yi
-                    us[i] = ui
-                rhs(t + c[s] * hstep, ys, fs, model, empty)
-                st[ST_RHS] += 1
-                if model[MODEL_AUX][AUX_CONTACTS, 0] != st[ST_CONTACTS]:
-                    event = True
-                for i in range(n):
-                    us[i] = gamma * (hstep * fs[i] + us[i])
-            _rotate(us, pairs, rot_c, -rot_s)
-            band_solve(lu, us)
-            _rotate(us, pairs, rot_c, rot_s)
-        yn = buf[_YN]
-        en = 0.0
-        for i in range(n):
-            yi = y[i]
-            ei = 0.0
-            for s in range(ns):
-                ui = buf[_K0 + s, i]
-                yi += m_t[s] * ui
-                ei += e_t[s] * ui
-            yn[i] = yi
-            if adaptive:
-                en += (ei / (atol + rtol * max(abs(y[i]), abs(yi)))) ** 2
-        if adaptive:
-            en = math.sqrt(en / n)
-            if not math.isfinite(en):
-                en = 1.0e10
-        if adaptive and en > 1.0:
-            st[ST_REJECT] += 1
-            h = hstep * max(0.2, 0.9 * en ** (-1.0 / 3.0))
-            st[ST_FAILS] += 1
-            if st[ST_AGE] > 0 and st[ST_FAILS] >= rej_jac:
-                st[ST_NEED_JAC] = 1.0
-            if h < 1e-12 * max(1.0, abs(t)):
-                st[ST_STATUS] = STEP_COLLAPSE
-            continue
-        f1 = buf[_F1]
-        rhs(t + hstep, yn, f1, model, empty)
-        st[ST_RHS] += 1
-        bad = _first_non_finite(f1, yn)
-        if bad >= 0:
-            if adaptive and hstep > 1e-10:
-                st[ST_REJECT] += 1
-                h = 0.25 * hstep
-                st[ST_NEED_JAC] = 1.0
-                continue
-            st[ST_STATUS] = NON_FINITE
-            st[ST_BAD] = bad
-            break
-        if model[MODEL_AUX][AUX_CONTACTS, 0] != st[ST_CONTACTS]:
-            event = True
-        if event and not (adaptive or in_sub) and substeps > 1:
-            # a contact opened or closed within the step: redo it in ``substeps`` parts
-            st[ST_SUB_END] = t + hstep
-            st[ST_EVENTS] += 1
-            continue
-        tn = t + hstep
-        if in_sub and abs(tn - sub_end) <= 1e-9 * fixed_h:
-            tn = sub_end
-        for w in range(fine.shape[0]):
-            if abs(tn - fine[w, 1]) <= 1e-9 * fixed_h:
-                tn = fine[w, 1]
-        for bp in breaks:
-            if abs(tn - bp) <= 1e-12 * max(1.0, abs(bp)):
-                tn = bp
-        while k_out < nout and t_out[k_out] <= tn * (1.0 + 1e-14) + 1e-14:
-            th = (t_out[k_out] - t) / hstep
-            h00 = (1.0 + 2.0 * th) * (1.0 - th) ** 2
-            h10 = th * (1.0 - th) ** 2
-            h01 = th * th * (3.0 - 2.0 * th)
-            h11 = th * th * (th - 1.0)
-            for i in range(n):
-                y_out[k_out, i] = (h00 * y[i] + h10 * hstep * f0[i] + h01 * yn[i]
-                                   + h11 * hstep * f1[i])
-            k_out += 1
-        kc = k_out if k_out < nout and t_out[k_out - 1] < tn * (1.0 - 1e-14) - 1e-14 \
-            else k_out - 1
-        contact_interval(model[MODEL_WK], pen0, mag0, tn - t, contacts[kc])
-        t = tn
-        for i in range(n):
-            y[i] = yn[i]
-            f0[i] = f1[i]
-        st[ST_STEPS] += 1
-        st[ST_AGE] += 1
-        bad = _runaway(model[1], y)
-        if bad >= 0:
-            st[ST_STATUS] = RUNAWAY
-            st[ST_BAD] = bad
-            break
-        if st[ST_AGE] >= jac_every:
-            st[ST_NEED_JAC] = 1.0
-        # a contact that opens or closes changes the Jacobian by the wall stiffness
-        signature = model[MODEL_AUX][AUX_CONTACTS, 0]
-        if signature != st[ST_CONTACTS]:
-            st[ST_CONTACTS] = signature
-            if st[ST_NEED_JAC] == 0.0:
-                st[ST_NEED_JAC] = 1.0
-                st[ST_CONTACT_JAC] += 1
-        if adaptive:
-            top = 1.0 if st[ST_FAILS] > 0 else facmax
-            fac = top if en == 0.0 else min(top, max(0.2, 0.9 * en ** (-1.0 / 3.0)))
-            st[ST_FAILS] = 0
-            # a step clipped to a breakpoint or chunk end must not shrink the next one
-            h = max(h, hstep * fac) if (hstep < h and fac >= 1.0) else hstep * fac
-    if st[ST_STATUS] == OK:
-        t = t_stop
-    st[ST_T] = t
-    st[ST_H] = h
-    return k_out
-
-
-@njit(cache=True, error_model="numpy")
-def signals_at(t_out, y_out, model, sig_out, contacts) -> None:
-    """Derived signals at every output sample.
-
-    With a non-empty ``contacts`` (samples × 4) the contact totals of each output interval
-    are also accumulated from the samples (for integrators whose steps are not seen).
-    """
-    n = y_out.shape[1]
-    dy = np.zeros(n)
-    wk = model[MODEL_WK]
-    pen0 = np.zeros(2 * wk.shape[0])
-    mag0 = np.zeros(2 * wk.shape[0])
-    for k in range(t_out.shape[0]):
-        rhs(t_out[k], y_out[k], dy, model, sig_out[k])
-        if contacts.shape[0] == 0:
-            continue
-        if k == 0:
-            contact_start(wk, pen0, mag0)
-        else:
-            contact_interval(wk, pen0, mag0, t_out[k] - t_out[k - 1], contacts[k])
 
 
 @dataclass
@@ -396,7 +130,8 @@ class Solution:
 
     ``contacts`` (rows like ``t``): the contact totals of the steps in each output interval
     (impulse N·s, time in contact s, onsets, peak N), None if the integrator did not
-    accumulate them (scipy's BDF: :func:`signals_at` does it from the samples).
+    accumulate them (scipy's BDF: :func:`drillstring.kernel.rosw.signals_at` does it from the
+    samples).
     """
 
     t: np.ndarray
@@ -424,17 +159,17 @@ def band_structure(km, rng_seed: int = 0) -> tuple[int, int]:
 def _measure_band(km, rng_seed: int) -> tuple[int, int]:
     n = km.n_states
     rng = np.random.default_rng(rng_seed)
-    empty = np.zeros(0)
+    data = km.data()
     kl = ku = 0
     for scale in (1e-3, 5e-2):
         y = rng.normal(0.0, scale, n)
         f0 = np.empty(n)
-        rhs(0.15, y, f0, km.arrays, empty)
+        rhs(0.15, y, f0, km.model, data)
         f1 = np.empty(n)
         for j in range(n):
             yp = y.copy()
             yp[j] += 1e-7 * max(abs(y[j]), 1e-2)
-            rhs(0.15, yp, f1, km.arrays, empty)
+            rhs(0.15, yp, f1, km.model, data)
             rows = np.flatnonzero(f1 != f0)
             if rows.size:
                 kl = max(kl, int(rows.max()) - j)
@@ -451,13 +186,13 @@ def fine_windows(km, h: float, t_end: float) -> np.ndarray:
     these windows at 1 ms by 0.2 %, for 150 more steps (2 %).
 
     >>> from drillstring import presets
-    >>> from drillstring.kernel.build import build_model
+    >>> from drillstring.build import build_model
     >>> fine_windows(build_model(presets.reference_2022(), 30.0), 0.004, 30.0).tolist()
     [[0.0, 0.1], [0.1, 0.2]]
     """
     rows = [(0.0, FAST_START_UP)]
-    if km.par[P_PULSE_ELEM] >= 0:
-        rows.append((km.par[P_PULSE_T0], km.par[P_PULSE_T1]))
+    if km.par[L.P_PULSE_ELEM] >= 0:
+        rows.append((km.par[L.P_PULSE_T0], km.par[L.P_PULSE_T1]))
     out = [(h * math.floor(a / h + 1e-9), min(t_end, h * math.ceil(b / h - 1e-9)))
            for a, b in rows if a < t_end]
     return np.array(out, dtype=float).reshape(-1, 2)
@@ -474,7 +209,7 @@ def rotation_pairs(km) -> np.ndarray:
     pairs = [(names.index(f"{prefix}_x"), names.index(f"{prefix}_y"))
              for prefix in (nm[:-2] for nm in names if nm.endswith("_x"))
              if prefix.startswith(("angle_e", "momentum_e", "displacement_e"))
-             or (prefix == "bottom_spring" and km.par[P_BOTTOM_FRAME] != 0.0)]
+             or (prefix == "bottom_spring" and km.par[L.P_BOTTOM_FRAME] != 0.0)]
     return np.array(pairs, dtype=np.int64).reshape(-1, 2)
 
 
@@ -526,27 +261,23 @@ def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
 
 def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, facmax,
           rej_jac, substeps, refine, tab=ROS34PW2) -> Solution:
-    n = km.n_states
     kl, ku = band_structure(km)
-    jb = np.zeros((n, kl + ku + 1))
-    lu = band_storage(n, kl, ku)
-    buf = np.zeros((N_BUF, n))
-    st = np.zeros(N_ST)
-    st[ST_H] = 1e-5 if fixed_h <= 0 else fixed_h
-    st[ST_NEED_JAC] = 1.0
-    f0 = np.empty(n)
-    rhs(0.0, y, f0, km.arrays, np.zeros(0))
-    st[ST_CONTACTS] = km.arrays[MODEL_AUX][AUX_CONTACTS, 0]
-    n_ends = 2 * km.arrays[MODEL_WK].shape[0]
-    pen0, mag0 = np.zeros(n_ends), np.zeros(n_ends)
-    contact_start(km.arrays[MODEL_WK], pen0, mag0)
-    contacts = np.zeros((t_out.size, 4))
-    y_out = np.empty((t_out.size, n))  # only the rows below k_out are returned
-    y_out[0] = y
-    k_out = 1
-    breaks = np.array(km.breakpoints, dtype=float)
+    data = km.data(n_out=t_out.size, kl=kl, ku=ku)
+    st = data.st
+    st[L.ST_H] = 1e-5 if fixed_h <= 0 else fixed_h
+    st[L.ST_NEED_JAC] = 1.0
+    data.y[:] = y
+    rhs(0.0, data.y, data.f, km.model, data)
+    st[L.ST_CONTACTS] = data.scratch[L.X_CONTACTS, 0]
+    contact_start(data.wk, data.contact_start[0], data.contact_start[1])
     fine = fine_windows(km, fixed_h, t_end) if fixed_h > 0.0 and refine > 1 else np.zeros((0, 2))
-    pairs = rotation_pairs(km)
+    stepper = L.Stepper(float(rtol), float(atol), float(hmax), float(fixed_h), int(jac_every),
+                        kl, ku, np.array(km.breakpoints, dtype=float), *tab, float(facmax),
+                        int(rej_jac), rotation_pairs(km),
+                        int(km.lay[L.LAY_EO]) + L.E_ANGLE + 2, substeps, fine, refine)
+    y_out = np.empty((t_out.size, km.n_states))  # only the rows below k_out are returned
+    y_out[0] = data.y
+    k_out = 1
     chunks = max(1, min(200, int(math.ceil(t_end / 0.1))))
     bar = None
     if progress:
@@ -560,35 +291,32 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
             if fixed_h > 0.0:
                 # chunk ends on the step grid: a clipped step would cost two refactorizations
                 t_stop = min(t_end, math.ceil(t_stop / fixed_h - 1e-9) * fixed_h)
-            k_out = rosw_chunk(km.arrays, y, f0, t_stop, t_out, y_out, k_out, rtol, atol, hmax,
-                               fixed_h, jac_every, kl, ku, jb, lu, buf, breaks,
-                               st, *tab, facmax, rej_jac, pairs,
-                               int(km.lay[5]) + 2, substeps, fine, refine, pen0, mag0,
-                               contacts)
+            k_out = rosw_chunk(km.model, data, stepper, t_stop, t_out, y_out, k_out)
             if bar is not None:
-                bar.update(st[ST_T] - bar.n)
-            status = int(st[ST_STATUS])
-            if status != OK:
+                bar.update(st[L.ST_T] - bar.n)
+            status = int(st[L.ST_STATUS])
+            if status != L.OK:
                 message = {
-                    NON_FINITE: _state_message(km, int(st[ST_BAD]), st[ST_T],
-                                               "non-finite value (NaN/Inf)"),
-                    STEP_COLLAPSE: f"step size collapsed at t = {st[ST_T]:.6g} s",
-                    SINGULAR: f"singular iteration matrix at t = {st[ST_T]:.6g} s",
-                    RUNAWAY: _state_message(km, int(st[ST_BAD]), st[ST_T],
-                                            f"runaway displacement beyond {RUNAWAY_LIMIT} m "
-                                            "(energy growth)"),
+                    L.NON_FINITE: _state_message(km, int(st[L.ST_BAD]), st[L.ST_T],
+                                                 "non-finite value (NaN/Inf)"),
+                    L.STEP_COLLAPSE: f"step size collapsed at t = {st[L.ST_T]:.6g} s",
+                    L.SINGULAR: f"singular iteration matrix at t = {st[L.ST_T]:.6g} s",
+                    L.RUNAWAY: _state_message(km, int(st[L.ST_BAD]), st[L.ST_T],
+                                              f"runaway displacement beyond {RUNAWAY_LIMIT} "
+                                              "m (energy growth)"),
                 }[status]
                 break
     finally:
         if bar is not None:
             bar.close()
-    stats = {"steps": int(st[ST_STEPS]), "rejected": int(st[ST_REJECT]),
-             "jacobians": int(st[ST_JAC]), "factorizations": int(st[ST_LU]),
-             "pivoted_factorizations": int(st[ST_PIVOTED]),
-             "contact_jacobians": int(st[ST_CONTACT_JAC]),
-             "contact_steps_split": int(st[ST_EVENTS]),
-             "rhs_evaluations": int(st[ST_RHS]), "bandwidth": (kl, ku)}
-    return Solution(t_out[:k_out], y_out[:k_out], contacts[:k_out], stats=stats, message=message)
+    stats = {"steps": int(st[L.ST_STEPS]), "rejected": int(st[L.ST_REJECT]),
+             "jacobians": int(st[L.ST_JAC]), "factorizations": int(st[L.ST_LU]),
+             "pivoted_factorizations": int(st[L.ST_PIVOTED]),
+             "contact_jacobians": int(st[L.ST_CONTACT_JAC]),
+             "contact_steps_split": int(st[L.ST_EVENTS]),
+             "rhs_evaluations": int(st[L.ST_RHS]), "bandwidth": (kl, ku)}
+    return Solution(t_out[:k_out], y_out[:k_out], data.contacts[:k_out], stats=stats,
+                    message=message)
 
 
 def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
@@ -596,12 +324,12 @@ def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
     from scipy.integrate import solve_ivp
 
     n = km.n_states
-    empty = np.zeros(0)
+    data = km.data()
     calls = [0]
 
     def fun(t, y):
         dy = np.empty(n)
-        rhs(t, y, dy, km.arrays, empty)
+        rhs(t, y, dy, km.model, data)
         calls[0] += 1
         return dy
 
@@ -614,7 +342,7 @@ def _scipy_bdf(km, y0, t_out, t_end, rtol, atol, banded) -> Solution:
 
         def jac(t, y):
             f0 = fun(t, y)
-            calls[0] += band_jacobian(t, y, f0, km.arrays, kl, ku, jb, ytmp, ftmp, empty)
+            calls[0] += band_jacobian(t, y, f0, km.model, data, kl, ku, jb, ytmp, ftmp)
             diags = [np.roll(jb[:, d + kl], d) for d in offsets]
             return sparse.dia_matrix((np.array(diags), offsets), shape=(n, n)).tocsc()
 

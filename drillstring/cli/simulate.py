@@ -118,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     """Simulate, save and plot; 0 on success, 1 when the run blew up (partial result saved)."""
     from drillstring import SimulationError, presets, simulate
     from drillstring.config import apply_overrides
-    from drillstring.outputs import check_result_path, partial_path
+    from drillstring.result import check_result_path, partial_path
 
     # every file the run will write is checked before any simulated second is spent
     check_result_path(args.output, force=args.force)

@@ -1,19 +1,20 @@
 """numba kernels of the drill-string model (the MuJoCo "model/data" split).
 
-Everything here is pure and compiled with ``cache=True``: flat parameter
-arrays (built once by :mod:`drillstring.kernel.layout` from a
-:class:`~drillstring.StringConfig`) plus a state vector in, derivatives (and
-optionally the derived output signals) out, no Python objects and no
-allocation per call.
+Only compiled code lives here, every function ``cache=True``: an immutable
+:class:`~drillstring.layout.Model` (read-only arrays, built once outside the
+kernel by :func:`drillstring.build.build_model`) and a state vector in;
+derivatives, derived signals, scratch, contact totals and counters out, all
+written into a :class:`~drillstring.layout.Data`. No Python objects, no
+globals besides the constants of :mod:`drillstring.layout`, no allocation per
+call.
 
-Modules: ``layout`` (parameter indices, state and signal layout),
-``kinematics`` (rotation matrix, Euler-angle rates, cross products),
+Modules: ``kinematics`` (rotation matrix, Euler-angle rates, cross products),
 ``fluid`` (fluid inputs over time, polynomial response models),
 ``element`` (per-element kinematics and field forces), ``contact``
 (wellbore contact), ``joints`` (element-to-element springs), ``topdrive``
 (PID speed source), ``rhs`` (the assembled right-hand side), ``banded``
-(band Jacobian by coloured differences and band LU); ``build`` is the
-Python side that flattens a config into the arrays.
+(band Jacobian by coloured differences and band LU), ``rosw`` (the
+Rosenbrock-W stepper and the output signals).
 
 The small per-element functions (``kinematics``, ``element``, ``contact``,
 ``joints``, ``topdrive``, ``fluid``) are compiled with ``inline="always"``:
@@ -25,6 +26,6 @@ element and quantity, instead of a Python ZeroDivisionError check on every
 division (the fast scheme's 30 s DM run: ~5–10 % faster, bit-identical).
 
 Note: numba's cache is keyed on each function's own source file; after
-editing a kernel module delete ``drillstring/kernel/__pycache__`` so callers
-in other modules recompile.
+editing a kernel module or the constants of ``drillstring/layout.py`` delete
+``drillstring/kernel/__pycache__`` so callers in other modules recompile.
 """

@@ -1,6 +1,6 @@
 """Band Jacobian by coloured finite differences and band LU with partial pivoting.
 
-The element-major state order (:mod:`drillstring.kernel.layout`) makes the
+The element-major state order (:mod:`drillstring.layout`) makes the
 Jacobian banded with ``kl`` sub- and ``ku`` super-diagonals; columns
 ``kl + ku + 1`` apart never share a row, so one right-hand-side evaluation
 differentiates all of them at once (about 70 evaluations for 402 states
@@ -77,8 +77,11 @@ def band_storage(n: int, kl: int, ku: int) -> BandLU:
 
 
 @njit(cache=True, error_model="numpy")
-def band_jacobian(t: float, y, f0, model, kl: int, ku: int, jb, ytmp, ftmp, empty) -> int:
-    """Fill ``jb`` with ∂f/∂y at (t, y) given f0 = f(t, y); returns the rhs evaluations used."""
+def band_jacobian(t: float, y, f0, model, data, kl: int, ku: int, jb, ytmp, ftmp) -> int:
+    """Fill ``jb`` with ∂f/∂y at (t, y) given f0 = f(t, y); returns the rhs evaluations used.
+
+    The evaluations use ``data``'s scratch (and leave its signals alone only if
+    ``data.sig`` is empty)."""
     n = y.shape[0]
     width = kl + ku + 1
     for i in range(n):
@@ -86,7 +89,7 @@ def band_jacobian(t: float, y, f0, model, kl: int, ku: int, jb, ytmp, ftmp, empt
     for c in range(min(width, n)):
         for j in range(c, n, width):
             ytmp[j] = y[j] + 1.0e-8 * max(abs(y[j]), 1.0e-2)
-        rhs(t, ytmp, ftmp, model, empty)
+        rhs(t, ytmp, ftmp, model, data)
         for j in range(c, n, width):
             dj = ytmp[j] - y[j]
             for i in range(max(0, j - ku), min(n, j + kl + 1)):

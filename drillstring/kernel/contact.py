@@ -14,7 +14,7 @@ import math
 
 from numba import njit
 
-from drillstring.kernel.layout import CONTACT_RADIAL, W_CMAG, W_PEN
+from drillstring import layout as L
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -42,7 +42,7 @@ def contact_effort(sx: float, sy: float, sz: float, kw: float, cw: float, law: i
         out[o + 2] = 0.0
         return pen
     f = pen
-    if law == CONTACT_RADIAL:
+    if law == L.CONTACT_RADIAL:
         out[o] = f * sx / delta
         out[o + 1] = f * sy / delta
         out[o + 2] = 0.0
@@ -68,22 +68,22 @@ def contact_interval(wk, pen0, mag0, h: float, acc) -> None:
     for i in range(wk.shape[0]):
         for end in range(2):
             e = 2 * i + end
-            a, b = pen0[e], wk[i, W_PEN, end]
-            ma, mb = mag0[e], wk[i, W_CMAG, end]
+            a, b = pen0[e], wk[i, L.W_PEN, end]
+            ma, mb = mag0[e], wk[i, L.W_CMAG, end]
             if a > 0.0 and b > 0.0:
-                acc[0] += 0.5 * h * (ma + mb)
-                acc[1] += h
+                acc[L.ACC_IMPULSE] += 0.5 * h * (ma + mb)
+                acc[L.ACC_TIME] += h
             elif a > 0.0:
                 part = a / (a - b)
-                acc[0] += 0.5 * part * h * ma
-                acc[1] += part * h
+                acc[L.ACC_IMPULSE] += 0.5 * part * h * ma
+                acc[L.ACC_TIME] += part * h
             elif b > 0.0:
                 part = b / (b - a)
-                acc[0] += 0.5 * part * h * mb
-                acc[1] += part * h
-                acc[2] += 1.0
-            if mb > acc[3]:
-                acc[3] = mb
+                acc[L.ACC_IMPULSE] += 0.5 * part * h * mb
+                acc[L.ACC_TIME] += part * h
+                acc[L.ACC_ONSETS] += 1.0
+            if mb > acc[L.ACC_PEAK]:
+                acc[L.ACC_PEAK] = mb
             pen0[e] = b
             mag0[e] = mb
 
@@ -94,5 +94,5 @@ def contact_start(wk, pen0, mag0) -> None:
     right-hand-side evaluation (index 2·element + end)."""
     for i in range(wk.shape[0]):
         for end in range(2):
-            pen0[2 * i + end] = wk[i, W_PEN, end]
-            mag0[2 * i + end] = wk[i, W_CMAG, end]
+            pen0[2 * i + end] = wk[i, L.W_PEN, end]
+            mag0[2 * i + end] = wk[i, L.W_CMAG, end]

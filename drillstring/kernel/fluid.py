@@ -9,7 +9,7 @@ Models: a polynomial over the five simulator quantities (d_min, τ, κ, ρ, v)
 given by an exponent matrix (terms × 5) and actual-unit coefficients, each
 input first multiplied by its SI → model-unit scale factor, the result
 back-transformed with the model's response transform (codes in
-:data:`drillstring.kernel.layout.TRANSFORM_CODES`).
+:data:`drillstring.layout.TRANSFORM_CODES`).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import math
 
 from numba import njit
 
-from drillstring.kernel.layout import M_K, M_LAM, M_SCALE, M_TRANSFORM
+from drillstring.layout import M_K, M_LAM, M_SCALE, M_TRANSFORM
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -80,11 +80,6 @@ def poly_in_d(red, mpar, d: float) -> float:
     for p in range(red.shape[0] - 1, -1, -1):
         total = total * x0 + red[p]
     return total
-
-
-def d_degree(exps) -> int:
-    """Highest power of d_min in a model's exponent matrix (0 for an empty model)."""
-    return int(exps[:, 0].max()) if exps.shape[0] else 0
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -14,50 +14,36 @@ import math
 
 from numba import njit
 
+from drillstring import layout as L
 from drillstring.kernel.kinematics import cross_add, mat_vec
-from drillstring.kernel.layout import (
-    P_KA,
-    P_KB,
-    P_KS,
-    P_KT,
-    P_L,
-    P_RB,
-    P_RT,
-    W_A,
-    W_F,
-    W_JR,
-    W_M,
-    W_OM,
-    W_VAB,
-    W_VBB,
-)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def joint(j: int, y, dy, jo: int, par, wk, sig, so: int) -> None:
     """Rates of joint ``j``'s states and its loads on both elements (``so`` < 0: no signals)."""
     u, lo = j, j + 1
-    au, al = wk[u, W_A:W_A + 3], wk[lo, W_A:W_A + 3]
-    r = wk[u, W_JR:W_JR + 3]
+    au, al = wk[u, L.W_A:L.W_A + 3], wk[lo, L.W_A:L.W_A + 3]
+    r = wk[u, L.W_JR:L.W_JR + 3]
     for a in range(3):
         for b in range(3):
             r[a, b] = al[0, a] * au[0, b] + al[1, a] * au[1, b] + al[2, a] * au[2, b]
-    vb, va = wk[u, W_VBB], wk[lo, W_VAB]
-    wu, wl = wk[u, W_OM], wk[lo, W_OM]
-    mat_vec(r, vb[0], vb[1], vb[2], dy, jo)
-    mat_vec(r, wu[0], wu[1], wu[2], dy, jo + 3)
+    vb, va = wk[u, L.W_VBB], wk[lo, L.W_VAB]
+    wu, wl = wk[u, L.W_OM], wk[lo, L.W_OM]
+    q, b = jo + L.J_SHIFT, jo + L.J_ROTATION
+    mat_vec(r, vb[0], vb[1], vb[2], dy, q)
+    mat_vec(r, wu[0], wu[1], wu[2], dy, b)
     for c in range(3):
-        dy[jo + c] -= va[c]
-        dy[jo + 3 + c] -= wl[c]
-    ks, ka, kb, kt = par[P_KS], par[P_KA], par[P_KB], par[P_KT]
-    rb, rt = par[P_RB], par[P_RT]
-    f0, f1, f2 = ks * y[jo], ks * y[jo + 1], ka * y[jo + 2]
-    m0 = kb * y[jo + 3] + rb * dy[jo + 3]
-    m1 = kb * y[jo + 4] + rb * dy[jo + 4]
-    m2 = kt * y[jo + 5] + rt * dy[jo + 5]
-    half = 0.5 * par[P_L]
-    fl, ml = wk[lo, W_F], wk[lo, W_M]
-    fu, mu = wk[u, W_F], wk[u, W_M]
+        dy[q + c] -= va[c]
+        dy[b + c] -= wl[c]
+    ks, ka, kb, kt = par[L.P_KS], par[L.P_KA], par[L.P_KB], par[L.P_KT]
+    rb, rt = par[L.P_RB], par[L.P_RT]
+    f0, f1, f2 = ks * y[q], ks * y[q + 1], ka * y[q + 2]
+    m0 = kb * y[b] + rb * dy[b]
+    m1 = kb * y[b + 1] + rb * dy[b + 1]
+    m2 = kt * y[b + 2] + rt * dy[b + 2]
+    half = 0.5 * par[L.P_L]
+    fl, ml = wk[lo, L.W_F], wk[lo, L.W_M]
+    fu, mu = wk[u, L.W_F], wk[u, L.W_M]
     # lower element: +F at A (body l) and +M
     fl[0] += al[0, 0] * f0 + al[0, 1] * f1 + al[0, 2] * f2
     fl[1] += al[1, 0] * f0 + al[1, 1] * f1 + al[1, 2] * f2
@@ -78,6 +64,6 @@ def joint(j: int, y, dy, jo: int, par, wk, sig, so: int) -> None:
     mu[1] -= r[0, 1] * m0 + r[1, 1] * m1 + r[2, 1] * m2
     mu[2] -= r[0, 2] * m0 + r[1, 2] * m1 + r[2, 2] * m2
     if so >= 0:
-        sig[so] = kb * y[jo + 3]
-        sig[so + 1] = kb * y[jo + 4]
-        sig[so + 2] = math.hypot(sig[so], sig[so + 1])
+        sig[so + L.SJ_X] = kb * y[b]
+        sig[so + L.SJ_Y] = kb * y[b + 1]
+        sig[so + L.SJ_MAGNITUDE] = math.hypot(sig[so + L.SJ_X], sig[so + L.SJ_Y])

@@ -12,14 +12,14 @@ from __future__ import annotations
 
 from numba import njit
 
-from drillstring.kernel.layout import P_BETA, P_KP, P_RAMP, P_TD, P_TI, P_WSET
+from drillstring import layout as L
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def set_point(t: float, par) -> tuple[float, float]:
     """(ω_set,z, dω_set,z/dt) at time ``t`` in rad/s and rad/s²."""
-    w = par[P_WSET]
-    ramp = par[P_RAMP]
+    w = par[L.P_WSET]
+    ramp = par[L.P_RAMP]
     if ramp > 0.0 and t < ramp:
         return w * t / ramp, w / ramp
     return w, 0.0
@@ -28,20 +28,20 @@ def set_point(t: float, par) -> tuple[float, float]:
 @njit(cache=True, inline="always", error_model="numpy")
 def top_drive(t: float, y, dy, pid: int, par, omega, omega_dot) -> None:
     """Imposed ω₁ and dω₁/dt (3 each, body frame) and the PID state rates into ``dy``."""
-    kp, beta, td, ti = par[P_KP], par[P_BETA], par[P_TD], par[P_TI]
+    kp, beta, td, ti = par[L.P_KP], par[L.P_BETA], par[L.P_TD], par[L.P_TI]
     ratio = kp / beta
     wz, wz_dot = set_point(t, par)
     for c in range(3):
         ws = wz if c == 2 else 0.0
         ws_dot = wz_dot if c == 2 else 0.0
-        xpd = y[pid + c]
-        xpi = y[pid + 3 + c]
+        xpd = y[pid + L.PID_PD + c]
+        xpi = y[pid + L.PID_PI + c]
         w = (ratio * ws - xpd - xpi) / (ratio - 1.0)
         e = w - ws
         pd = xpd + ratio * e
         dxpd = (kp * e - pd) / (beta * td)
         dxpi = pd / ti
-        dy[pid + c] = dxpd
-        dy[pid + 3 + c] = dxpi
+        dy[pid + L.PID_PD + c] = dxpd
+        dy[pid + L.PID_PI + c] = dxpi
         omega[c] = w
         omega_dot[c] = (ratio * ws_dot - dxpd - dxpi) / (ratio - 1.0)

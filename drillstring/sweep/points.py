@@ -36,7 +36,7 @@ def simulate_point(config: Any, series: bool = False) -> PointResult:
     The simulated time is the configuration's own (sweep ``t_end`` as a parameter
     to change it).
     """
-    from drillstring.simulate import simulate
+    from drillstring.run import simulate
 
     result = simulate(config)
     return PointResult(dict(result.metrics()), result.frame() if series else None)

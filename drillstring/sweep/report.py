@@ -29,7 +29,7 @@ MAX_LINES = 8
 #: Units of the swept parameters known by their short names (those of ``--grid``).
 PARAMETER_UNITS = {"rpm": "rev/min", "rho": "kg/m³", "tau": "Pa", "kappa": "Pa·s^n",
                    "v": "m/s", "t_end": "s"}
-#: Units of the contact metrics of :meth:`drillstring.outputs.SimulationResult.metrics`
+#: Units of the contact metrics of :meth:`drillstring.result.SimulationResult.metrics`
 #: (the other simulator metrics are named after a signal, see :func:`unit_of`).
 CONTACT_UNITS = {"contact_count": "1", "contact_duration": "s", "contact_impulse": "N·s",
                  "contact_peak": "N"}
@@ -53,7 +53,7 @@ def metric_label(name: str) -> str:
     >>> metric_label("amplitude_m")  # a custom point function's metric: no unit known
     'amplitude_m'
     """
-    from drillstring.outputs import unit_of
+    from drillstring.result import unit_of
 
     unit = CONTACT_UNITS.get(name)
     if unit is None:

@@ -12,8 +12,8 @@ from dataclasses import replace
 import pytest
 
 from drillstring import SimulationError, StringConfig, presets
+from drillstring.build import build_model
 from drillstring.config import Compliance, Geometry, TopDrive, apply_overrides
-from drillstring.kernel.build import build_model
 
 
 @pytest.mark.parametrize(("make", "message"), [
@@ -76,8 +76,8 @@ def test_choices_are_refused_where_the_config_is_built(override, message):
 
 
 def test_choice_codes_are_the_kernel_codes():
+    from drillstring import layout as L
     from drillstring.config import CHOICES
-    from drillstring.kernel import layout as L
 
     assert CHOICES["contact", "law"].index("radial") == L.CONTACT_RADIAL
     assert CHOICES["contact", "law"].index("componentwise") == L.CONTACT_COMPONENTWISE

@@ -11,7 +11,7 @@ import pytest
 
 from drillstring import presets, simulate
 from drillstring.kernel.contact import contact_interval
-from drillstring.kernel.layout import N_SLOTS, W_CMAG, W_PEN
+from drillstring.layout import N_SLOTS, W_CMAG, W_PEN
 
 KEYS = ("contact_count", "contact_duration", "contact_impulse", "contact_peak")
 

@@ -15,10 +15,9 @@ import pytest
 
 import drillstring
 from drillstring import SimulationError, presets
+from drillstring import layout as L
+from drillstring.build import build_model
 from drillstring.config import FluidModels, apply_overrides
-from drillstring.kernel import layout as L
-from drillstring.kernel.build import build_model
-from drillstring.kernel.element import damping_coefficient
 from drillstring.sweep import config_key
 from rsm.factors import Factor
 from rsm.model import ResponseModel
@@ -33,8 +32,7 @@ NEGATIVE = ResponseModel(factors=(Factor("dmin", 0, 36.46, "mm"),), response="ze
 
 def _r(cfg, d: float = 0.03, fluid: tuple = (5.0, 1.0, 1000.0, 0.75)) -> float:
     """R (N·s/m) the kernel gives for ``cfg`` at gap ``d`` (m) and fluid (τ, κ, ρ, v)."""
-    arrays = build_model(cfg, 1.0).arrays
-    return damping_coefficient(d, *fluid, arrays[0], *arrays[6:9])
+    return build_model(cfg, 1.0).damping(d, *fluid)
 
 
 def test_field_is_validated_and_canonical():

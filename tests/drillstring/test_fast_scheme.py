@@ -11,9 +11,9 @@ from dataclasses import replace
 import pytest
 
 from drillstring import presets, simulate
+from drillstring.build import build_model
 from drillstring.config import Pulse
 from drillstring.integrate import FAST_REFINE, fine_windows, integrate
-from drillstring.kernel.build import build_model
 
 
 def test_windows_cover_the_start_up_and_the_pulse_on_whole_steps():

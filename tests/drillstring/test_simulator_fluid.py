@@ -11,10 +11,9 @@ import pandas as pd
 import pytest
 
 from drillstring import SimulationError, presets
+from drillstring.build import build_model
 from drillstring.config import FluidInputs, apply_overrides
 from drillstring.fluid import model_arrays, noise_knots, resolve_model, series_inputs
-from drillstring.kernel.build import build_model
-from drillstring.kernel.element import axial_drag, damping_coefficient
 from drillstring.kernel.fluid import fluid_input
 from rsm.factors import Factor
 from rsm.model import ResponseModel
@@ -47,11 +46,14 @@ DRAG = ResponseModel(factors=FACTORS, response="F_axial", response_unit="N",
 CC = 2 * np.sqrt(196.8 / 2.37e-7)
 
 
+def fluid_knots(model):
+    """The fluid-input knot arrays of a kernel Model, in fluid_input's argument order."""
+    return model.fluid_t, model.fluid_v, model.fluid_n, model.fluid_abs
+
+
 def kernel_eval(cfg, d, tau, kappa, rho, v):
-    arrays = build_model(cfg, 1.0).arrays
-    par, dm, dr = arrays[0], arrays[6:9], arrays[9:12]
-    return (damping_coefficient(d, tau, kappa, rho, v, par, *dm),
-            axial_drag(d, tau, kappa, rho, v, par, *dr))
+    km = build_model(cfg, 1.0)
+    return km.damping(d, tau, kappa, rho, v), km.drag(d, tau, kappa, rho, v)
 
 
 def test_bundled_models_are_the_published_ones():
@@ -131,8 +133,8 @@ def test_noise_inputs_follow_the_20sim_rules():
     assert np.all(np.abs(xk) <= 2.0) and np.any(xk < 0)
     cfg = presets.reference_2022(damping=1e4, drag=None, buoyancy=False)
     assert cfg.fluid.kind == "noise"
-    arrays = build_model(presets.reference_2022(), 10.0).arrays
-    times, values, counts, absolute = arrays[2:6]
+    times, values, counts, absolute = fluid_knots(build_model(presets.reference_2022(),
+                                                              10.0).model)
     for t in np.linspace(0, 9.9, 37):
         want = abs(np.interp(t, times[1, :counts[1]], values[1, :counts[1]]))
         assert fluid_input(t, times, values, counts, absolute, 1) == pytest.approx(want)
@@ -142,11 +144,11 @@ def test_constant_and_series_inputs():
     frame = pd.DataFrame({"t": [0.0, 2.0], "tau": [5.0, 7.0], "kappa": [1.0, 1.0],
                           "rho": [1000.0, 1200.0], "v": [0.75, 0.75]})
     cfg = apply_overrides(presets.reference_2022(), {"fluid": series_inputs(frame)})
-    arrays = build_model(cfg, 3.0).arrays
-    assert fluid_input(1.0, *arrays[2:6], 2) == pytest.approx(1100.0)
-    assert fluid_input(3.0, *arrays[2:6], 0) == pytest.approx(7.0)
-    const = build_model(apply_overrides(cfg, {"rho": 900}), 3.0).arrays
-    assert fluid_input(2.5, *const[2:6], 2) == 900.0
+    knots = fluid_knots(build_model(cfg, 3.0).model)
+    assert fluid_input(1.0, *knots, 2) == pytest.approx(1100.0)
+    assert fluid_input(3.0, *knots, 0) == pytest.approx(7.0)
+    const = fluid_knots(build_model(apply_overrides(cfg, {"rho": 900}), 3.0).model)
+    assert fluid_input(2.5, *const, 2) == 900.0
     with pytest.raises(SimulationError, match="increasing t"):
         build_model(apply_overrides(cfg, {"fluid": FluidInputs(kind="series",
                                                                series=((1, 0, 0, 0, 0),

@@ -99,7 +99,7 @@ def test_blow_up_saves_the_partial_result(tmp_path, capsys):
 
 @pytest.mark.parametrize("suffix", [".parquet", ".csv"])
 def test_units_travel_with_the_saved_table(short_run, tmp_path, suffix):
-    from drillstring.outputs import units_path
+    from drillstring.result import units_path
 
     # issue 6: saved tables have a t column (s) and SI units per signal (outputs.py table)
     expected = {"t": "s", "hook_load": "N", "top_speed": "rad/s", "bending_moment_j13": "N·m",

@@ -12,14 +12,13 @@ import numpy as np
 import pytest
 
 from drillstring import presets
+from drillstring.build import build_model
 from drillstring.config import apply_overrides
 from drillstring.integrate import band_structure, integrate
-from drillstring.kernel.build import build_model
 from drillstring.kernel.kinematics import angle_rates, rotation
-from drillstring.kernel.layout import build_layout
 from drillstring.kernel.rhs import rhs
+from drillstring.layout import build_layout
 
-EMPTY = np.zeros(0)
 G = 9.8066
 M = 196.8
 
@@ -37,7 +36,7 @@ def at_rest(cfg):
 
 def deriv(km, y, t=0.0):
     dy = np.empty(km.n_states)
-    rhs(t, y, dy, km.arrays, EMPTY)
+    rhs(t, y, dy, km.model, km.data())
     return dy
 
 
@@ -323,7 +322,7 @@ def test_config_overrides_keep_the_layout():
 
 def test_contact_laws():
     from drillstring.kernel.contact import contact_effort
-    from drillstring.kernel.layout import CONTACT_COMPONENTWISE, CONTACT_RADIAL
+    from drillstring.layout import CONTACT_COMPONENTWISE, CONTACT_RADIAL
 
     out = np.empty(3)
     s = (0.048, -0.036, 0.004)  # δ = 0.060 m, 4.45 mm past the 55.55 mm clearance

@@ -14,7 +14,7 @@ import drillstring
 from drillstring import SimulationError, presets
 from drillstring.config import apply_overrides
 from drillstring.kernel.kinematics import rotation
-from drillstring.outputs import load_result
+from drillstring.result import load_result
 
 FD = presets.reference_2022(damping=10000.0, drag=None, buoyancy=False, fluid="constant")
 

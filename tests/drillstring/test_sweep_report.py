@@ -85,7 +85,7 @@ def test_axes_carry_units_of_parameters_and_simulator_metrics():
     from drillstring.sweep.report import metric_label, plot_intervals, plot_sweep
 
     names = list(simulate(presets.corrected(t_end=0.05, fluid="constant")).metrics())
-    # Every simulator metric has an SI unit (drillstring.outputs table; contact_* metrics:
+    # Every simulator metric has an SI unit (drillstring.result table; contact_* metrics:
     # count of onsets 1, duration s, impulse ∫|F|dt N·s, peak N).
     assert all(metric_label(n).endswith("]") for n in names), names
     assert metric_label("hook_load_mean") == "hook_load_mean [N]"

@@ -21,7 +21,7 @@ import sympy
 
 import rsm.codegen as cg
 from drillstring.kernel.fluid import back_transform as kernel_back_transform
-from drillstring.kernel.layout import M_K, M_LAM, M_TRANSFORM, N_MPAR, TRANSFORM_CODES
+from drillstring.layout import M_K, M_LAM, M_TRANSFORM, N_MPAR, TRANSFORM_CODES
 from rsm.codegen.expression import back_transform
 from rsm.factors import Factor
 from rsm.model import ResponseModel

@@ -51,6 +51,8 @@ import numpy as np
 import pandas as pd
 
 from drillstring.errors import SimulationError
+from drillstring.layout import ACC_IMPULSE, ACC_ONSETS, ACC_PEAK, ACC_TIME, unit_of
+from drillstring.layout import CONTACT_TOTAL_NAMES as CONTACT_TOTALS
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -59,31 +61,7 @@ if TYPE_CHECKING:
 DEFAULT_PLOTS = ("bending_moment_j13_x", "hook_load", "contact_force_e11_a_x", "dmin_e13",
                  "damping_e13", "top_speed")
 _JOINT = re.compile(r"bending_moment_j(\d+)")
-#: SI unit of each signal family, by name prefix (the table above).
-UNITS = (("hook_load", "N"), ("support_force", "N"), ("wob", "N"), ("top_speed", "rad/s"),
-         ("top_angle", "rad"), ("top_torque", "N·m"), ("tau", "Pa"), ("kappa", "Pa·s^n"),
-         ("rho", "kg/m³"), ("v", "m/s"), ("pulse", "N"), ("bending_moment", "N·m"),
-         ("contact_force", "N"), ("contact_impulse", "N·s"), ("contact_time", "s"),
-         ("contact_onsets", "1"), ("contact_peak", "N"), ("dmin", "m"), ("damping", "N·s/m"),
-         ("drag", "N"),
-         ("position", "m"), ("angle", "rad"))
-
-
-def unit_of(signal: str) -> str:
-    """SI unit of a signal column.
-
-    >>> unit_of("bending_moment_j13_x"), unit_of("damping_e13"), unit_of("t")
-    ('N·m', 'N·s/m', 's')
-    """
-    if signal == "t":
-        return "s"
-    for prefix, unit in UNITS:
-        if signal == prefix or signal.startswith(prefix + "_"):
-            return unit
-    raise SimulationError(f"no signal {signal!r}")
 _CONTACT = re.compile(r"contact_force_e\d+_[ab]")
-#: Per-interval contact totals added by :func:`drillstring.simulate` (the table above).
-CONTACT_TOTALS = ("contact_impulse", "contact_time", "contact_onsets", "contact_peak")
 #: Format tag of the CSV units sidecar.
 UNITS_FORMAT = "drillstring.units/1"
 #: Result file formats by (lower-case) suffix.
@@ -274,7 +252,7 @@ class SimulationResult:
         return out
 
     def state(self, name: str) -> np.ndarray:
-        """One raw state over time (names from :func:`drillstring.kernel.layout.build_layout`)."""
+        """One raw state over time (names from :func:`drillstring.layout.build_layout`)."""
         if self.states is None or name not in self.state_names:
             raise SimulationError(f"no state {name!r} in this result")
         return self.states[:, self.state_names.index(name)]
@@ -317,8 +295,10 @@ class SimulationResult:
             # the intervals (t_k−1, t_k] that lie after ``after``
             keep = np.append(False, mask[:-1]) if after is not None else np.ones(mask.size, bool)
             tot = self.signals.loc[keep, list(CONTACT_TOTALS)].to_numpy()
-            impulse, duration, count = (float(x) for x in tot[:, :3].sum(axis=0))
-            peak = float(tot[:, 3].max()) if tot.shape[0] else 0.0
+            sums = tot.sum(axis=0)
+            impulse, duration = float(sums[ACC_IMPULSE]), float(sums[ACC_TIME])
+            count = float(sums[ACC_ONSETS])
+            peak = float(tot[:, ACC_PEAK].max()) if tot.shape[0] else 0.0
         else:
             count, duration, impulse, peak = _sampled_contacts(sig, np.gradient(t))
         out.update(contact_count=count, contact_duration=duration, contact_impulse=impulse,

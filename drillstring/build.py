@@ -1,4 +1,8 @@
-"""Build the kernel's flat arrays from a :class:`~drillstring.StringConfig` (Python side).
+"""Build the kernel's immutable :class:`~drillstring.layout.Model` from a config (Python).
+
+:func:`build_model` flattens a :class:`~drillstring.StringConfig` once;
+:meth:`KernelModel.data` allocates the :class:`~drillstring.layout.Data` the
+kernel writes (one per run, or per thread).
 
 Examples
 --------
@@ -6,6 +10,8 @@ Examples
 >>> km = build_model(StringConfig(), t_end=1.0)
 >>> km.n_states, len(km.signal_names)
 (402, 495)
+>>> km.model.par.flags.writeable
+False
 """
 
 from __future__ import annotations
@@ -16,17 +22,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from drillstring import fluid
+from drillstring import layout as L
 from drillstring.config import StringConfig, choice_code
 from drillstring.errors import SimulationError
-from drillstring.kernel import layout as L
-from drillstring.kernel.fluid import d_degree
+from drillstring.kernel.banded import band_storage
+from drillstring.kernel.element import damping_point, drag_point
 
 
 @dataclass(frozen=True)
 class KernelModel:
-    """The compiled kernel's inputs: ``arrays`` (the ``model`` tuple) plus names."""
+    """The compiled kernel's :class:`~drillstring.layout.Model` plus the names of its
+    states and signals and the breakpoints (s) the integrator steps onto."""
 
-    arrays: tuple
+    model: L.Model
     state_names: tuple[str, ...]
     signal_names: tuple[str, ...]
     breakpoints: tuple[float, ...]
@@ -37,11 +45,50 @@ class KernelModel:
 
     @property
     def par(self) -> np.ndarray:
-        return self.arrays[0]
+        return self.model.par
 
     @property
     def lay(self) -> np.ndarray:
-        return self.arrays[1]
+        return self.model.lay
+
+    def data(self, n_out: int = 0, signals: bool = False, kl: int = 0,
+             ku: int = 0) -> L.Data:
+        """Zeroed :class:`~drillstring.layout.Data` for this model.
+
+        ``n_out`` output intervals of contact totals, room for the derived signals when
+        ``signals``, band Jacobian storage for ``kl``/``ku`` off-diagonals.
+        """
+        n, n_elem = self.n_states, int(self.lay[L.LAY_N])
+        poly = max(_degree(self.model.damping_exps), _degree(self.model.drag_exps)) + 1
+        return L.Data(
+            y=np.zeros(n), f=np.zeros(n), wk=np.zeros((n_elem, L.N_SLOTS, 3)),
+            scratch=np.zeros((L.N_SCRATCH, max(3, L.N_FLUID_SIGNALS, poly))),
+            sig=np.zeros(len(self.signal_names) if signals else 0),
+            contact_start=np.zeros((2, 2 * n_elem)),
+            contacts=np.zeros((n_out, L.N_CONTACT_TOTALS)), st=np.zeros(L.N_ST),
+            buf=np.zeros((L.N_BUF, n)), jb=np.zeros((n, kl + ku + 1)),
+            lu=band_storage(n, kl, ku))
+
+    def damping(self, d: float, tau: float, kappa: float, rho: float, v: float) -> float:
+        """Lateral damper R (N·s/m) the kernel applies at gap ``d`` (m) and fluid inputs
+        τ (Pa), κ (Pa·s^n), ρ (kg/m³), v (m/s): the fixed value, fixed ζ or model,
+        raised to the floor (reference model §Fluid damping)."""
+        return damping_point(d, tau, kappa, rho, v, self.model, self.data())
+
+    def drag(self, d: float, tau: float, kappa: float, rho: float, v: float) -> float:
+        """Upward axial drag F_a (N per element) the kernel applies, guard included."""
+        return drag_point(d, tau, kappa, rho, v, self.model, self.data())
+
+
+def _degree(exps: np.ndarray) -> int:
+    """Highest power of d_min in a model's exponent matrix (0 for an empty model)."""
+    return int(exps[:, 0].max()) if exps.shape[0] else 0
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.flags.writeable = False
+    return a
 
 
 def _element(number: int, n: int, name: str) -> int:
@@ -132,12 +179,8 @@ def build_model(config: StringConfig, t_end: float) -> KernelModel:
     par[L.P_DRAG_GUARD] = 0.0 if mo.drag_guard is None else float(mo.drag_guard)
     times, values, counts, take_abs = fluid.input_knots(config.fluid, t_end)
     lay, state_names = L.build_layout(n, ue)
-    wk = np.zeros((n, L.N_SLOTS, 3))
-    # rows 0-4 scratch of the right-hand side; 5 and 6 the damping and drag models reduced
-    # to polynomials in d_min (coefficients of d_min^0.. up to the highest degree); row 7
-    # the contact signature of the last evaluation (L.AUX_CONTACTS)
-    aux = np.zeros((8, max(5, d_degree(damping[0]) + 1, d_degree(drag[0]) + 1)))
-    arrays = (par, lay, times, values, counts, take_abs, *damping, *drag, wk, aux)
+    model = L.Model(*(_frozen(a) for a in (par, lay, times, values, counts, take_abs,
+                                            *damping, *drag)))
     edges = (pu.start, pu.stop) if pu.element > 0 else ()
     breaks = sorted({x for x in (*edges, td.ramp) if 0.0 < x < t_end})
-    return KernelModel(arrays, tuple(state_names), tuple(L.signal_names(n)), tuple(breaks))
+    return KernelModel(model, tuple(state_names), tuple(L.signal_names(n)), tuple(breaks))

@@ -20,11 +20,13 @@ import warnings
 import numpy as np
 import pandas as pd
 
+from drillstring.build import build_model, critical_damping
 from drillstring.config import ZETA_MAX
 from drillstring.errors import AccuracyWarning, ModelRangeWarning, SimulationError
-from drillstring.integrate import integrate, signals_at
-from drillstring.kernel.build import build_model, critical_damping
-from drillstring.outputs import CONTACT_TOTALS, SimulationResult
+from drillstring.integrate import integrate
+from drillstring.kernel.rosw import signals_at
+from drillstring.layout import CONTACT_TOTAL_NAMES
+from drillstring.result import SimulationResult
 from rsm.limits import check_size
 
 #: Wall-contact onsets per simulated second (after the first second) above which a run of the
@@ -64,11 +66,10 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     # contact totals per output interval: from the integrator's steps where it kept them,
     # else from the samples
     sampled = sol.contacts is None
-    contacts = np.zeros((sol.t.size, len(CONTACT_TOTALS))) if sampled else sol.contacts
-    signals_at(sol.t, np.ascontiguousarray(sol.y), km.arrays, sig,
-               contacts if sampled else contacts[:0])
+    data = km.data(n_out=sol.t.size if sampled else 0, signals=True)
+    signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
     signals = pd.DataFrame(sig, columns=list(km.signal_names), copy=False)
-    signals[list(CONTACT_TOTALS)] = contacts
+    signals[list(CONTACT_TOTAL_NAMES)] = data.contacts if sampled else sol.contacts
     result = SimulationResult(
         t=sol.t, signals=signals,
         states=sol.y, state_names=km.state_names, stats={**sol.stats, "t_end": t_end, "rtol": rtol},
@@ -92,7 +93,7 @@ def _check_output_size(km, t_end: float, rate: float) -> None:
         return  # integrate() names the bad value
     samples = math.floor(t_end * rate + 1e-9) + 1
     # states and signals per sample, each held twice on the way to the result frame
-    per_sample = 2 * 8 * (len(km.state_names) + len(km.signal_names) + len(CONTACT_TOTALS))
+    per_sample = 2 * 8 * (len(km.state_names) + len(km.signal_names) + len(CONTACT_TOTAL_NAMES))
     check_size(f"the output of t_end = {t_end:g} s at output_rate = {rate:g} Hz "
                f"({samples:.3g} samples)", samples * per_sample, error=SimulationError)
 
@@ -123,7 +124,7 @@ def _warn_if_outside_transform(result: SimulationResult, config) -> None:
     element's d_min in both directions), with the kernel's own model arrays.
     """
     from drillstring.fluid import model_arrays, resolve_model
-    from drillstring.kernel.layout import M_SCALE, MODEL_INPUTS
+    from drillstring.layout import M_SCALE, MODEL_INPUTS
     from rsm.model import first_outside_transform, outside_transform
     from rsm.terms import model_matrix
 
