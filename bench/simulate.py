@@ -17,6 +17,12 @@ Usage: ``python bench/simulate.py [--t-end 30] [--baseline-t-end 30] [--steps 2e
 Timings depend on the machine's load (printed before and after); the best and the median
 of ``--repeat`` runs are reported.
 
+``--closure`` instead measures what a compiled law costs against the array path: the
+same polynomial damping and drag (ζ = 2 + 0.1·d_min[mm] + 0.002·ρ, F_a = 50 + 2·v) once as
+model arrays and once as hand-written numba laws (:class:`drillstring.fluid_law.FluidLaw`,
+called through a first-class function pointer), runs interleaved, reporting the wall
+time per step of the fast scheme and per right-hand-side evaluation.
+
 ``--cases DIR`` instead runs the four reference cases of the 20-sim files
 (DampingModel and FixedDamping, 30 s with constant fluid and 100 s with the
 seeded random inputs), saving each result as Parquet and the file's plots
@@ -85,6 +91,62 @@ def reference_cases(folder) -> None:
                   f"{m['contact_count']:g}")
 
 
+def closure_overhead(t_end: float, repeat: int) -> None:
+    import numba
+    import numpy as np
+
+    from drillstring.build import build_model
+    from drillstring.config import apply_overrides
+    from drillstring.fluid_law import FluidLaw
+    from drillstring.kernel.rhs import rhs
+    from rsm.factors import Factor
+    from rsm.model import ResponseModel
+
+    zeta = ResponseModel(
+        factors=(Factor("dmin", 0, 40, "mm"), Factor("rho", 0, 1500, "kg/m^3")),
+        response="zeta", response_unit="%", terms=("Intercept", "dmin", "rho"),
+        coefficients_actual={"Intercept": 2.0, "dmin": 0.1, "rho": 0.002})
+    drag = ResponseModel(factors=(Factor("v", 0, 1.5, "m/s"),), response="F_axial",
+                         response_unit="N", terms=("Intercept", "v"),
+                         coefficients_actual={"Intercept": 50.0, "v": 2.0})
+    zeta_law = numba.njit(lambda d, tau, kappa, rho, v: 0.1 * d + (2.0 + 0.002 * rho))
+    drag_law = numba.njit(lambda d, tau, kappa, rho, v: 50.0 + 2.0 * v)
+    cases = {"arrays": (zeta, drag),
+             "law": (FluidLaw(zeta_law, "%", {"dmin": "mm"}), FluidLaw(drag_law, "N"))}
+    cfgs = {k: apply_overrides(presets.reference_2022(damping=d, drag=f, fluid="constant"),
+                               {"models.model_units": "declared"}) for k, (d, f) in cases.items()}
+    walls: dict[str, list[float]] = {k: [] for k in cfgs}
+    rhs_us: dict[str, list[float]] = {k: [] for k in cfgs}
+    steps = {}
+    for cfg in cfgs.values():
+        simulate(cfg, t_end=0.05, method="rosw-fixed")
+    print(f"load average before: {load()}; {repeat} interleaved rounds, rosw-fixed h=4 ms, "
+          f"{t_end:g} s, constant fluid")
+    for _ in range(repeat):
+        for name, cfg in cfgs.items():
+            start = time.perf_counter()
+            res = simulate(cfg, t_end=t_end, method="rosw-fixed")
+            walls[name].append(time.perf_counter() - start)
+            steps[name] = res.stats["steps"]
+            km = build_model(cfg, 1.0)
+            data, y = km.data(), res.states[-1].copy()
+            dy = np.empty(km.n_states)
+            start = time.perf_counter()
+            for _ in range(5000):
+                rhs(0.5, y, dy, km.model, data)
+            rhs_us[name].append((time.perf_counter() - start) / 5000 * 1e6)
+    per_step = {k: 1e6 * min(w) / steps[k] for k, w in walls.items()}
+    for name in cfgs:
+        print(f"{name}: best wall {min(walls[name]):.2f} s (median "
+              f"{statistics.median(walls[name]):.2f} s), {steps[name]} steps, "
+              f"{per_step[name]:.1f} us/step; rhs {min(rhs_us[name]):.2f} us/call (median "
+              f"{statistics.median(rhs_us[name]):.2f})")
+    print(f"law / arrays: per step {per_step['law'] / per_step['arrays']:.3f}, per rhs "
+          f"{min(rhs_us['law']) / min(rhs_us['arrays']):.3f}; same steps: "
+          f"{steps['law'] == steps['arrays']}")
+    print(f"load average after: {load()}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--t-end", type=float, default=30.0)
@@ -99,9 +161,14 @@ def main() -> None:
                          "seeded random inputs (contacts after 5 s)")
     ap.add_argument("--cases", metavar="DIR",
                     help="run the four reference cases into DIR instead of the benchmark")
+    ap.add_argument("--closure", action="store_true",
+                    help="measure a compiled law against the array path instead")
     args = ap.parse_args()
     if args.cases:
         reference_cases(args.cases)
+        return
+    if args.closure:
+        closure_overhead(args.t_end, max(args.repeat, 3))
         return
     cfg = presets.reference_2022(fluid=args.fluid)
     simulate(cfg, t_end=0.05)

@@ -25,8 +25,10 @@ from drillstring import fluid
 from drillstring import layout as L
 from drillstring.config import StringConfig, choice_code
 from drillstring.errors import SimulationError
+from drillstring.fluid_law import FluidLaw
 from drillstring.kernel.banded import band_storage
 from drillstring.kernel.element import damping_point, drag_point
+from drillstring.kernel.fluid import no_law
 
 
 @dataclass(frozen=True)
@@ -83,6 +85,15 @@ class KernelModel:
 def _degree(exps: np.ndarray) -> int:
     """Highest power of d_min in a model's exponent matrix (0 for an empty model)."""
     return int(exps[:, 0].max()) if exps.shape[0] else 0
+
+
+def _fluid_model(source, units: str, role: str) -> tuple[tuple, object]:
+    """(exps, coefs, mpar) and the law of a model source: a :class:`FluidLaw` keeps
+    empty polynomial arrays and its compiled function, anything else the arrays."""
+    if isinstance(source, FluidLaw):
+        exps, coefs, _ = fluid.no_model()
+        return (exps, coefs, source.parameters(role)), source.compiled()
+    return fluid.model_arrays(source, units, role), no_law
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -168,19 +179,21 @@ def build_model(config: StringConfig, t_end: float) -> KernelModel:
     if mo.damping == "model":
         if mo.damping_model is None:
             raise SimulationError("models.damping = 'model' needs models.damping_model")
-        damping = fluid.model_arrays(mo.damping_model, mo.model_units, "damping")
+        damping, damping_law = _fluid_model(mo.damping_model, mo.model_units, "damping")
     else:
-        damping = fluid.no_model()
+        damping, damping_law = fluid.no_model(), no_law
     if mo.drag_model is not None:
         par[L.P_DRAG_MODE] = L.DRAG_MODEL
-        drag = fluid.model_arrays(mo.drag_model, mo.model_units, "drag")
+        drag, drag_law = _fluid_model(mo.drag_model, mo.model_units, "drag")
     else:
-        drag = fluid.no_model()
+        drag, drag_law = fluid.no_model(), no_law
+    par[L.P_DAMP_LAW] = 0.0 if damping_law is no_law else 1.0
+    par[L.P_DRAG_LAW] = 0.0 if drag_law is no_law else 1.0
     par[L.P_DRAG_GUARD] = 0.0 if mo.drag_guard is None else float(mo.drag_guard)
     times, values, counts, take_abs = fluid.input_knots(config.fluid, t_end)
     lay, state_names = L.build_layout(n, ue)
     model = L.Model(*(_frozen(a) for a in (par, lay, times, values, counts, take_abs,
-                                            *damping, *drag)))
+                                            *damping, *drag)), damping_law, drag_law)
     edges = (pu.start, pu.stop) if pu.element > 0 else ()
     breaks = sorted({x for x in (*edges, td.ramp) if 0.0 < x < t_end})
     return KernelModel(model, tuple(state_names), tuple(L.signal_names(n)), tuple(breaks))

@@ -297,8 +297,9 @@ class FluidModels:
     ``damping``: ``"fixed"`` (``damping_value`` = R in N·s/m), ``"zeta"``
     (``damping_value`` = ζ in percent of C_c = 2√(m/C_S)) or ``"model"``
     (``damping_model``: an ``rsm.ResponseModel``, a model JSON path, a
-    generated module or a compiled closure; see :mod:`drillstring.fluid`).
-    ``drag_model``: None or a model of F_a (N per element).
+    generated module or a compiled closure, see :mod:`drillstring.fluid`; or a
+    user's own compiled law, :class:`drillstring.fluid_law.FluidLaw`).
+    ``drag_model``: None or a model (or law) of F_a (N per element).
     ``model_units``: ``"metres"`` feeds d_min in m whatever the model declares
     (the file's slip, spec §8.5); ``"declared"`` converts every input to the
     unit the model declares. ``dmin``: ``"signed"`` (the file's x/y

@@ -12,11 +12,12 @@ module (``rsm.codegen.write_module``; it carries the model file as ``MODEL``),
 a compiled closure from ``rsm.codegen.compile`` (a numba dispatcher; its
 generated module's ``MODEL`` is used), or a path to a model JSON file.
 
-Why closures are not called inside the kernel: a cached kernel that takes a
-dispatcher argument is recompiled for every distinct closure (tens of
-seconds for the integrator loop) and its cache entries pile up per model.
-Evaluating the closure's own model data as arrays gives the same numbers
-(tested against the closure) and keeps one cached kernel for every model. Factors are matched to
+Why a generated closure is read back as arrays: its model's arrays give the same
+numbers (tested against the closure) through the kernel's polynomial path, which
+reduces the model once per right-hand side for all elements. A law that is not a
+polynomial enters as a :class:`drillstring.fluid_law.FluidLaw` instead, called in
+the kernel through a first-class function type (one cached kernel for every law
+too). Factors are matched to
 simulator quantities by name (:data:`FACTOR_ALIASES`) and their declared units
 converted by :data:`UNIT_SCALES`; an unknown name or unit raises
 :class:`~drillstring.SimulationError` naming it.

@@ -13,7 +13,7 @@ import math
 from numba import njit
 
 from drillstring import layout as L
-from drillstring.kernel.fluid import back_transform, beyond_pole, poly_in_d, reduce_in_d
+from drillstring.kernel.fluid import back_transform, beyond_pole, law_at, poly_in_d, reduce_in_d
 from drillstring.kernel.kinematics import angle_rates, cross_add, mat_t_vec, mat_vec, rotation
 
 
@@ -76,7 +76,8 @@ def damping_point(d: float, tau: float, kappa: float, rho: float, v: float, mode
     red = data.scratch[L.X_DAMPING_POLY]
     reduce_in_d(model.damping_exps, model.damping_coefs, model.damping_mpar, tau, kappa, rho,
                 v, red)
-    return damping_at(d, model.par, red, model.damping_mpar)
+    return damping_at(d, tau, kappa, rho, v, model.par, red, model.damping_mpar,
+                      model.damping_law)
 
 
 @njit(cache=True, error_model="numpy")
@@ -85,31 +86,36 @@ def drag_point(d: float, tau: float, kappa: float, rho: float, v: float, model,
     """Upward axial drag F_a (N per element); the optional guard caps |F_a| (spec §8.4)."""
     red = data.scratch[L.X_DRAG_POLY]
     reduce_in_d(model.drag_exps, model.drag_coefs, model.drag_mpar, tau, kappa, rho, v, red)
-    return drag_at(d, model.par, red, model.drag_mpar)
+    return drag_at(d, tau, kappa, rho, v, model.par, red, model.drag_mpar, model.drag_law)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def damping_at(d: float, par, red, mpar) -> float:
-    """:func:`damping_point` from the model reduced to the current fluid inputs.
+def damping_at(d: float, tau: float, kappa: float, rho: float, v: float, par, red, mpar,
+               law) -> float:
+    """:func:`damping_point` from the model reduced to the current fluid inputs (or its law).
 
     The floor ``par[L.P_DAMP_FLOOR]`` bounds R from below (a fitted model extrapolated
     outside its data can give R < 0, an energy source); −inf leaves R as it is and a
     NaN R stays NaN, so a broken model is still reported, not hidden.
     """
-    r = _damping_unfloored(d, par, red, mpar)
+    r = _damping_unfloored(d, tau, kappa, rho, v, par, red, mpar, law)
     floor = par[L.P_DAMP_FLOOR]
     return floor if r < floor else r
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _damping_unfloored(d: float, par, red, mpar) -> float:
+def _damping_unfloored(d: float, tau: float, kappa: float, rho: float, v: float, par, red,
+                       mpar, law) -> float:
     """R (N·s/m) as the fixed value, fixed ζ or model gives it, before the floor."""
     mode = int(par[L.P_DAMP_MODE])
     if mode == L.DAMP_FIXED_R:
         return par[L.P_DAMP_VALUE]
     if mode == L.DAMP_FIXED_ZETA:
         return 0.01 * par[L.P_DAMP_VALUE] * par[L.P_CC]
-    out = back_transform(poly_in_d(red, mpar, d), mpar)
+    if par[L.P_DAMP_LAW] != 0.0:
+        out = back_transform(law_at(law, d, tau, kappa, rho, v, mpar), mpar)
+    else:
+        out = back_transform(poly_in_d(red, mpar, d), mpar)
     kind = int(mpar[L.M_OUT])
     if kind == L.OUT_PERCENT:
         return 0.01 * out * par[L.P_CC]
@@ -121,11 +127,15 @@ def _damping_unfloored(d: float, par, red, mpar) -> float:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def drag_at(d: float, par, red, mpar) -> float:
-    """:func:`drag_point` from the model reduced to the current fluid inputs."""
+def drag_at(d: float, tau: float, kappa: float, rho: float, v: float, par, red, mpar,
+            law) -> float:
+    """:func:`drag_point` from the model reduced to the current fluid inputs (or its law)."""
     if int(par[L.P_DRAG_MODE]) != L.DRAG_MODEL:
         return 0.0
-    w = poly_in_d(red, mpar, d)
+    if par[L.P_DRAG_LAW] != 0.0:
+        w = law_at(law, d, tau, kappa, rho, v, mpar)
+    else:
+        w = poly_in_d(red, mpar, d)
     guard = par[L.P_DRAG_GUARD]
     if guard > 0.0 and beyond_pole(w, mpar):
         return guard
@@ -136,8 +146,8 @@ def drag_at(d: float, par, red, mpar) -> float:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def field_forces(y, eo: int, rho: float, par, dm_red, dm_p, dr_red, dr_p, force,
-                 diag) -> None:
+def field_forces(y, eo: int, tau: float, kappa: float, rho: float, v: float, par, dm_red,
+                 dm_p, dm_law, dr_red, dr_p, dr_law, force, diag) -> None:
     """Weight − buoyancy − drag and the lateral fluid damper at G, added to ``force``.
 
     ``dm_red``/``dr_red`` are the damping and drag models reduced to the current fluid
@@ -146,9 +156,9 @@ def field_forces(y, eo: int, rho: float, par, dm_red, dm_p, dr_red, dr_p, force,
     """
     m, g = par[L.P_M], par[L.P_G]
     dx, dyy = gaps(y[eo + L.E_DISPLACEMENT], y[eo + L.E_DISPLACEMENT + 1], par)
-    rx = damping_at(dx, par, dm_red, dm_p)
-    ry = damping_at(dyy, par, dm_red, dm_p)
-    fa = drag_at(dx, par, dr_red, dr_p)
+    rx = damping_at(dx, tau, kappa, rho, v, par, dm_red, dm_p, dm_law)
+    ry = damping_at(dyy, tau, kappa, rho, v, par, dm_red, dm_p, dm_law)
+    fa = drag_at(dx, tau, kappa, rho, v, par, dr_red, dr_p, dr_law)
     buoyancy = par[L.P_VOLUME] * rho * g if par[L.P_BUOYANCY] != 0.0 else 0.0
     force[0] -= rx * y[eo + L.E_MOMENTUM] / m
     force[1] -= ry * y[eo + L.E_MOMENTUM + 1] / m

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from numba import cfunc, njit
 
-from drillstring.layout import M_K, M_LAM, M_SCALE, M_TRANSFORM
+from drillstring.layout import LAW_SIGNATURE, M_K, M_LAM, M_SCALE, M_TRANSFORM
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -42,6 +42,19 @@ def fluid_input(t: float, times, values, count, take_abs, k: int) -> float:
     if take_abs[k] != 0:
         return abs(x)
     return x
+
+
+@cfunc(LAW_SIGNATURE, cache=True)
+def no_law(d: float, tau: float, kappa: float, rho: float, v: float) -> float:
+    """The law slot of a model that has polynomial arrays instead (never called: NaN)."""
+    return math.nan
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def law_at(law, d: float, tau: float, kappa: float, rho: float, v: float, mpar) -> float:
+    """A compiled law at the SI inputs, each first scaled to the law's declared unit."""
+    return law(d * mpar[M_SCALE], tau * mpar[M_SCALE + 1], kappa * mpar[M_SCALE + 2],
+               rho * mpar[M_SCALE + 3], v * mpar[M_SCALE + 4])
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -55,7 +55,8 @@ def rhs(t: float, y, dy, model, data) -> None:
         for c in range(3):
             force[c] = 0.0
             moment[c] = 0.0
-        field_forces(y, eo, rho, par, dm_red, dm_p, dr_red, dr_p, force, diag)
+        field_forces(y, eo, tau, kappa, rho, v, par, dm_red, dm_p, model.damping_law, dr_red,
+                     dr_p, model.drag_law, force, diag)
         if pulse_on and i == int(par[L.P_PULSE_ELEM]):
             force[0] += par[L.P_PULSE_FX]
             force[1] += par[L.P_PULSE_FY]

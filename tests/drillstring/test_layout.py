@@ -17,7 +17,7 @@ from drillstring.kernel.rhs import rhs
 
 
 def test_tables_generate_contiguous_offsets():
-    for table, offsets in ((L.PARAMETERS, (L.P_N, L.P_DAMP_FLOOR)),
+    for table, offsets in ((L.PARAMETERS, (L.P_N, L.P_DRAG_LAW)),
                            (L.SLOTS, (L.W_A, L.W_CMAG)),
                            (L.COUNTERS, (L.ST_T, L.ST_EVENTS))):
         first, last = offsets
@@ -58,13 +58,15 @@ def test_signal_offsets_names_and_units_come_from_one_table():
 
 def test_the_kernel_writes_data_never_the_model():
     km = build_model(presets.reference_2022(), 1.0)
-    before = [a.copy() for a in km.model]
-    assert not any(a.flags.writeable for a in km.model)
+    arrays = [a for a in km.model if isinstance(a, np.ndarray)]
+    assert len(arrays) == len(km.model) - 2  # and the two compiled laws (placeholders here)
+    before = [a.copy() for a in arrays]
+    assert not any(a.flags.writeable for a in arrays)
     data = km.data(signals=True)
     y = np.random.default_rng(3).normal(0.0, 1e-3, km.n_states)
     dy = np.empty(km.n_states)
     rhs(0.25, y, dy, km.model, data)
-    for a, b in zip(before, km.model):
+    for a, b in zip(before, arrays):
         np.testing.assert_array_equal(a, b)
     assert np.all(np.isfinite(data.sig)) and np.any(data.wk != 0.0)
     # a writing kernel would not even compile against the read-only arrays
