@@ -49,6 +49,7 @@ import numpy as np
 from numba.core.types import float64
 
 from drillstring.errors import SimulationError
+from rsm.transform import CODES
 
 
 class Field(NamedTuple):
@@ -137,9 +138,11 @@ MODEL_PARAMETERS = (Field("transform", 1, "code"), Field("k", 1, "response unit"
                     Field("scale", len(MODEL_INPUTS), "model unit per SI unit"))
 M_TRANSFORM, M_K, M_LAM, M_OUT, M_SCALE = starts(MODEL_PARAMETERS)
 N_MPAR = width(MODEL_PARAMETERS)
-#: Transform codes, in the order of :data:`rsm.transform.KINDS`.
-TRANSFORM_CODES = {"none": 0, "sqrt": 1, "ln": 2, "log10": 3, "inverse-sqrt": 4, "inverse": 5,
-                   "power": 6}
+#: Transform codes of the kernel, from the one transform table (:data:`rsm.transform.TABLE`).
+TRANSFORM_CODES = CODES
+(T_NONE, T_SQRT, T_LN, T_LOG10, T_INVERSE_SQRT, T_INVERSE,
+ T_POWER) = (CODES[kind] for kind in ("none", "sqrt", "ln", "log10", "inverse-sqrt", "inverse",
+                                     "power"))
 #: Signature of a compiled fluid law (:class:`drillstring.fluid.FluidLaw`): d_min, τ, κ, ρ,
 #: v in the law's declared units → ζ, R or F_a in its declared output unit.
 LAW_SIGNATURE = float64(float64, float64, float64, float64, float64)

@@ -6,6 +6,12 @@ constant ``k`` is added before transforming (the paper's drag model uses
 ``1/sqrt(F + 6)``). Fitting happens on the transformed scale; predictions and
 generated code return the back-transformed value.
 
+One table, :data:`TABLE`, holds each kind's λ, its code in the simulator kernel
+and its back-transform ``g⁻¹`` written once against an :class:`Algebra`: numpy here
+(:meth:`Transform.inverse`), sympy and each target's text in
+:mod:`rsm.codegen.expression`. The pole rule is the table's too: every negative
+power (λ < 0) has its pole at a linear predictor of 0 (:attr:`Transform.has_pole`).
+
 Examples
 --------
 >>> t = Transform("inverse-sqrt", k=6.0)
@@ -17,16 +23,64 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from rsm.errors import RsmError
 
-KINDS = ("none", "sqrt", "ln", "log10", "inverse-sqrt", "inverse", "power")
-#: λ of each named transform (``log10`` is λ = 0 on another scale).
-LAMBDA = {"none": 1.0, "sqrt": 0.5, "ln": 0.0, "log10": 0.0, "inverse-sqrt": -0.5, "inverse": -1.0}
+
+@dataclass(frozen=True)
+class Algebra:
+    """The operations a back-transform is written with (numpy, sympy, a target's text)."""
+
+    num: Callable[[float], Any]
+    mul: Callable[[Any, Any], Any]
+    div: Callable[[Any, Any], Any]
+    exp: Callable[[Any], Any]
+    pow: Callable[[Any, Any], Any]
+    minus: Callable[[Any, float], Any]  # (body, k) -> body - k
+
+
+#: Element-wise float64 arrays.
+NUMPY = Algebra(num=float, mul=lambda a, b: a * b, div=lambda a, b: a / b, exp=np.exp,
+                pow=lambda a, b: a ** b, minus=lambda body, k: body - k)
+
+
+class Kind(NamedTuple):
+    """One row of :data:`TABLE`."""
+
+    #: Box–Cox λ (``log10`` is λ = 0 on another scale); None for ``power`` (given).
+    lam: float | None
+    #: Code of the kind in the simulator kernel (``drillstring.layout.TRANSFORM_CODES``).
+    code: int
+    #: ``g⁻¹(eta)`` before ``− k``, given the algebra and λ.
+    inverse: Callable[[Any, Algebra, float | None], Any]
+
+
+TABLE: dict[str, Kind] = {
+    "none": Kind(1.0, 0, lambda e, a, lam: e),
+    "sqrt": Kind(0.5, 1, lambda e, a, lam: a.mul(e, e)),
+    "ln": Kind(0.0, 2, lambda e, a, lam: a.exp(e)),
+    "log10": Kind(0.0, 3, lambda e, a, lam: a.pow(a.num(10.0), e)),
+    "inverse-sqrt": Kind(-0.5, 4, lambda e, a, lam: a.div(a.num(1.0), a.mul(e, e))),
+    "inverse": Kind(-1.0, 5, lambda e, a, lam: a.div(a.num(1.0), e)),
+    "power": Kind(None, 6, lambda e, a, lam: a.exp(e) if lam == 0.0
+                  else a.pow(e, a.num(1.0 / lam))),
+}
+KINDS = tuple(TABLE)
+#: λ of each named transform.
+LAMBDA = {kind: row.lam for kind, row in TABLE.items() if row.lam is not None}
+#: Kernel code of each kind.
+CODES = {kind: row.code for kind, row in TABLE.items()}
+
+
+def has_pole(lam: float) -> bool:
+    """True for a transform whose response → ∞ as the linear predictor → 0 (λ < 0)."""
+    return lam < 0.0
 
 
 @dataclass(frozen=True)
@@ -72,6 +126,11 @@ class Transform:
             if float(lam) == LAMBDA[kind]:
                 return cls(kind, k=k)
         return cls("power", k=k, lam=lam)
+
+    @property
+    def has_pole(self) -> bool:
+        """True when the back-transform has a pole at a linear predictor of 0 (λ < 0)."""
+        return has_pole(self.lam)
 
     @property
     def is_identity(self) -> bool:
@@ -123,21 +182,7 @@ class Transform:
         """Transformed scale -> response (``1/w² − k`` for the inverse square root)."""
         w = np.asarray(w, dtype=float)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            if self.kind == "none":
-                z = w
-            elif self.kind == "sqrt":
-                z = w**2
-            elif self.kind == "ln" or (self.kind == "power" and self.lam == 0.0):
-                z = np.exp(w)
-            elif self.kind == "log10":
-                z = 10.0**w
-            elif self.kind == "inverse-sqrt":
-                z = 1.0 / w**2
-            elif self.kind == "inverse":
-                z = 1.0 / w
-            else:
-                z = w ** (1.0 / self.lam)
-        return z - self.k
+            return NUMPY.minus(TABLE[self.kind].inverse(w, NUMPY, self.lam), self.k)
 
     def label(self, response: str) -> str:
         """The transformed response as printed in equations: ``1/sqrt(F + 6)``."""

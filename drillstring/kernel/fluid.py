@@ -18,6 +18,7 @@ import math
 
 from numba import cfunc, njit
 
+from drillstring import layout as L
 from drillstring.layout import LAW_SIGNATURE, M_K, M_LAM, M_SCALE, M_TRANSFORM
 
 
@@ -100,17 +101,17 @@ def back_transform(w: float, mpar) -> float:
     """Response from the transformed scale (``1/w² − k`` for the inverse square root)."""
     code = int(mpar[M_TRANSFORM])
     k = mpar[M_K]
-    if code == 0:
+    if code == L.T_NONE:
         z = w
-    elif code == 1:
+    elif code == L.T_SQRT:
         z = w * w
-    elif code == 2:
+    elif code == L.T_LN:
         z = math.exp(w)
-    elif code == 3:
+    elif code == L.T_LOG10:
         z = 10.0 ** w
-    elif code == 4:
+    elif code == L.T_INVERSE_SQRT:
         z = 1.0 / (w * w)
-    elif code == 5:
+    elif code == L.T_INVERSE:
         z = 1.0 / w
     else:
         lam = mpar[M_LAM]
@@ -120,6 +121,6 @@ def back_transform(w: float, mpar) -> float:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def beyond_pole(w: float, mpar) -> bool:
-    """True when an inverse-type transform's polynomial is at or past its pole (w ≤ 0)."""
-    code = int(mpar[M_TRANSFORM])
-    return (code == 4 or code == 5) and w <= 0.0
+    """True when the polynomial of a transform with a pole (every negative power, λ < 0:
+    :func:`rsm.transform.has_pole`) is at or past it (w ≤ 0)."""
+    return mpar[M_LAM] < 0.0 and w <= 0.0

@@ -59,11 +59,9 @@ def transform_range(transform: Transform) -> dict | None:
     >>> transform_range(Transform("inverse-sqrt", k=6))
     {'limit': 0.0, 'strict': True, 'pole': True}
     """
-    kind, lam = transform.kind, transform.lam
-    if kind in ("none", "ln", "log10") or (kind == "power" and lam == 0.0):
+    if transform.lam == 0.0 or transform.kind == "none":
         return None
-    negative_power = lam < 0
-    return {"limit": 0.0, "strict": negative_power, "pole": negative_power}
+    return {"limit": 0.0, "strict": transform.has_pole, "pole": transform.has_pole}
 
 
 def outside_range(eta: np.ndarray, rng: dict | None) -> np.ndarray:

@@ -36,7 +36,7 @@ import sympy
 from rsm.errors import RsmError
 from rsm.model import ResponseModel
 from rsm.terms import Term, parse_term
-from rsm.transform import Transform
+from rsm.transform import TABLE, Algebra, Transform
 
 if TYPE_CHECKING:
     from rsm.fit import FitResult
@@ -142,18 +142,6 @@ SPELLING = {
 }
 
 
-@dataclass(frozen=True)
-class Algebra:
-    """The operations a back-transform is written with: one target's text, or sympy."""
-
-    num: Callable[[float], Any]
-    mul: Callable[[Any, Any], Any]
-    div: Callable[[Any, Any], Any]
-    exp: Callable[[Any], Any]
-    pow: Callable[[Any, Any], Any]
-    minus: Callable[[Any, float], Any]  # (body, k) -> body - k
-
-
 def text_algebra(target: str) -> Algebra:
     """Infix text in the spelling of ``target`` (python, c, modelica, sidops)."""
     spell = SPELLING[target]
@@ -181,26 +169,13 @@ SYMPY = Algebra(
     minus=lambda body, k: body - sympy.Float(k),
 )
 
-#: ``g⁻¹(eta)`` of each transform kind (before ``− k``), given the algebra and λ: the one
-#: table behind :func:`back_transform` (every target's text) and :func:`expression`.
-INVERSE: dict[str, Callable[[Any, Algebra, float | None], Any]] = {
-    "none": lambda e, a, lam: e,
-    "sqrt": lambda e, a, lam: a.mul(e, e),
-    "ln": lambda e, a, lam: a.exp(e),
-    "log10": lambda e, a, lam: a.pow(a.num(10.0), e),
-    "inverse-sqrt": lambda e, a, lam: a.div(a.num(1.0), a.mul(e, e)),
-    "inverse": lambda e, a, lam: a.div(a.num(1.0), e),
-    "power": lambda e, a, lam: a.exp(e) if lam == 0.0 else a.pow(e, a.num(1.0 / lam)),
-}
-
-
 def inverse_transform(transform: Transform, eta: Any, algebra: Algebra) -> Any:
     """The response ``g⁻¹(eta) − k`` of ``transform`` written in ``algebra``.
 
     >>> inverse_transform(Transform("inverse", k=-0.5), sympy.Symbol("eta"), SYMPY)
     0.5 + 1/eta
     """
-    body = INVERSE[transform.kind](eta, algebra, transform.lam)
+    body = TABLE[transform.kind].inverse(eta, algebra, transform.lam)
     return body if transform.k == 0.0 else algebra.minus(body, transform.k)
 
 
