@@ -2,11 +2,6 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from drillstring.result import SimulationResult
-
 
 class SimulationError(RuntimeError):
     """A simulation could not be set up or did not complete.
@@ -20,7 +15,7 @@ class SimulationError(RuntimeError):
     #: The CLI prints these as one-line messages instead of a traceback.
     user_facing = True
 
-    def __init__(self, message: str, partial: SimulationResult | None = None):
+    def __init__(self, message: str, partial: object | None = None):
         super().__init__(message)
         self.partial = partial
 

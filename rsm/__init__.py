@@ -22,20 +22,13 @@ Examples
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError
-from importlib.metadata import version as _version
-
 from rsm.errors import RsmError
 from rsm.factors import Factor
 from rsm.fit import FitResult, box_cox, fit, load_model
 from rsm.lazy import lazy_getattr
 from rsm.model import ResponseModel
 from rsm.transform import Transform
-
-try:
-    __version__ = _version("drillrsm")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0+unknown"
+from rsm.version import __version__  # noqa: F401  (the package version)
 
 # Heavier parts load on first use so `import rsm` stays fast.
 _LAZY = {

@@ -213,7 +213,7 @@ def stage_fit(s: Settings) -> Path:
 def stage_codegen(s: Settings) -> list[Path]:
     """Generated code for the refitted model: Python/numba, C header, Modelica, 20-sim, LaTeX."""
     from rsm import codegen
-    from rsm.cli.codegen import SUFFIX
+    from rsm.targets import SUFFIX
 
     model_path = _need(s, "codegen")
     written = [codegen.write_module(model_path, s.out / "zeta_model.py", force=s.force)]

@@ -14,8 +14,7 @@ import argparse
 import json
 import sys
 
-#: The text targets and their file suffixes; ``fmu`` (a binary archive) comes on top.
-SUFFIX = {"python": ".py", "c": ".h", "modelica": ".mo", "sidops": ".txt", "latex": ".tex"}
+from rsm.targets import SUFFIX
 
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:

@@ -28,7 +28,8 @@ from rsm.codegen.modelica import modelica
 from rsm.codegen.python_target import python_module, write_module
 from rsm.codegen.sidops import sidops
 
-#: The targets of ``drillrsm codegen --target`` and the function producing each.
+#: The targets of ``drillrsm codegen --target`` and the function producing each (their
+#: file suffixes: :data:`rsm.targets.SUFFIX`).
 TARGETS = {
     "python": python_module,
     "c": c_source,

@@ -32,7 +32,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from rsm.design.design import Design, build, check_count
-from rsm.design.factorial import resolution, resolve_fraction, two_level_cube
+from rsm.design.factorial import resolve_fraction, two_level_cube
+from rsm.design.generators import resolution
 from rsm.errors import RsmError
 from rsm.factors import Factor, check_factors
 

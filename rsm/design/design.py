@@ -37,10 +37,12 @@ import numpy as np
 import pandas as pd
 
 from rsm.columns import ORDER_COLUMNS, csv_columns, refuse_duplicates, refuse_reserved
+from rsm.design.generators import alias_list
 from rsm.errors import RsmError
 from rsm.factors import Factor, check_factors, to_actual, to_coded
 from rsm.fileio import write_files_atomic
 from rsm.limits import check_size
+from rsm.version import __version__
 
 #: Identifier of the ``.design.json`` format.
 FORMAT = "drillrsm.design/1"
@@ -114,9 +116,7 @@ class Design:
         object.__setattr__(self, "run_order", run_order)
         object.__setattr__(self, "center_points", tuple(int(c) for c in self.center_points))
         if not self.version:
-            import rsm
-
-            object.__setattr__(self, "version", rsm.__version__)
+            object.__setattr__(self, "version", __version__)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -140,8 +140,6 @@ class Design:
         """Alias chains of a fractional two-level cube (empty for a full cube)."""
         if not self.generators:
             return []
-        from rsm.design.factorial import alias_list
-
         return alias_list(self.generators, self.names)
 
     def to_frame(self, coded: bool = False) -> pd.DataFrame:

@@ -186,11 +186,11 @@ def _coefficient_columns(space: ModelSpace, ls: LeastSquares, cov: np.ndarray,
 
 
 def _provenance(fd: FitData) -> dict:
-    import rsm
+    from rsm.version import __version__
 
     return {
         "software": "drillrsm",
-        "version": rsm.__version__,
+        "version": __version__,
         "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "data_sha256": fd.data_hash,
         "n_runs": fd.n,

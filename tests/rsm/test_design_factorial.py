@@ -15,7 +15,8 @@ import pydoe
 import pytest
 
 import rsm
-from rsm.design.factorial import alias_list, resolution, resolve_fraction
+from rsm.design.factorial import resolve_fraction
+from rsm.design.generators import alias_list, resolution
 
 
 def factors(names):
