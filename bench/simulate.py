@@ -20,7 +20,7 @@ of ``--repeat`` runs are reported.
 ``--closure`` instead measures what a compiled law costs against the array path: the
 same polynomial damping and drag (ζ = 2 + 0.1·d_min[mm] + 0.002·ρ, F_a = 50 + 2·v) once as
 model arrays and once as hand-written numba laws (:class:`drillstring.fluid_law.FluidLaw`,
-called through a first-class function pointer), runs interleaved, reporting the wall
+called through a function pointer), runs interleaved, reporting the wall
 time per step of the fast scheme and per right-hand-side evaluation.
 
 ``--cases DIR`` instead runs the four reference cases of the 20-sim files

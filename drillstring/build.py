@@ -28,7 +28,6 @@ from drillstring.errors import SimulationError
 from drillstring.fluid_law import FluidLaw
 from drillstring.kernel.banded import band_storage
 from drillstring.kernel.element import damping_point, drag_point
-from drillstring.kernel.fluid import no_law
 
 
 @dataclass(frozen=True)
@@ -40,6 +39,8 @@ class KernelModel:
     state_names: tuple[str, ...]
     signal_names: tuple[str, ...]
     breakpoints: tuple[float, ...]
+    #: The compiled laws whose addresses ``model.laws`` holds (kept alive with the model).
+    callbacks: tuple = ()
 
     @property
     def n_states(self) -> int:
@@ -89,11 +90,11 @@ def _degree(exps: np.ndarray) -> int:
 
 def _fluid_model(source, units: str, role: str) -> tuple[tuple, object]:
     """(exps, coefs, mpar) and the law of a model source: a :class:`FluidLaw` keeps
-    empty polynomial arrays and its compiled function, anything else the arrays."""
+    empty polynomial arrays and its compiled callback, anything else the arrays (no law)."""
     if isinstance(source, FluidLaw):
         exps, coefs, _ = fluid.no_model()
         return (exps, coefs, source.parameters(role)), source.compiled()
-    return fluid.model_arrays(source, units, role), no_law
+    return fluid.model_arrays(source, units, role), None
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -181,19 +182,22 @@ def build_model(config: StringConfig, t_end: float) -> KernelModel:
             raise SimulationError("models.damping = 'model' needs models.damping_model")
         damping, damping_law = _fluid_model(mo.damping_model, mo.model_units, "damping")
     else:
-        damping, damping_law = fluid.no_model(), no_law
+        damping, damping_law = fluid.no_model(), None
     if mo.drag_model is not None:
         par[L.P_DRAG_MODE] = L.DRAG_MODEL
         drag, drag_law = _fluid_model(mo.drag_model, mo.model_units, "drag")
     else:
-        drag, drag_law = fluid.no_model(), no_law
-    par[L.P_DAMP_LAW] = 0.0 if damping_law is no_law else 1.0
-    par[L.P_DRAG_LAW] = 0.0 if drag_law is no_law else 1.0
+        drag, drag_law = fluid.no_model(), None
+    laws = np.zeros(L.width(L.LAWS), np.int64)
+    for slot, law in ((L.LAW_DAMPING, damping_law), (L.LAW_DRAG, drag_law)):
+        laws[slot] = 0 if law is None else law.address
     par[L.P_DRAG_GUARD] = 0.0 if mo.drag_guard is None else float(mo.drag_guard)
     times, values, counts, take_abs = fluid.input_knots(config.fluid, t_end)
     lay, state_names = L.build_layout(n, ue)
     model = L.Model(*(_frozen(a) for a in (par, lay, times, values, counts, take_abs,
-                                            *damping, *drag)), damping_law, drag_law)
+                                            *damping, *drag, laws)))
     edges = (pu.start, pu.stop) if pu.element > 0 else ()
     breaks = sorted({x for x in (*edges, td.ramp) if 0.0 < x < t_end})
-    return KernelModel(model, tuple(state_names), tuple(L.signal_names(n)), tuple(breaks))
+    callbacks = tuple(law for law in (damping_law, drag_law) if law is not None)
+    return KernelModel(model, tuple(state_names), tuple(L.signal_names(n)), tuple(breaks),
+                       callbacks)

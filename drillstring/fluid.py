@@ -16,7 +16,7 @@ Why a generated closure is read back as arrays: its model's arrays give the same
 numbers (tested against the closure) through the kernel's polynomial path, which
 reduces the model once per right-hand side for all elements. A law that is not a
 polynomial enters as a :class:`drillstring.fluid_law.FluidLaw` instead, called in
-the kernel through a first-class function type (one cached kernel for every law
+the kernel through a function pointer (one cached kernel for every law
 too). Factors are matched to
 simulator quantities by name (:data:`FACTOR_ALIASES`) and their declared units
 converted by :data:`UNIT_SCALES`; an unknown name or unit raises

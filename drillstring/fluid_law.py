@@ -4,10 +4,10 @@ A fitted polynomial enters the kernel as arrays (:func:`drillstring.fluid.model_
 the default: one cached kernel for every model). A law that is not a polynomial — a
 physics-based film-damping formula, say — enters as a :class:`FluidLaw`: any
 numba-compiled function of the five simulator quantities (d_min, τ, κ, ρ, v, each in the
-unit the law declares) returning ζ, R or F_a in its declared output unit. It is passed
-to the kernel as a numba first-class function (a C callback of
-:data:`~drillstring.layout.LAW_SIGNATURE`), so a new law compiles only itself, never
-the integrator.
+unit the law declares) returning ζ, R or F_a in its declared output unit. It is compiled
+once as a C callback of :data:`~drillstring.layout.LAW_SIGNATURE` and reaches the kernel
+as a function pointer (``Model.laws``), so a new law compiles only itself, never the
+integrator.
 
 Examples
 --------

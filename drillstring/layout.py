@@ -43,7 +43,7 @@ Examples
 from __future__ import annotations
 
 import re
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 from numba.core.types import float64
@@ -96,8 +96,7 @@ def _scalars(table: str) -> tuple[Field, ...]:
 
 # --- parameter vector ``Model.par`` (float64) -------------------------------------------
 # damping_floor: lower bound on every element's lateral damper R, −inf for none (a fitted
-# model may return R < 0 and pump energy in); damping_law/drag_law: 1 when the model's
-# compiled law (Model.damping_law/drag_law) replaces its polynomial arrays
+# model may return R < 0 and pump energy in)
 PARAMETERS = _scalars("""
     n 1 | mass kg | length m | gravity m/s² | ixx kg·m² | izz kg·m²
     shear_stiffness N/m | axial_stiffness N/m | bending_stiffness N·m/rad
@@ -111,14 +110,13 @@ PARAMETERS = _scalars("""
     fluid_clearance m | dmin_mode code | volume m³ | buoyancy flag | damping_mode code
     damping_value N·s/m|% | critical_damping N·s/m | drag_mode code | drag_guard N
     gravity_on flag | wall_damping_always flag | damping_floor N·s/m
-    damping_law flag | drag_law flag
 """)
 (P_N, P_M, P_L, P_G, P_IXX, P_IZZ, P_KS, P_KA, P_KB, P_KT, P_RB, P_RT, P_RWB, P_KW, P_CW,
  P_CONTACT_LAW, P_KTOP, P_RTOP, P_KBOT, P_RBOT, P_BOTTOM_FRAME, P_KP, P_TD, P_BETA, P_TI,
  P_WSET, P_RAMP, P_PULSE_ELEM, P_PULSE_T0, P_PULSE_T1, P_PULSE_FX, P_PULSE_FY, P_PULSE_FZ,
  P_UNB_ELEM, P_MU, P_KU, P_RU, P_RCX, P_RCY, P_RCZ, P_FLUID_CLEARANCE, P_DMIN_MODE, P_VOLUME,
  P_BUOYANCY, P_DAMP_MODE, P_DAMP_VALUE, P_CC, P_DRAG_MODE, P_DRAG_GUARD,
- P_GRAVITY_ON, P_RWB_ALWAYS, P_DAMP_FLOOR, P_DAMP_LAW, P_DRAG_LAW) = starts(PARAMETERS)
+ P_GRAVITY_ON, P_RWB_ALWAYS, P_DAMP_FLOOR) = starts(PARAMETERS)
 N_PAR = width(PARAMETERS)
 
 #: Contact laws: the file's component-wise sign vector with its axial part, or radial.
@@ -143,9 +141,13 @@ TRANSFORM_CODES = CODES
 (T_NONE, T_SQRT, T_LN, T_LOG10, T_INVERSE_SQRT, T_INVERSE,
  T_POWER) = (CODES[kind] for kind in ("none", "sqrt", "ln", "log10", "inverse-sqrt", "inverse",
                                      "power"))
-#: Signature of a compiled fluid law (:class:`drillstring.fluid.FluidLaw`): d_min, τ, κ, ρ,
-#: v in the law's declared units → ζ, R or F_a in its declared output unit.
+#: Signature of a compiled fluid law (:class:`drillstring.fluid_law.FluidLaw`): d_min, τ, κ,
+#: ρ, v in the law's declared units → ζ, R or F_a in its declared output unit.
 LAW_SIGNATURE = float64(float64, float64, float64, float64, float64)
+#: ``Model.laws``: the address of each compiled law (a C callback of LAW_SIGNATURE), 0 where
+#: the model's polynomial arrays are used instead.
+LAWS = (Field("damping", 1, "address"), Field("drag", 1, "address"))
+LAW_DAMPING, LAW_DRAG = starts(LAWS)
 #: Model output kinds: ζ in percent, ζ as a fraction, a coefficient in N·s/m, a force in N.
 OUT_PERCENT, OUT_FRACTION, OUT_COEFFICIENT, OUT_FORCE = 0, 1, 2, 3
 
@@ -323,9 +325,8 @@ class Model(NamedTuple):
     fluid-input knots (``fluid_t``/``fluid_v``: 4 × K times and SI values of τ, κ, ρ,
     v; ``fluid_n`` knots used per input; ``fluid_abs`` abs() after interpolation) and
     the damping and drag polynomials (exponents terms × 5, coefficients, ``mpar``) and
-    laws (compiled functions of :data:`LAW_SIGNATURE`, numba first-class function
-    types, so every law shares one compiled kernel; used where ``P_DAMP_LAW`` /
-    ``P_DRAG_LAW`` is set, else the placeholder :func:`drillstring.kernel.fluid.no_law`).
+    ``laws`` (:data:`LAWS`: addresses of compiled laws, called through a function pointer
+    of :data:`LAW_SIGNATURE`, so every law shares one compiled kernel).
     """
 
     par: np.ndarray
@@ -340,8 +341,7 @@ class Model(NamedTuple):
     drag_exps: np.ndarray
     drag_coefs: np.ndarray
     drag_mpar: np.ndarray
-    damping_law: Any
-    drag_law: Any
+    laws: np.ndarray
 
 
 class Data(NamedTuple):

@@ -77,7 +77,7 @@ def damping_point(d: float, tau: float, kappa: float, rho: float, v: float, mode
     reduce_in_d(model.damping_exps, model.damping_coefs, model.damping_mpar, tau, kappa, rho,
                 v, red)
     return damping_at(d, tau, kappa, rho, v, model.par, red, model.damping_mpar,
-                      model.damping_law)
+                      model.laws[L.LAW_DAMPING])
 
 
 @njit(cache=True, error_model="numpy")
@@ -86,7 +86,8 @@ def drag_point(d: float, tau: float, kappa: float, rho: float, v: float, model,
     """Upward axial drag F_a (N per element); the optional guard caps |F_a| (spec §8.4)."""
     red = data.scratch[L.X_DRAG_POLY]
     reduce_in_d(model.drag_exps, model.drag_coefs, model.drag_mpar, tau, kappa, rho, v, red)
-    return drag_at(d, tau, kappa, rho, v, model.par, red, model.drag_mpar, model.drag_law)
+    return drag_at(d, tau, kappa, rho, v, model.par, red, model.drag_mpar,
+                   model.laws[L.LAW_DRAG])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -112,7 +113,7 @@ def _damping_unfloored(d: float, tau: float, kappa: float, rho: float, v: float,
         return par[L.P_DAMP_VALUE]
     if mode == L.DAMP_FIXED_ZETA:
         return 0.01 * par[L.P_DAMP_VALUE] * par[L.P_CC]
-    if par[L.P_DAMP_LAW] != 0.0:
+    if law != 0:
         out = back_transform(law_at(law, d, tau, kappa, rho, v, mpar), mpar)
     else:
         out = back_transform(poly_in_d(red, mpar, d), mpar)
@@ -132,7 +133,7 @@ def drag_at(d: float, tau: float, kappa: float, rho: float, v: float, par, red, 
     """:func:`drag_point` from the model reduced to the current fluid inputs (or its law)."""
     if int(par[L.P_DRAG_MODE]) != L.DRAG_MODEL:
         return 0.0
-    if par[L.P_DRAG_LAW] != 0.0:
+    if law != 0:
         w = law_at(law, d, tau, kappa, rho, v, mpar)
     else:
         w = poly_in_d(red, mpar, d)

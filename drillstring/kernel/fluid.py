@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import math
 
-from numba import cfunc, njit
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
 
 from drillstring import layout as L
 from drillstring.layout import LAW_SIGNATURE, M_K, M_LAM, M_SCALE, M_TRANSFORM
@@ -45,17 +47,29 @@ def fluid_input(t: float, times, values, count, take_abs, k: int) -> float:
     return x
 
 
-@cfunc(LAW_SIGNATURE, cache=True)
-def no_law(d: float, tau: float, kappa: float, rho: float, v: float) -> float:
-    """The law slot of a model that has polynomial arrays instead (never called: NaN)."""
-    return math.nan
+@intrinsic
+def call_law(typingctx, address, d, tau, kappa, rho, v):
+    """Call the C callback of :data:`~drillstring.layout.LAW_SIGNATURE` at ``address``.
+
+    A law enters the kernel as a function pointer in the model's data (``Model.laws``),
+    so every law shares one compiled kernel. (A numba first-class function object in
+    the arguments would too, but typing and unboxing it costs ~0.3 ms on every call from
+    Python into the kernel, one per integration chunk.)
+    """
+    sig = LAW_SIGNATURE.return_type(types.int64, *LAW_SIGNATURE.args)
+
+    def codegen(context, builder, signature, args):
+        fnty = ir.FunctionType(ir.DoubleType(), [ir.DoubleType()] * len(LAW_SIGNATURE.args))
+        return builder.call(builder.inttoptr(args[0], fnty.as_pointer()), args[1:])
+
+    return sig, codegen
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def law_at(law, d: float, tau: float, kappa: float, rho: float, v: float, mpar) -> float:
-    """A compiled law at the SI inputs, each first scaled to the law's declared unit."""
-    return law(d * mpar[M_SCALE], tau * mpar[M_SCALE + 1], kappa * mpar[M_SCALE + 2],
-               rho * mpar[M_SCALE + 3], v * mpar[M_SCALE + 4])
+def law_at(law: int, d: float, tau: float, kappa: float, rho: float, v: float, mpar) -> float:
+    """The compiled law at address ``law`` at the SI inputs, each scaled to its unit first."""
+    return call_law(law, d * mpar[M_SCALE], tau * mpar[M_SCALE + 1], kappa * mpar[M_SCALE + 2],
+                    rho * mpar[M_SCALE + 3], v * mpar[M_SCALE + 4])
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -28,6 +28,7 @@ def rhs(t: float, y, dy, model, data) -> None:
     """Write ẏ into ``dy`` (and the signals into ``data.sig`` when it is not empty)."""
     par, lay, wk, aux, sig = model.par, model.lay, data.wk, data.scratch, data.sig
     dm_p, dr_p = model.damping_mpar, model.drag_mpar
+    dm_law, dr_law = model.laws[L.LAW_DAMPING], model.laws[L.LAW_DRAG]
     n, pid, unb = lay[L.LAY_N], lay[L.LAY_PID], lay[L.LAY_UNB]
     bot, ue = lay[L.LAY_BOT], lay[L.LAY_UE]
     want = sig.shape[0] > 0
@@ -55,8 +56,8 @@ def rhs(t: float, y, dy, model, data) -> None:
         for c in range(3):
             force[c] = 0.0
             moment[c] = 0.0
-        field_forces(y, eo, tau, kappa, rho, v, par, dm_red, dm_p, model.damping_law, dr_red,
-                     dr_p, model.drag_law, force, diag)
+        field_forces(y, eo, tau, kappa, rho, v, par, dm_red, dm_p, dm_law, dr_red, dr_p,
+                     dr_law, force, diag)
         if pulse_on and i == int(par[L.P_PULSE_ELEM]):
             force[0] += par[L.P_PULSE_FX]
             force[1] += par[L.P_PULSE_FY]

@@ -3,7 +3,7 @@
 Exact check: a hand-written numba law and the equivalent model JSON (the same polynomial,
 the same declared units) must give bit-identical runs, because the kernel applies the
 same SI → declared-unit scaling and evaluates the same arithmetic; and new laws must not
-recompile the integrator (numba first-class function types, one signature).
+recompile the integrator (a C callback called through a function pointer: one signature).
 """
 
 from __future__ import annotations

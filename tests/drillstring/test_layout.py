@@ -17,7 +17,7 @@ from drillstring.kernel.rhs import rhs
 
 
 def test_tables_generate_contiguous_offsets():
-    for table, offsets in ((L.PARAMETERS, (L.P_N, L.P_DRAG_LAW)),
+    for table, offsets in ((L.PARAMETERS, (L.P_N, L.P_DAMP_FLOOR)),
                            (L.SLOTS, (L.W_A, L.W_CMAG)),
                            (L.COUNTERS, (L.ST_T, L.ST_EVENTS))):
         first, last = offsets
@@ -58,8 +58,7 @@ def test_signal_offsets_names_and_units_come_from_one_table():
 
 def test_the_kernel_writes_data_never_the_model():
     km = build_model(presets.reference_2022(), 1.0)
-    arrays = [a for a in km.model if isinstance(a, np.ndarray)]
-    assert len(arrays) == len(km.model) - 2  # and the two compiled laws (placeholders here)
+    arrays = list(km.model)
     before = [a.copy() for a in arrays]
     assert not any(a.flags.writeable for a in arrays)
     data = km.data(signals=True)
