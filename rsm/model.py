@@ -396,11 +396,10 @@ def outside_transform(eta: np.ndarray, transform: Transform) -> tuple[np.ndarray
     ([False, True], 'η >= 0')
     """
     eta = np.asarray(eta, dtype=float)
-    kind, lam = transform.kind, transform.lam
-    if kind == "sqrt" or (kind == "power" and lam is not None and lam > 0):
-        return eta < 0, "η >= 0"
-    if kind in ("inverse-sqrt", "inverse") or (kind == "power" and lam is not None and lam < 0):
+    if transform.has_pole:  # the transform table's pole rule (λ < 0)
         return eta <= 0, "η > 0"
+    if transform.kind != "none" and transform.lam > 0:
+        return eta < 0, "η >= 0"
     return np.zeros(eta.shape, dtype=bool), "any η"
 
 
