@@ -110,7 +110,10 @@ def _element(number: int, n: int, name: str) -> int:
 
 
 def critical_damping(config: StringConfig) -> float:
-    """The file's "critical damping" C_c = 2·sqrt(k_shear·m) in N·s/m (spec §1, §12-14)."""
+    """The file's "critical damping" C_c = 2·sqrt(k_shear·m) in N·s/m.
+
+    Reference model §Damping, §Quirks 14.
+    """
     return 2.0 * math.sqrt(config.geometry.mass / config.compliance.shear)
 
 

@@ -3,7 +3,7 @@
 A :class:`StringConfig` holds everything a run needs; it is immutable, so a
 sweep derives variants with :func:`apply_overrides` and hashes the canonical
 ``to_dict()`` form. Default field values are those of the reference 20-sim
-file (spec ``drillstring-reference-model.md`` §1); the presets in
+file (reference model ``drillstring/docs/reference-model.md`` §Parameters); the presets in
 :mod:`drillstring.presets` choose the fluid models and the quirk switches.
 
 Examples
@@ -119,7 +119,7 @@ class Compliance:
     axial: float = 1.90e-8
     bending: float = 1.45e-5
     shear: float = 2.37e-7
-    #: the file's value is L/(E·J) with E used for G (spec §12-13)
+    #: the file's value is L/(E·J) with E used for G (reference model §Quirks 13)
     torsion: float = 1.20e-5
     joint_damping: float = 1.0e4
 
@@ -180,7 +180,7 @@ class Supports:
 
 @dataclass(frozen=True)
 class TopDrive:
-    """Ideal speed source with the file's PID (spec §6.1).
+    """Ideal speed source with the file's PID (reference model §Top drive).
 
     ``speed`` is the set-point in rad/s (the file's 10 rad/s = 95.49 rpm);
     ``ramp`` the time (s) of a linear ramp from 0, 0 for the file's step.
@@ -292,7 +292,7 @@ class FluidInputs:
 
 @dataclass(frozen=True)
 class FluidModels:
-    """Lateral damping, axial drag and buoyancy (spec §8).
+    """Lateral damping, axial drag and buoyancy (reference model §Fluid).
 
     ``damping``: ``"fixed"`` (``damping_value`` = R in N·s/m), ``"zeta"``
     (``damping_value`` = ζ in percent of C_c = 2√(m/C_S)) or ``"model"``
@@ -301,7 +301,7 @@ class FluidModels:
     user's own compiled law, :class:`drillstring.fluid_law.FluidLaw`).
     ``drag_model``: None or a model (or law) of F_a (N per element).
     ``model_units``: ``"metres"`` feeds d_min in m whatever the model declares
-    (the file's slip, spec §8.5); ``"declared"`` converts every input to the
+    (the file's slip, reference model §Units); ``"declared"`` converts every input to the
     unit the model declares. ``dmin``: ``"signed"`` (the file's x/y
     displacement gap) or ``"radial"``. ``drag_guard``: cap on |F_a| in N
     (None = no guard, the pole P = 0 can blow the run up). ``damping_floor``:

@@ -224,7 +224,7 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
 
     ``units="declared"`` converts each SI input to the unit the factor
     declares; ``units="metres"`` does the same except that d_min is fed in
-    metres whatever the model declares (the reference file's slip, spec §8.5).
+    metres whatever the model declares (the reference file's slip, reference model §Units).
     ``role`` is ``"damping"`` or ``"drag"`` and decides how the response unit
     is read.
     """
@@ -242,7 +242,7 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
         columns.append(k)
         if not f.unit.strip():
             # An undeclared unit is never guessed: d_min in mm vs m is exactly the
-            # slip of the reference file (spec §8.5).
+            # slip of the reference file (reference model §Units).
             raise SimulationError(
                 f"{origin}: factor {f.name!r} declares no unit; set it in the model file "
                 f"(one of {list(UNIT_SCALES[q])}), e.g. drillrsm fit --factor NAME:LOW:HIGH:UNIT"
@@ -284,7 +284,7 @@ def noise_knots(amplitude: float, frequency: float, seed: int, t_end: float
 
     The draws are ``A·u`` with ``u`` uniform on [−1, 1] from
     ``numpy.random.default_rng(seed)``, so inputs sharing a seed share their
-    normalised draws (20-sim's rule, spec §8.1). The abs() is applied by the
+    normalised draws (20-sim's rule, reference model §Fluid inputs). The abs() is applied by the
     kernel after the interpolation.
 
     >>> t, x = noise_knots(10.0, 0.75, 5, 4.0)

@@ -87,7 +87,7 @@ FAST_EVENT_SUBSTEPS = 8
 #: (:func:`fine_windows`).
 FAST_REFINE = 4
 #: Length (s) of the start-up window: gravity, the speed step and (in the reference) the
-#: pulse all act from rest at once (spec §12-12).
+#: pulse all act from rest at once (reference model §Quirks 12).
 FAST_START_UP = 0.1
 
 # ROS34PW2 (Rang & Angermann, BIT 45 (2005) 761–787): α_ij, γ_ij, b, b̂.

@@ -1,14 +1,15 @@
 """Presets: the reference 2022 model exactly as published, and a corrected variant.
 
-``reference_2022`` reproduces the 20-sim files (spec
-``drillstring-reference-model.md``), quirks included (§12): component-wise
+``reference_2022`` reproduces the 20-sim files (the reference model,
+``drillstring/docs/reference-model.md``), quirks included (§Quirks): component-wise
 contact law with its axial part, signed x (y) displacement d_min with the
 upset radius, d_min fed to the polynomials in metres, body-frame bottom
 spring, E-based torsional compliance, always-on R_WB, ideal speed-source top
 drive, no drag pole guard, no floor on the lateral damper R.
 
 ``corrected`` starts from it and fixes each quirk by a named switch
-(all on by default; §12 items 1, 2, 3, 4, 5, 7, 9 and the C_T part of 13):
+(all on by default; §12 items 1, 2, 3, 4, 5, 7, 9 and the C_T part of 13 — the items
+of reference model §Quirks, numbered as in §12 of the 20-sim model's specification):
 
 ============================ ===================================================
 switch                       fix (and why)
@@ -36,7 +37,7 @@ switch                       fix (and why)
                              does not clamp)
 ============================ ===================================================
 
-Kept in both presets, and why (spec §12 item; where the config lets a user
+Kept in both presets, and why (reference model §Quirks item; where the config lets a user
 change it, the field that does):
 
 ===== =========================================================================
@@ -49,25 +50,25 @@ change it, the field that does):
       :func:`drillstring.fluid.series_inputs`; ``amplitudes``, ``frequencies``,
       ``seeds`` of the noise). FD's seed 0 is an ordinary, reproducible seed here.
 8     joint and unbalance spring states in the body frame without the −ω × δ
-      transport term: standard for the method, and §13.1 asks for these states.
+      transport term: standard for the method, and §State defines these states.
       No field (it is the state definition).
 10    ideal speed source on all three axes, error ω − ω_set, 0 → 10 rad/s step,
       no torque limit, no feedback from the string: the model's boundary
-      condition (§6.1; §13.2-2 pins its poles). ``top_drive.ramp`` (linear ramp
+      condition (§Top drive; §Checks 2 pins its poles). ``top_drive.ramp`` (linear ramp
       instead of the step), ``top_drive.speed`` (rad/s; short name ``rpm``: 10
       rad/s is 95.49 rpm, not the comment's 100), ``top_drive.kp``, ``tau_d``,
       ``beta``, ``tau_i``.
 11    unbalance of 100 kg (51 % of an element) at 0.1 m radius (the wellbore
       radius), weightless, at element 11's B end: the file's test excitation
-      (§7.2, §13.2-7), not a slip with one right value. ``unbalance.element``
+      (§Excitations), not a slip with one right value. ``unbalance.element``
       (0 = none), ``unbalance.mass``, ``radius``, ``stiffness``, ``damping``;
       its weight (none) and the B-end position are fixed.
 12    start from rest, springs undeflected under full gravity; the axial drop,
-      the speed step (t = 0) and the pulse (0.1 s) overlap: §13.1's initial
+      the speed step (t = 0) and the pulse (0.1 s) overlap: the reference's initial
       state, no static pre-load option. Separate them with ``top_drive.ramp``,
       ``pulse.start`` / ``pulse.stop``, ``pulse.element`` (0 = none), or judge
       a run after the drop has rung down (``SimulationResult.metrics(after=)``).
-13    C_A, C_B, C_S as in the file (§12-13: "do not correct them when
+13    C_A, C_B, C_S as in the file (§Quirks 13: "do not correct them when
       reproducing"; C_B does not match L/(E·I) of the stated section, but which
       EI was meant is not known); only C_T is fixed (``torsion_from_g``).
       ``compliance.axial``, ``bending``, ``shear``, ``torsion``.
@@ -125,7 +126,7 @@ from drillstring.config import (
 )
 from drillstring.errors import SimulationError
 
-#: Shear modulus used by ``corrected(torsion_from_g=True)`` (spec §12-13), Pa.
+#: Shear modulus used by ``corrected(torsion_from_g=True)`` (reference model §Quirks 13), Pa.
 SHEAR_MODULUS = 80.0e9
 #: 20-sim seeds of the DampingModel file (τ, κ, ρ, v); FixedDamping uses seed 0 (a new
 #: sequence each run in 20-sim) for τ, κ, v — here 0 is an ordinary, reproducible seed.

@@ -5,12 +5,12 @@ Signals (column names of :meth:`SimulationResult.frame` and of saved files;
 ``{a|b}`` its top/bottom end point), all SI:
 
 =============================== ======= =============================================
-column                          unit    meaning (spec section)
+column                          unit    meaning (reference model section)
 =============================== ======= =============================================
 t                               s       time
-hook_load                       N       top spring z force k_top·s_top,z (the file's plot, §10.3)
+hook_load                       N       top spring z force k_top·s_top,z (§Supports)
 support_force_z                 N       total top support z force incl. the damper R1
-wob                             N       bottom spring z force (weight on bit), body frame (§6.2)
+wob                             N       bottom spring z force (weight on bit), body frame
 top_speed                       rad/s   element 1 spin ω₁,z (imposed by the top drive)
 top_angle                       rad     element 1 angle ψ₁
 top_torque, top_torque_x/_y     N·m     torque the ideal speed source supplies (MSe1 flow)
@@ -25,11 +25,11 @@ contact_impulse                 N·s     ∫|F| dt over all end points in the ou
 contact_time                    s       time in contact in that interval, summed over points
 contact_onsets                  1       end points entering contact in that interval
 contact_peak                    N       largest contact force at a step end in that interval
-dmin_e{e}, dmin_e{e}_y          m       fluid-model gap d_min,x and d_min,y (§8.2)
-damping_e{e}, damping_e{e}_y    N·s/m   lateral fluid damper R_x, R_y (§8.3)
-drag_e{e}                       N       axial drag F_a per element (§8.4)
+dmin_e{e}, dmin_e{e}_y          m       fluid-model gap d_min,x and d_min,y (§Gap)
+damping_e{e}, damping_e{e}_y    N·s/m   lateral fluid damper R_x, R_y (§Damping)
+drag_e{e}                       N       axial drag F_a per element (§Drag)
 position_e{e}_x/y/z             m       centre of mass (z = depth below the top)
-angle_e{e}_x/y/z                rad     Cardan angles φ, θ, ψ (§2)
+angle_e{e}_x/y/z                rad     Cardan angles φ, θ, ψ (§Frames)
 =============================== ======= =============================================
 
 Saved files carry these units: Parquet as each field's ``unit`` metadata, CSV in a
@@ -57,7 +57,7 @@ from drillstring.layout import CONTACT_TOTAL_NAMES as CONTACT_TOTALS
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-#: Signals :meth:`SimulationResult.plot` draws by default (the file's plots, spec §10.3).
+#: Signals :meth:`SimulationResult.plot` draws by default (the file's plots, ref. §Experiment).
 DEFAULT_PLOTS = ("bending_moment_j13_x", "hook_load", "contact_force_e11_a_x", "dmin_e13",
                  "damping_e13", "top_speed")
 _JOINT = re.compile(r"bending_moment_j(\d+)")
@@ -148,8 +148,8 @@ class SimulationResult:
     >>> res.t.size, res.units["hook_load"], res.stats["method"]
     (11, 'N', 'rosw')
 
-    A result can also be built from arrays (here the static loads of spec
-    §13.2-1: hook load 36,145.6 N, bottom reaction 6,313.1 N):
+    A result can also be built from arrays (here the static loads of reference
+    model §Checks 1: hook load 36,145.6 N, bottom reaction 6,313.1 N):
 
     >>> static = SimulationResult(np.array([0.0, 0.5, 1.0]),
     ...                           pd.DataFrame({"hook_load": [36145.6] * 3,
@@ -352,7 +352,7 @@ class SimulationResult:
 
     def plot(self, signals: Sequence[str] | None = None, path: str | os.PathLike | None = None,
              after: float = 0.0, force: bool = False) -> Figure:
-        """One panel per signal against time (default: the file's plots, spec §10.3).
+        """One panel per signal against time (default: the file's plots, ref. model §Experiment).
 
         The figure is a plain :class:`matplotlib.figure.Figure` (no pyplot, the
         session's backend is left alone). With ``path`` it is also written as PNG

@@ -5,7 +5,7 @@ Examples
 >>> from drillstring import presets
 >>> cfg = presets.reference_2022(damping=10000.0, drag=None, buoyancy=False)
 >>> res = simulate(cfg, t_end=0.05, output_rate=200)
->>> round(float(res["top_speed"][0]), 4)   # spec §13.2-2: ω₁(0⁺) = 5000/499 rad/s
+>>> round(float(res["top_speed"][0]), 4)   # reference model §Checks 2: ω₁(0⁺) = 5000/499 rad/s
 10.02
 >>> res.frame(["hook_load"]).shape
 (11, 2)
@@ -124,11 +124,14 @@ def _warn_if_outside_transform(result: SimulationResult, config) -> None:
     element's d_min in both directions), with the kernel's own model arrays.
     """
     from drillstring.fluid import model_arrays, resolve_model
+    from drillstring.fluid_law import FluidLaw
     from drillstring.layout import M_SCALE, MODEL_INPUTS
     from rsm.model import first_outside_transform, outside_transform
     from rsm.terms import model_matrix
 
     mo = config.models
+    if isinstance(mo.damping_model, FluidLaw):
+        return  # a law returns its quantity directly: no transform, no range to leave
     model = resolve_model(mo.damping_model)
     if not outside_transform(np.array([-1.0]), model.transform)[0].any():
         return  # a transform without a restricted range (none, ln, log10)

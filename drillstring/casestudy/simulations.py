@@ -16,7 +16,7 @@ The drilling fluid is held at the centre of the case-study box (τ 5 Pa,
 κ 1 Pa·s^n, ρ 1150 kg/m³, v 0.75 m/s) instead of the file's random inputs: the
 file's ρ wanders down to 0 kg/m³, outside the box the model was fitted on, and
 constant inputs make the two cases differ by the damping/drag model alone.
-Eq. 7 has a pole (spec §8.4); its force is capped at one element's weight.
+Eq. 7 has a pole (reference model §Drag); its force is capped at one element's weight.
 Metrics (per run, after the start-up :data:`TRANSIENT_S`) are those of
 :meth:`drillstring.SimulationResult.metrics`: bending-moment std and
 peak-to-peak per joint, wellbore contact onsets/duration/impulse, hook load
@@ -53,7 +53,7 @@ import pandas as pd
 from drillstring.errors import SimulationError
 from rsm.errors import RsmError
 
-#: Fixed lateral damping of the paper's FixedDamping file, N·s/m (spec §9).
+#: Fixed lateral damping of the paper's FixedDamping file, N·s/m (reference model §Cases).
 FIXED_DAMPING_NS_M = 1.0e4
 #: Fluid held at the centre of the case-study box (actual units: Pa, Pa·s^n, kg/m³, m/s).
 FLUID = {"tau": 5.0, "kappa": 1.0, "rho": 1150.0, "v": 0.75}
@@ -105,7 +105,7 @@ def fluid_model_means(result) -> dict[str, float]:
 
 
 def clearance_m(config) -> float:
-    """Radial clearance c_w (m) at which an end point touches the wellbore (spec §5)."""
+    """Radial clearance c_w (m) at which an end point touches the wellbore (ref. model §Contact)."""
     g = config.geometry
     pipe = g.r_upset_outer if config.contact.clearance == "upset" else g.r_pipe_outer
     return g.r_well - pipe
@@ -115,7 +115,7 @@ def end_displacement_max(result, half_length: float) -> float:
     """Largest lateral distance (m) of any element end point from the wellbore axis after start-up.
 
     The contact law's δ = |s_P| in x–y with s_P = X_G + (A − I)·r_P and
-    r_P = (0, 0, ∓L/2) (spec §5; drillstring.kernel.element): from the Cardan
+    r_P = (0, 0, ∓L/2) (reference model §Contact; drillstring.kernel.element): from the Cardan
     angles φ, θ, the lateral part of (A − I)·r_P is z·(sin θ, −sin φ·cos θ).
     A run touches the wellbore exactly where this reaches :func:`clearance_m`.
     """

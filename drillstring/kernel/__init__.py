@@ -19,11 +19,11 @@ Rosenbrock-W stepper and the output signals).
 The small per-element functions (``kinematics``, ``element``, ``contact``,
 ``joints``, ``topdrive``, ``fluid``) are compiled with ``inline="always"``:
 numba then inlines them into ``rhs`` at its IR level, where LLVM alone did
-not, and a right-hand side takes 5.5 µs instead of 7.7 µs (22 elements).
-Kernels and the integrator use ``error_model="numpy"``: a division by zero
-gives inf/NaN, which the integrator reports as a non-finite state naming the
-element and quantity, instead of a Python ZeroDivisionError check on every
-division (the fast scheme's 30 s DM run: ~5–10 % faster, bit-identical).
+not (measured: ``drillstring/docs/benchmarks.md``). Kernels and the integrator
+use ``error_model="numpy"``: a division by zero gives inf/NaN, which the
+integrator reports as a non-finite state naming the element and quantity,
+instead of a Python ZeroDivisionError check on every division (faster and
+bit-identical, same page).
 
 Note: numba's cache is keyed on each function's own source file; after
 editing a kernel module or the constants of ``drillstring/layout.py`` delete

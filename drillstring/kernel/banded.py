@@ -19,7 +19,8 @@ position with its momentum, [[1, −γh/m], [γh·k, 1]], whose elimination with
 interchanges has the Schur complement 1 + γ²h²·k/m ≥ 1: no growth (the DM case
 at h = 4 ms: growth 1.0). Partial pivoting swaps those rows (223 of 402 there)
 and doubles the fill of U; without it, and with no permutation to apply, a
-solve takes ~6.7 µs instead of ~12 µs with the same residual (~1e-16).
+solve is about twice as fast with the same residual (~1e-16; figures in
+``drillstring/docs/benchmarks.md``).
 
 Examples
 --------

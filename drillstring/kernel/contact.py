@@ -1,10 +1,10 @@
-"""Wellbore contact at an end point (spec §5), penalty spring without friction.
+"""Wellbore contact at an end point (reference model §Contact), penalty spring without friction.
 
 The displacement ``s`` is the point's inertial displacement from its initial
 on-axis position. In contact (radial displacement δ ≥ clearance c_w) the
 stored effort is k_w·(δ − c_w) times either the file's component-wise sign
 vector ``[sgn s_x, sgn s_y, sgn s_z]`` (45° diagonals and a hidden axial
-part, spec §12-1) or the radial unit vector ``[s_x/δ, s_y/δ, 0]``. The pipe
+part, reference model §Quirks 1) or the radial unit vector ``[s_x/δ, s_y/δ, 0]``. The pipe
 receives the negative of the effort.
 """
 

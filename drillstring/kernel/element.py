@@ -1,9 +1,9 @@
-"""One rigid pipe element: kinematics and the field forces at its centre of mass (spec §3, §8).
+"""One rigid pipe element: kinematics, field forces at its centre of mass (ref. model §Element).
 
 Translational momentum p is inertial, angular momentum h is body-frame; the
 end points A (top) and B (bottom) sit at r_A = (0, 0, −L/2) and
 r_B = (0, 0, +L/2). The contact displacements are algebraic,
-s_P = X_G + (A − I)·r_P (exact: ṡ_P = v_P, spec §11).
+s_P = X_G + (A − I)·r_P (exact: ṡ_P = v_P, reference model §State).
 """
 
 from __future__ import annotations
@@ -58,7 +58,7 @@ def kinematics(i: int, y, dy, eo: int, ho: int, par, omega_top, wk) -> None:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def gaps(x: float, y: float, par) -> tuple[float, float]:
-    """(d_min,x, d_min,y) in m: the file's signed gaps or the radial gap twice (spec §8.2)."""
+    """(d_min,x, d_min,y) in m: the file's signed gaps or the radial gap twice (ref. model §Gap)."""
     clearance = par[L.P_FLUID_CLEARANCE]
     if int(par[L.P_DMIN_MODE]) == L.DMIN_RADIAL:
         d = clearance - math.sqrt(x * x + y * y)
@@ -69,7 +69,7 @@ def gaps(x: float, y: float, par) -> tuple[float, float]:
 @njit(cache=True, error_model="numpy")
 def damping_point(d: float, tau: float, kappa: float, rho: float, v: float, model,
                   data) -> float:
-    """Lateral damper R (N·s/m) from a fixed value, a fixed ζ or the model (spec §8.3).
+    """Lateral damper R (N·s/m) from a fixed value, a fixed ζ or the model (ref. model §Damping).
 
     R is raised to the floor ``par[L.P_DAMP_FLOOR]`` (−inf: none) whatever the kind.
     """
@@ -83,7 +83,7 @@ def damping_point(d: float, tau: float, kappa: float, rho: float, v: float, mode
 @njit(cache=True, error_model="numpy")
 def drag_point(d: float, tau: float, kappa: float, rho: float, v: float, model,
                data) -> float:
-    """Upward axial drag F_a (N per element); the optional guard caps |F_a| (spec §8.4)."""
+    """Upward axial drag F_a (N per element); the optional guard caps |F_a| (ref. model §Drag)."""
     red = data.scratch[L.X_DRAG_POLY]
     reduce_in_d(model.drag_exps, model.drag_coefs, model.drag_mpar, tau, kappa, rho, v, red)
     return drag_at(d, tau, kappa, rho, v, model.par, red, model.drag_mpar,

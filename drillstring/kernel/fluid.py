@@ -1,8 +1,8 @@
 """Fluid inputs over time and polynomial response models, compiled.
 
 Inputs: four knot tables (τ, κ, ρ, v in SI units) interpolated linearly and,
-for the reference noise, passed through abs() after the interpolation (spec
-§8.1: |FOH-interpolated uniform noise|, V-shaped kinks at sign changes). A
+for the reference noise, passed through abs() after the interpolation (reference
+model §Fluid inputs: |FOH-interpolated uniform noise|, V-shaped kinks at sign changes). A
 constant input is a single knot.
 
 Models: a polynomial over the five simulator quantities (d_min, τ, κ, ρ, v)
@@ -53,8 +53,8 @@ def call_law(typingctx, address, d, tau, kappa, rho, v):
 
     A law enters the kernel as a function pointer in the model's data (``Model.laws``),
     so every law shares one compiled kernel. (A numba first-class function object in
-    the arguments would too, but typing and unboxing it costs ~0.3 ms on every call from
-    Python into the kernel, one per integration chunk.)
+    the arguments would too, but typing and unboxing it is paid on every call from
+    Python into the kernel, one per integration chunk: ``drillstring/docs/benchmarks.md``.)
     """
     sig = LAW_SIGNATURE.return_type(types.int64, *LAW_SIGNATURE.args)
 

@@ -1,4 +1,4 @@
-"""Element-to-element joints (spec §4): body-frame translational and rotational springs.
+"""Element-to-element joints (ref. model §Joints): body-frame translational and rotational springs.
 
 Joint j links element j (upper, u) to element j+1 (lower, l). With
 R = A_lᵀ·A_u: q̇ = R·v_B,u − v_A,l and β̇ = R·ω_u − ω_l, both in the lower

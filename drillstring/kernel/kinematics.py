@@ -1,4 +1,4 @@
-"""Rotation matrix, Euler-angle rates and cross products (spec §2).
+"""Rotation matrix, Euler-angle rates and cross products (reference model §Frames).
 
 A(Θ) = R_x(φ)·R_y(θ)·R_z(ψ) maps body to inertial components (the 1-2-3
 Cardan sequence, although the file's block is named "Body3_213");

@@ -1,4 +1,4 @@
-"""The assembled right-hand side ẏ = f(t, y) of the 22-element string (spec §3–§7).
+"""The assembled right-hand side ẏ = f(t, y) of the string (ref. model §Element-§Excitations).
 
 ``model`` is the immutable :class:`~drillstring.layout.Model` built by
 :func:`drillstring.build.build_model`; everything the right-hand side writes
@@ -73,7 +73,7 @@ def rhs(t: float, y, dy, model, data) -> None:
             if touching:
                 signature += (2 * i + end + 1) ** 2
                 wk[i, L.W_CMAG, end] = math.sqrt(fc[0] * fc[0] + fc[1] * fc[1] + fc[2] * fc[2])
-            # R_WB acts always in the file (spec §12-9); optionally only during contact
+            # R_WB acts always in the file (ref. model §Quirks 9); optionally only during contact
             r = rwb if rwb_always or touching else 0.0
             point_load(i, -fc[0] - r * vp[0], -fc[1] - r * vp[1], -fc[2] - r * vp[2],
                        end == 1, par, wk, force, moment)
@@ -121,7 +121,7 @@ def _supports(y, dy, n: int, bot: int, par, wk, sig, want: bool) -> None:
     kbot, rbot = par[L.P_KBOT], par[L.P_RBOT]
     e = n - 1
     if par[L.P_BOTTOM_FRAME] == 0.0:
-        # the file's body-frame bottom spring (spec §6.2, §12-7)
+        # the file's body-frame bottom spring (reference model §Supports, §Quirks 7)
         vb = wk[e, L.W_VBB]
         a = wk[e, L.W_A:L.W_A + 3]
         b0 = -(kbot * y[bot] + rbot * vb[0])
@@ -146,7 +146,10 @@ def _supports(y, dy, n: int, bot: int, par, wk, sig, want: bool) -> None:
 
 @njit(cache=True, error_model="numpy")
 def _unbalance(y, dy, e: int, unb: int, par, wk) -> None:
-    """Point mass on a stiff spring-damper at r_C of element ``e`` (spec §7.2), body frame."""
+    """Point mass on a stiff spring-damper at r_C of element ``e``, body frame.
+
+    Reference model §Excitations.
+    """
     mu, ku, ru = par[L.P_MU], par[L.P_KU], par[L.P_RU]
     rc0, rc1, rc2 = par[L.P_RCX], par[L.P_RCY], par[L.P_RCZ]
     w, vgb = wk[e, L.W_OM], wk[e, L.W_VGB]

@@ -1,4 +1,4 @@
-"""The top drive: PID + modulated effort source + unit gyrator = ideal speed source (spec §6.1).
+"""The top drive: PID + effort source + unit gyrator = ideal speed source (ref. §Top drive).
 
 The error is e = ω₁ − ω_set (the file's sign), the PID is 20-sim's with the
 "tameness" β on the derivative:
