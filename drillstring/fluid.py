@@ -107,20 +107,14 @@ def resolve_model(source: Any) -> ResponseModel:
     from rsm.errors import RsmError
     from rsm.model import ResponseModel
 
-    if isinstance(source, ResponseModel):
-        return source
-    if isinstance(source, Mapping):
-        return _from_dict(source, "model dict")
-    for attr in ("model", "MODEL"):
-        inner = getattr(source, attr, None)
-        if isinstance(inner, ResponseModel):
-            return inner
-        if isinstance(inner, Mapping):
-            return _from_dict(inner, f"{getattr(source, '__name__', source)!r}.{attr}")
+    carried = isinstance(source, ResponseModel | Mapping) or any(
+        isinstance(getattr(source, a, None), ResponseModel | Mapping) for a in ("model", "MODEL"))
+    if carried:
+        return _as_model(source)
     if callable(source) and not isinstance(source, str | os.PathLike):
         owner = sys.modules.get(getattr(getattr(source, "py_func", source), "__module__", ""))
         if isinstance(getattr(owner, "MODEL", None), Mapping):
-            return _from_dict(owner.MODEL, f"module {owner.__name__!r}")
+            return _as_model(owner)
         raise SimulationError(
             f"compiled closure {source!r}: its module carries no MODEL; pass a closure from "
             "rsm.codegen.compile, the generated module, or the model itself")
@@ -143,10 +137,7 @@ def resolve_model(source: Any) -> ResponseModel:
             "drillstring.fluid.load_module(path), and pass the module — or give the model "
             "JSON it was generated from")
     if isinstance(source, str | os.PathLike):
-        try:
-            return ResponseModel.load(Path(source))
-        except RsmError as exc:
-            raise SimulationError(f"cannot load the fluid model: {exc}") from exc
+        return _as_model(source)
     raise SimulationError(
         f"unsupported fluid model {source!r}: give an rsm.ResponseModel, a FitResult, a "
         "generated module, a closure from rsm.codegen.compile, a model JSON path, or "
@@ -185,14 +176,15 @@ def load_module(path: str | os.PathLike) -> ModuleType:
             "regenerate it") from exc
 
 
-def _from_dict(data: Mapping[str, Any], source: str) -> ResponseModel:
+def _as_model(source: Any) -> ResponseModel:
+    """:func:`rsm.model.as_model`, its error in this package's family."""
     from rsm.errors import RsmError
-    from rsm.model import ResponseModel
+    from rsm.model import as_model
 
     try:
-        return ResponseModel.from_dict(data, source=source)
+        return as_model(source)
     except RsmError as exc:
-        raise SimulationError(f"cannot read the fluid model: {exc}") from exc
+        raise SimulationError(f"cannot load the fluid model: {exc}") from exc
 
 
 def _quantity(name: str) -> str:

@@ -385,6 +385,37 @@ class ResponseModel:
         return hashlib.sha256(text.encode()).hexdigest()
 
 
+def as_model(source: Any) -> ResponseModel:
+    """The one boundary from any model source to a :class:`ResponseModel`.
+
+    Accepted: a ``ResponseModel``; its JSON dict; anything carrying one (or its dict) as
+    ``.model`` (an ``rsm.FitResult``) or ``.MODEL`` (a generated module); the path of a
+    model JSON file (data only: read, never executed). Anything else raises
+    :class:`~rsm.errors.RsmError` naming what is accepted.
+
+    >>> m = ResponseModel(factors=(Factor("x", 0, 1),), response="y", terms=("Intercept", "x"),
+    ...                   coefficients_actual={"Intercept": 1.0, "x": 2.0})
+    >>> as_model(m) is m, as_model(m.to_dict()).terms
+    (True, ('Intercept', 'x'))
+    """
+    if isinstance(source, ResponseModel):
+        return source
+    if isinstance(source, Mapping):
+        return ResponseModel.from_dict(source, source="model dict")
+    for attr in ("model", "MODEL"):
+        inner = getattr(source, attr, None)
+        if isinstance(inner, ResponseModel):
+            return inner
+        if isinstance(inner, Mapping):
+            return ResponseModel.from_dict(
+                inner, source=f"{getattr(source, '__name__', type(source).__name__)!r}.{attr}")
+    if isinstance(source, str | os.PathLike):
+        return ResponseModel.load(Path(source))
+    raise RsmError(
+        f"expected an rsm.ResponseModel (or its JSON dict), an rsm.FitResult, a generated "
+        f"model module or a model JSON path, got {type(source).__name__}")
+
+
 def outside_transform(eta: np.ndarray, transform: Transform) -> tuple[np.ndarray, str]:
     """Mask of polynomial values no response maps to under ``transform``, and the range.
 

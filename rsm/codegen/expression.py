@@ -34,7 +34,7 @@ from typing import TYPE_CHECKING, Any, TypeAlias
 import sympy
 
 from rsm.errors import RsmError
-from rsm.model import ResponseModel
+from rsm.model import ResponseModel, as_model
 from rsm.terms import Term, parse_term
 from rsm.transform import TABLE, Algebra, Transform
 
@@ -44,21 +44,6 @@ if TYPE_CHECKING:
 #: What every codegen function takes as ``model``: the data-only model, a fit
 #: result (its ``.model`` is used) or the path of a model JSON file.
 ModelSource: TypeAlias = "ResponseModel | FitResult | str | os.PathLike[str]"
-
-
-def as_model(model: ModelSource) -> ResponseModel:
-    """A :class:`ResponseModel` from a model, a ``FitResult`` (its ``.model``) or a JSON path."""
-    if isinstance(model, ResponseModel):
-        return model
-    inner = getattr(model, "model", None)
-    if isinstance(inner, ResponseModel):
-        return inner
-    if isinstance(model, str | os.PathLike):
-        return ResponseModel.load(model)
-    raise RsmError(
-        f"expected an rsm.ResponseModel, an rsm.FitResult or a model JSON path, got "
-        f"{type(model).__name__}"
-    )
 
 
 def polynomial(model: ResponseModel) -> dict[Term, float]:
