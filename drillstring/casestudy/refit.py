@@ -73,17 +73,13 @@ def prediction_gap(result) -> float:
 
 
 def _effect_range(label: str) -> float:
-    """Largest minus smallest value of a monomial over the box (actual units)."""
-    names = [f.name for f in CASE_FACTORS]
-    values = []
-    for corner in itertools.product(*[(f.low, f.high) for f in CASE_FACTORS]):
-        x = dict(zip(names, corner))
-        v = 1.0
-        for part in label.split("*"):
-            base, _, power = part.partition("^")
-            v *= x[base] ** int(power or 1)
-        values.append(v)
-    return max(values) - min(values)
+    """Largest minus smallest value of a monomial over the box corners (actual units)."""
+    from rsm.terms import model_matrix, parse_term
+
+    corners = np.array(list(itertools.product(*[(f.low, f.high) for f in CASE_FACTORS])))
+    term = parse_term(label, [f.name for f in CASE_FACTORS])
+    values = model_matrix(corners, [term])[:, 0]
+    return float(values.max() - values.min())
 
 
 def compare_with_published(result, published_fit) -> pd.DataFrame:
