@@ -1,24 +1,27 @@
 """Fluid inputs over time and polynomial response models, compiled.
 
 Inputs: four knot tables (τ, κ, ρ, v in SI units) interpolated linearly and,
-for the reference noise, passed through abs() after the interpolation (spec
-§8.1: |FOH-interpolated uniform noise|, V-shaped kinks at sign changes). A
+for the reference noise, passed through abs() after the interpolation (reference
+model §Fluid inputs: |FOH-interpolated uniform noise|, V-shaped kinks at sign changes). A
 constant input is a single knot.
 
 Models: a polynomial over the five simulator quantities (d_min, τ, κ, ρ, v)
 given by an exponent matrix (terms × 5) and actual-unit coefficients, each
 input first multiplied by its SI → model-unit scale factor, the result
 back-transformed with the model's response transform (codes in
-:data:`drillstring.kernel.layout.TRANSFORM_CODES`).
+:data:`drillstring.layout.TRANSFORM_CODES`).
 """
 
 from __future__ import annotations
 
 import math
 
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
 
-from drillstring.kernel.layout import M_K, M_LAM, M_SCALE, M_TRANSFORM
+from drillstring import layout as L
+from drillstring.layout import LAW_SIGNATURE, M_K, M_LAM, M_SCALE, M_TRANSFORM
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -42,6 +45,31 @@ def fluid_input(t: float, times, values, count, take_abs, k: int) -> float:
     if take_abs[k] != 0:
         return abs(x)
     return x
+
+
+@intrinsic
+def call_law(typingctx, address, d, tau, kappa, rho, v):
+    """Call the C callback of :data:`~drillstring.layout.LAW_SIGNATURE` at ``address``.
+
+    A law enters the kernel as a function pointer in the model's data (``Model.laws``),
+    so every law shares one compiled kernel. (A numba first-class function object in
+    the arguments would too, but typing and unboxing it is paid on every call from
+    Python into the kernel, one per integration chunk: ``drillstring/docs/benchmarks.md``.)
+    """
+    sig = LAW_SIGNATURE.return_type(types.int64, *LAW_SIGNATURE.args)
+
+    def codegen(context, builder, signature, args):
+        fnty = ir.FunctionType(ir.DoubleType(), [ir.DoubleType()] * len(LAW_SIGNATURE.args))
+        return builder.call(builder.inttoptr(args[0], fnty.as_pointer()), args[1:])
+
+    return sig, codegen
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def law_at(law: int, d: float, tau: float, kappa: float, rho: float, v: float, mpar) -> float:
+    """The compiled law at address ``law`` at the SI inputs, each scaled to its unit first."""
+    return call_law(law, d * mpar[M_SCALE], tau * mpar[M_SCALE + 1], kappa * mpar[M_SCALE + 2],
+                    rho * mpar[M_SCALE + 3], v * mpar[M_SCALE + 4])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -82,27 +110,22 @@ def poly_in_d(red, mpar, d: float) -> float:
     return total
 
 
-def d_degree(exps) -> int:
-    """Highest power of d_min in a model's exponent matrix (0 for an empty model)."""
-    return int(exps[:, 0].max()) if exps.shape[0] else 0
-
-
 @njit(cache=True, inline="always", error_model="numpy")
 def back_transform(w: float, mpar) -> float:
     """Response from the transformed scale (``1/w² − k`` for the inverse square root)."""
     code = int(mpar[M_TRANSFORM])
     k = mpar[M_K]
-    if code == 0:
+    if code == L.T_NONE:
         z = w
-    elif code == 1:
+    elif code == L.T_SQRT:
         z = w * w
-    elif code == 2:
+    elif code == L.T_LN:
         z = math.exp(w)
-    elif code == 3:
+    elif code == L.T_LOG10:
         z = 10.0 ** w
-    elif code == 4:
+    elif code == L.T_INVERSE_SQRT:
         z = 1.0 / (w * w)
-    elif code == 5:
+    elif code == L.T_INVERSE:
         z = 1.0 / w
     else:
         lam = mpar[M_LAM]
@@ -112,6 +135,6 @@ def back_transform(w: float, mpar) -> float:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def beyond_pole(w: float, mpar) -> bool:
-    """True when an inverse-type transform's polynomial is at or past its pole (w ≤ 0)."""
-    code = int(mpar[M_TRANSFORM])
-    return (code == 4 or code == 5) and w <= 0.0
+    """True when the polynomial of a transform with a pole (every negative power, λ < 0:
+    :func:`rsm.transform.has_pole`) is at or past it (w ≤ 0)."""
+    return mpar[M_LAM] < 0.0 and w <= 0.0

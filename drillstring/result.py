@@ -5,12 +5,12 @@ Signals (column names of :meth:`SimulationResult.frame` and of saved files;
 ``{a|b}`` its top/bottom end point), all SI:
 
 =============================== ======= =============================================
-column                          unit    meaning (spec section)
+column                          unit    meaning (reference model section)
 =============================== ======= =============================================
 t                               s       time
-hook_load                       N       top spring z force k_top·s_top,z (the file's plot, §10.3)
+hook_load                       N       top spring z force k_top·s_top,z (§Supports)
 support_force_z                 N       total top support z force incl. the damper R1
-wob                             N       bottom spring z force (weight on bit), body frame (§6.2)
+wob                             N       bottom spring z force (weight on bit), body frame
 top_speed                       rad/s   element 1 spin ω₁,z (imposed by the top drive)
 top_angle                       rad     element 1 angle ψ₁
 top_torque, top_torque_x/_y     N·m     torque the ideal speed source supplies (MSe1 flow)
@@ -25,11 +25,11 @@ contact_impulse                 N·s     ∫|F| dt over all end points in the ou
 contact_time                    s       time in contact in that interval, summed over points
 contact_onsets                  1       end points entering contact in that interval
 contact_peak                    N       largest contact force at a step end in that interval
-dmin_e{e}, dmin_e{e}_y          m       fluid-model gap d_min,x and d_min,y (§8.2)
-damping_e{e}, damping_e{e}_y    N·s/m   lateral fluid damper R_x, R_y (§8.3)
-drag_e{e}                       N       axial drag F_a per element (§8.4)
+dmin_e{e}, dmin_e{e}_y          m       fluid-model gap d_min,x and d_min,y (§Gap)
+damping_e{e}, damping_e{e}_y    N·s/m   lateral fluid damper R_x, R_y (§Damping)
+drag_e{e}                       N       axial drag F_a per element (§Drag)
 position_e{e}_x/y/z             m       centre of mass (z = depth below the top)
-angle_e{e}_x/y/z                rad     Cardan angles φ, θ, ψ (§2)
+angle_e{e}_x/y/z                rad     Cardan angles φ, θ, ψ (§Frames)
 =============================== ======= =============================================
 
 Saved files carry these units: Parquet as each field's ``unit`` metadata, CSV in a
@@ -51,39 +51,17 @@ import numpy as np
 import pandas as pd
 
 from drillstring.errors import SimulationError
+from drillstring.layout import ACC_IMPULSE, ACC_ONSETS, ACC_PEAK, ACC_TIME, unit_of
+from drillstring.layout import CONTACT_TOTAL_NAMES as CONTACT_TOTALS
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-#: Signals :meth:`SimulationResult.plot` draws by default (the file's plots, spec §10.3).
+#: Signals :meth:`SimulationResult.plot` draws by default (the file's plots, ref. §Experiment).
 DEFAULT_PLOTS = ("bending_moment_j13_x", "hook_load", "contact_force_e11_a_x", "dmin_e13",
                  "damping_e13", "top_speed")
 _JOINT = re.compile(r"bending_moment_j(\d+)")
-#: SI unit of each signal family, by name prefix (the table above).
-UNITS = (("hook_load", "N"), ("support_force", "N"), ("wob", "N"), ("top_speed", "rad/s"),
-         ("top_angle", "rad"), ("top_torque", "N·m"), ("tau", "Pa"), ("kappa", "Pa·s^n"),
-         ("rho", "kg/m³"), ("v", "m/s"), ("pulse", "N"), ("bending_moment", "N·m"),
-         ("contact_force", "N"), ("contact_impulse", "N·s"), ("contact_time", "s"),
-         ("contact_onsets", "1"), ("contact_peak", "N"), ("dmin", "m"), ("damping", "N·s/m"),
-         ("drag", "N"),
-         ("position", "m"), ("angle", "rad"))
-
-
-def unit_of(signal: str) -> str:
-    """SI unit of a signal column.
-
-    >>> unit_of("bending_moment_j13_x"), unit_of("damping_e13"), unit_of("t")
-    ('N·m', 'N·s/m', 's')
-    """
-    if signal == "t":
-        return "s"
-    for prefix, unit in UNITS:
-        if signal == prefix or signal.startswith(prefix + "_"):
-            return unit
-    raise SimulationError(f"no signal {signal!r}")
 _CONTACT = re.compile(r"contact_force_e\d+_[ab]")
-#: Per-interval contact totals added by :func:`drillstring.simulate` (the table above).
-CONTACT_TOTALS = ("contact_impulse", "contact_time", "contact_onsets", "contact_peak")
 #: Format tag of the CSV units sidecar.
 UNITS_FORMAT = "drillstring.units/1"
 #: Result file formats by (lower-case) suffix.
@@ -170,8 +148,8 @@ class SimulationResult:
     >>> res.t.size, res.units["hook_load"], res.stats["method"]
     (11, 'N', 'rosw')
 
-    A result can also be built from arrays (here the static loads of spec
-    §13.2-1: hook load 36,145.6 N, bottom reaction 6,313.1 N):
+    A result can also be built from arrays (here the static loads of reference
+    model §Checks 1: hook load 36,145.6 N, bottom reaction 6,313.1 N):
 
     >>> static = SimulationResult(np.array([0.0, 0.5, 1.0]),
     ...                           pd.DataFrame({"hook_load": [36145.6] * 3,
@@ -274,7 +252,7 @@ class SimulationResult:
         return out
 
     def state(self, name: str) -> np.ndarray:
-        """One raw state over time (names from :func:`drillstring.kernel.layout.build_layout`)."""
+        """One raw state over time (names from :func:`drillstring.layout.build_layout`)."""
         if self.states is None or name not in self.state_names:
             raise SimulationError(f"no state {name!r} in this result")
         return self.states[:, self.state_names.index(name)]
@@ -317,8 +295,10 @@ class SimulationResult:
             # the intervals (t_k−1, t_k] that lie after ``after``
             keep = np.append(False, mask[:-1]) if after is not None else np.ones(mask.size, bool)
             tot = self.signals.loc[keep, list(CONTACT_TOTALS)].to_numpy()
-            impulse, duration, count = (float(x) for x in tot[:, :3].sum(axis=0))
-            peak = float(tot[:, 3].max()) if tot.shape[0] else 0.0
+            sums = tot.sum(axis=0)
+            impulse, duration = float(sums[ACC_IMPULSE]), float(sums[ACC_TIME])
+            count = float(sums[ACC_ONSETS])
+            peak = float(tot[:, ACC_PEAK].max()) if tot.shape[0] else 0.0
         else:
             count, duration, impulse, peak = _sampled_contacts(sig, np.gradient(t))
         out.update(contact_count=count, contact_duration=duration, contact_impulse=impulse,
@@ -372,7 +352,7 @@ class SimulationResult:
 
     def plot(self, signals: Sequence[str] | None = None, path: str | os.PathLike | None = None,
              after: float = 0.0, force: bool = False) -> Figure:
-        """One panel per signal against time (default: the file's plots, spec §10.3).
+        """One panel per signal against time (default: the file's plots, ref. model §Experiment).
 
         The figure is a plain :class:`matplotlib.figure.Figure` (no pyplot, the
         session's backend is left alone). With ``path`` it is also written as PNG
