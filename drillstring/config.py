@@ -24,7 +24,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, is_dataclass
 from typing import Any
 
+from drillstring import layout
 from drillstring.errors import SimulationError
+from rsm.units import pretty
 
 
 def _check(section: str, obj: Any, name: str, unit: str, low: float = 0.0,
@@ -245,8 +247,8 @@ class Unbalance:
         _check("unbalance", self, "damping", "N·s/m", why="a negative damper is an energy source")
 
 
-#: SI unit of each fluid input (τ_y, κ, ρ, v).
-FLUID_UNITS = {"tau": "Pa", "kappa": "Pa·s^n", "rho": "kg/m³", "v": "m/s"}
+#: SI unit of each fluid input (τ_y, κ, ρ, v), as printed in messages.
+FLUID_UNITS = {name: pretty(unit) for name, unit in layout.FLUID_UNITS.items()}
 FLUID_WHY = "yield stress, consistency, density and flow speed are non-negative"
 #: Upper bound of a fixed damping ratio ζ, percent of critical.
 ZETA_MAX = 100.0

@@ -19,7 +19,8 @@ polynomial enters as a :class:`drillstring.fluid_law.FluidLaw` instead, called i
 the kernel through a function pointer (one cached kernel for every law
 too). Factors are matched to
 simulator quantities by name (:data:`FACTOR_ALIASES`) and their declared units
-converted by :data:`UNIT_SCALES`; an unknown name or unit raises
+converted from the kernel's SI units (:data:`drillstring.layout.INPUT_UNITS`) by the
+one unit registry, :mod:`rsm.units`; an unknown name or unit raises
 :class:`~drillstring.SimulationError` naming it.
 
 Examples
@@ -47,6 +48,7 @@ import numpy as np
 
 from drillstring.errors import SimulationError
 from drillstring.layout import (
+    INPUT_UNITS,
     M_K,
     M_LAM,
     M_OUT,
@@ -74,15 +76,6 @@ FACTOR_ALIASES = {
     "kappa": ("kappa", "k", "consistency", "consistency_index"),
     "rho": ("rho", "density"),
     "v": ("v", "velocity", "flow_velocity", "u"),
-}
-#: Multiply an SI value by this to express it in the named unit (SI first per quantity).
-UNIT_SCALES = {
-    "dmin": {"m": 1.0, "mm": 1.0e3, "cm": 1.0e2, "in": 1.0 / 0.0254},
-    "tau": {"pa": 1.0, "kpa": 1.0e-3, "lbf/100ft^2": 1.0 / 0.478803},
-    "kappa": {"pa*s^n": 1.0, "pa·s^n": 1.0, "pa.s^n": 1.0, "pa*s": 1.0, "pa·s": 1.0,
-              "pa.s": 1.0, "kg/m s": 1.0, "kg/(m*s)": 1.0, "mpa*s": 1.0e3, "cp": 1.0e3},
-    "rho": {"kg/m^3": 1.0, "kg/m3": 1.0, "kg/m³": 1.0, "g/cm^3": 1.0e-3, "g/cm3": 1.0e-3},
-    "v": {"m/s": 1.0, "mm/s": 1.0e3, "ft/s": 1.0 / 0.3048},
 }
 #: Response units → how the kernel reads the model output.
 RESPONSE_KINDS = {
@@ -198,15 +191,33 @@ def _quantity(name: str) -> str:
     )
 
 
-def _scale(quantity: str, unit: str, factor: str) -> float:
-    table = UNIT_SCALES[quantity]
-    key = unit.strip().lower().replace(" ", "")
-    for name, scale in table.items():
-        if name.replace(" ", "") == key:
-            return scale
+#: Units with the dimension of a quantity's SI unit besides it (κ of a Newtonian fluid, n = 1).
+ALSO_ACCEPTED = {"kappa": ("Pa*s",)}
+#: Unit examples named in errors, per quantity.
+UNIT_EXAMPLES = {"dmin": "m, mm, in", "tau": "Pa, kPa, lbf/100ft^2",
+                 "kappa": "Pa*s^n, mPa*s^n, Pa*s, cP", "rho": "kg/m^3, g/cm^3", "v": "m/s, ft/s"}
+
+
+def unit_scale(quantity: str, unit: str, factor: str) -> float:
+    """Multiply the kernel's SI value of ``quantity`` by this to get it in ``unit``.
+
+    >>> unit_scale("dmin", "mm", "dmin"), unit_scale("kappa", "cP", "kappa")
+    (1000.0, 1000.0)
+    """
+    from rsm.errors import RsmError
+    from rsm.units import scale_from_si
+
+    try:
+        for si in (INPUT_UNITS[quantity], *ALSO_ACCEPTED.get(quantity, ())):
+            scale = scale_from_si(unit, si)
+            if scale is not None:
+                return scale
+    except RsmError as exc:
+        raise SimulationError(f"model factor {factor!r}: {exc}") from exc
     raise SimulationError(
         f"model factor {factor!r} declares unit {unit!r}, which the fluid adapter cannot "
-        f"convert; use one of {list(table)}"
+        f"convert to {INPUT_UNITS[quantity]}; use a unit of the same dimension with SI "
+        f"prefixes, e.g. {UNIT_EXAMPLES[quantity]}"
     )
 
 
@@ -237,10 +248,10 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
             # slip of the reference file (reference model §Units).
             raise SimulationError(
                 f"{origin}: factor {f.name!r} declares no unit; set it in the model file "
-                f"(one of {list(UNIT_SCALES[q])}), e.g. drillrsm fit --factor NAME:LOW:HIGH:UNIT"
+                f"(e.g. {UNIT_EXAMPLES[q]}): drillrsm fit --factor NAME:LOW:HIGH:UNIT"
             )
         if not (units == "metres" and q == "dmin"):
-            scales[k] = _scale(q, f.unit, f.name)
+            scales[k] = unit_scale(q, f.unit, f.name)
     terms = model.actual_term_tuples
     exps = np.zeros((len(terms), len(MODEL_INPUTS)), np.int64)
     for r, term in enumerate(terms):

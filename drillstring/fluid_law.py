@@ -33,11 +33,7 @@ import numpy as np
 
 from drillstring import layout as L
 from drillstring.errors import SimulationError
-from drillstring.fluid import RESPONSE_KINDS
-from drillstring.fluid import _scale as unit_scale
-
-#: Input units a law is called in unless it declares others (the simulator's SI units).
-SI_UNITS = {"dmin": "m", "tau": "Pa", "kappa": "Pa*s^n", "rho": "kg/m^3", "v": "m/s"}
+from drillstring.fluid import RESPONSE_KINDS, unit_scale
 
 
 @dataclass(frozen=True)
@@ -49,7 +45,8 @@ class FluidLaw:
     ``unit``: the output unit — ``"%"`` or ``"1"`` (ζ, of C_c = 2√(m/C_S)),
     ``"N·s/m"`` (R) for damping; ``"N"`` (F_a per element, upward) for drag.
     ``units``: the unit each input is given in, by simulator quantity (``dmin``,
-    ``tau``, ``kappa``, ``rho``, ``v``); omitted ones are SI (:data:`SI_UNITS`).
+    ``tau``, ``kappa``, ``rho``, ``v``); omitted ones are SI
+    (:data:`drillstring.layout.INPUT_UNITS`).
     The preset's ``model_units`` (the reference file's d_min slip) applies to fitted
     models only: a law gets exactly the units it declares.
     """
@@ -63,7 +60,7 @@ class FluidLaw:
         if unknown:
             raise SimulationError(f"FluidLaw units: {unknown} are not simulator inputs; use "
                                   f"{list(L.MODEL_INPUTS)}")
-        object.__setattr__(self, "units", {**SI_UNITS, **self.units})
+        object.__setattr__(self, "units", {**L.INPUT_UNITS, **self.units})
 
     @property
     def name(self) -> str:

@@ -131,6 +131,11 @@ DRAG_NONE, DRAG_MODEL = 0, 1
 # --- model parameter block (``mpar``) of a polynomial response model ----------------------
 #: Simulator quantities a model can take as inputs, in kernel order (SI units).
 MODEL_INPUTS = ("dmin", "tau", "kappa", "rho", "v")
+#: The SI unit of each model input, as the kernel receives it (read by :mod:`rsm.units`;
+#: :func:`rsm.units.pretty` prints it as ``kg/m³``).
+INPUT_UNITS = {"dmin": "m", "tau": "Pa", "kappa": "Pa*s^n", "rho": "kg/m^3", "v": "m/s"}
+#: The fluid inputs τ_y, κ, ρ, v of :class:`drillstring.config.FluidInputs` and their SI units.
+FLUID_UNITS = {q: INPUT_UNITS[q] for q in MODEL_INPUTS[1:]}
 MODEL_PARAMETERS = (Field("transform", 1, "code"), Field("k", 1, "response unit"),
                     Field("lambda", 1, "1"), Field("output", 1, "code"),
                     Field("scale", len(MODEL_INPUTS), "model unit per SI unit"))

@@ -16,11 +16,11 @@ import argparse
 import sys
 from pathlib import Path
 
+from drillstring.layout import FLUID_UNITS
 from rsm.cli.options import add_progress, show_progress
 
 PRESETS = ("reference-2022", "corrected")
-FLUID_NAMES = ("tau", "kappa", "rho", "v")
-FLUID_UNITS = {"tau": "Pa", "kappa": "Pa*s^n", "rho": "kg/m^3", "v": "m/s"}
+FLUID_NAMES = tuple(FLUID_UNITS)
 EXAMPLE = {"tau": 5, "kappa": 1, "rho": 1000, "v": 0.75}
 
 

@@ -23,12 +23,14 @@ import numpy as np
 import pandas as pd
 
 from drillstring.errors import SimulationError
+from drillstring.layout import FLUID_UNITS
+from rsm.units import pretty
 
 #: Above this many combinations of the other parameters a plot shows their median.
 MAX_LINES = 8
 #: Units of the swept parameters known by their short names (those of ``--grid``).
-PARAMETER_UNITS = {"rpm": "rev/min", "rho": "kg/m³", "tau": "Pa", "kappa": "Pa·s^n",
-                   "v": "m/s", "t_end": "s"}
+PARAMETER_UNITS = {"rpm": "rev/min", "t_end": "s",
+                   **{name: pretty(unit) for name, unit in FLUID_UNITS.items()}}
 #: Units of the contact metrics of :meth:`drillstring.result.SimulationResult.metrics`
 #: (the other simulator metrics are named after a signal, see :func:`unit_of`).
 CONTACT_UNITS = {"contact_count": "1", "contact_duration": "s", "contact_impulse": "N·s",

@@ -60,11 +60,12 @@ from rsm.codegen.describe import (
     target_names,
 )
 from rsm.codegen.expression import ModelSource, as_model, back_transform, number
-from rsm.codegen.fmi_units import BASE, fmi_unit
+from rsm.codegen.fmi_units import fmi_unit
 from rsm.codegen.names import ascii_lines, block_comment_text, identifier, plain_text
 from rsm.errors import RsmError
 from rsm.fileio import write_bytes_atomic
 from rsm.model import ResponseModel
+from rsm.units import BASE
 
 #: ``sys.platform`` prefix → FMI binaries folder and shared-library suffix.
 PLATFORMS = {"linux": ("linux64", ".so"), "darwin": ("darwin64", ".dylib")}

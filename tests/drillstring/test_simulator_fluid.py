@@ -13,7 +13,7 @@ import pytest
 from drillstring import SimulationError, presets
 from drillstring.build import build_model
 from drillstring.config import FluidInputs, apply_overrides
-from drillstring.fluid import model_arrays, noise_knots, resolve_model, series_inputs
+from drillstring.fluid import model_arrays, noise_knots, resolve_model, series_inputs, unit_scale
 from drillstring.kernel.fluid import fluid_input
 from rsm.factors import Factor
 from rsm.model import ResponseModel
@@ -230,3 +230,13 @@ def test_damping_spec_without_a_value_says_so(spec, hint):
         presets.reference_2022(damping=spec)
     with pytest.raises(SimulationError, match="'zeta:x': 'x' is not a number"):
         presets.reference_2022(damping="zeta:x")
+
+
+def test_fluid_adapter_converts_through_the_registry():
+    # the registry (rsm.units) reads a factor's unit: milli- vs mega- by case (SI Brochure Table 7)
+    assert unit_scale("kappa", "mPa*s^n", "kappa") == pytest.approx(1e3, rel=1e-15)
+    assert unit_scale("kappa", "MPa*s^n", "kappa") == pytest.approx(1e-6, rel=1e-15)
+    with pytest.raises(SimulationError, match="cannot convert to kg/m\\^3"):
+        unit_scale("rho", "mm", "rho")
+    with pytest.raises(SimulationError, match="ambiguous"):
+        unit_scale("tau", "MPA", "tau")

@@ -14,8 +14,8 @@ from rsm.decay.readers import delimited, fluent, laser, mechanical, syscoupling
 from rsm.decay.readers.detect import FORMATS, detect
 from rsm.decay.readers.text import DecayReadWarning, read_lines
 from rsm.decay.trace import Trace
-from rsm.decay.units import given_unit
 from rsm.errors import RsmError
+from rsm.units import given_unit
 
 _PARSERS = {
     "fluent": fluent.parse,

@@ -17,7 +17,7 @@ import numpy as np
 
 from rsm.decay.readers.text import build_trace, located, numeric_rows, pick_column, split_fields
 from rsm.decay.trace import Trace
-from rsm.decay.units import split_header
+from rsm.units import split_header
 
 _COMMENT = ("#", "%", "//")
 _NUMBER = re.compile(r"[+-]?(\d+([.,]\d*)?|[.,]\d+)([eE][+-]?\d+)?")

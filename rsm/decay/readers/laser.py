@@ -21,8 +21,8 @@ import numpy as np
 from rsm.decay.readers.delimited import default_time, read_table, trace_from_table, value_columns
 from rsm.decay.readers.text import pick_column
 from rsm.decay.trace import Trace
-from rsm.decay.units import to_si
 from rsm.errors import RsmError
+from rsm.units import to_si
 
 STUCK_RUN = 5
 _HINT = re.compile(r"laser|acuity|ar ?[12]00|accurange|distance", re.I)

@@ -12,8 +12,8 @@ import numpy as np
 
 from rsm.columns import refuse_duplicates
 from rsm.decay.trace import Trace
-from rsm.decay.units import time_factor, to_si
 from rsm.errors import RsmError
+from rsm.units import time_factor, to_si
 
 #: largest file a reader accepts (a decay trace is far smaller)
 MAX_BYTES = 512 * 1024 * 1024
