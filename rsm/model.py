@@ -20,7 +20,6 @@ Examples
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import numbers
@@ -36,6 +35,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
+from rsm.canonical import canonical_json, json_file_text, sha256_hex
 from rsm.errors import BackTransformWarning, RsmError
 from rsm.factors import Factor, check_factors, to_coded
 from rsm.fileio import write_text_atomic
@@ -358,8 +358,7 @@ class ResponseModel:
 
     def save(self, path: str | os.PathLike, force: bool = False) -> Path:
         """Write the model JSON atomically; refuses to overwrite unless ``force``."""
-        text = json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n"
-        return write_text_atomic(path, text, force=force)
+        return write_text_atomic(path, json_file_text(self.to_dict()), force=force)
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> ResponseModel:
@@ -381,8 +380,7 @@ class ResponseModel:
 
     def data_hash(self) -> str:
         """SHA-256 of the canonical JSON of this model (stable identity for caches)."""
-        text = json.dumps(self.to_dict(), sort_keys=True, allow_nan=False)
-        return hashlib.sha256(text.encode()).hexdigest()
+        return sha256_hex(canonical_json(self.to_dict(), compact=False))
 
 
 def as_model(source: Any) -> ResponseModel:

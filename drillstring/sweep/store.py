@@ -25,7 +25,6 @@ True
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import io
 import json
 import os
@@ -38,6 +37,7 @@ from typing import Any
 import pandas as pd
 
 from drillstring.errors import SimulationError
+from rsm import canonical
 from rsm.fileio import write_bytes_atomic, write_text_atomic
 
 SCHEMA_ID = "drillrsm.sweep/1"
@@ -67,8 +67,7 @@ def _to_dict(obj: Any) -> Any:
 def canonical_json(data: Any) -> str:
     """Sorted, compact JSON; NaN/inf are refused (they would not round-trip)."""
     try:
-        return json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False,
-                          default=_to_dict)
+        return canonical.canonical_json(data, default=_to_dict)
     except (TypeError, ValueError) as exc:
         raise SimulationError(
             f"configuration is not canonical JSON ({exc}); every field of to_dict() must be a "
@@ -78,7 +77,7 @@ def canonical_json(data: Any) -> str:
 
 def config_key(config: Any) -> str:
     """SHA-256 hex digest of the configuration's canonical JSON."""
-    return hashlib.sha256(canonical_json(config_dict(config)).encode()).hexdigest()
+    return canonical.sha256_hex(canonical_json(config_dict(config)))
 
 
 def _lock_owner(path: Path) -> dict | None:

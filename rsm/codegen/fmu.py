@@ -31,7 +31,6 @@ Examples
 from __future__ import annotations
 
 import datetime
-import hashlib
 import html
 import io
 import json
@@ -49,6 +48,7 @@ from importlib import resources
 from pathlib import Path
 
 import rsm
+from rsm.canonical import json_file_text, sha256_hex
 from rsm.codegen.audit import AuditReport, validity_domain
 from rsm.codegen.c_target import c_source, header_macros
 from rsm.codegen.describe import (
@@ -345,8 +345,9 @@ def _documentation(m: ResponseModel, model_identifier: str, domain: dict) -> str
 
 def _guid(m: ResponseModel, model_identifier: str, domain: dict) -> str:
     # Same model, name, domain and generator → same GUID (reproducible builds).
-    key = json.dumps([m.data_hash(), model_identifier, domain, rsm.__version__], default=str)
-    digest = hashlib.sha256(key.encode()).hexdigest()
+    # Not canonical_json: sorting the domain's keys would change every FMU's GUID.
+    digest = sha256_hex(json.dumps([m.data_hash(), model_identifier, domain, rsm.__version__],
+                                   default=str))
     return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"drillrsm-fmu:{digest}")) + "}"
 
 
@@ -407,7 +408,7 @@ def write_fmu(model: ModelSource, path: str | os.PathLike, force: bool = False,
         "modelDescription.xml": model_description(m, model_identifier, guid, domain, ["fmu.c"]),
         **{f"sources/{k}": v for k, v in sources.items()},
         "documentation/index.html": _documentation(m, model_identifier, domain),
-        "resources/model.json": json.dumps(m.to_dict(), indent=2, allow_nan=False) + "\n",
+        "resources/model.json": json_file_text(m.to_dict()),
     }
     with tempfile.TemporaryDirectory(prefix="drillrsm-fmu-") as tmp:
         src = Path(tmp) / "sources"

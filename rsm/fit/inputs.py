@@ -16,7 +16,6 @@ Examples
 
 from __future__ import annotations
 
-import hashlib
 import math
 import numbers
 import os
@@ -28,6 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 
+from rsm.canonical import sha256_hex
 from rsm.columns import refuse_duplicates
 from rsm.errors import RsmError
 from rsm.factors import Factor, check_factors, to_coded
@@ -173,7 +173,7 @@ def prepare(
     z = np.asarray(transform.forward(y), dtype=float)
     _check_response_spread(z, y, response, transform)
     labels, levels = _blocks(data, block)
-    digest = hashlib.sha256(csv_text(data, used, raw).encode()).hexdigest()
+    digest = sha256_hex(csv_text(data, used, raw))
     return FitData(
         factors=factors, response=response, actual=actual, coded=coded, y=y,
         z=z, transform=transform, block=block,

@@ -1,0 +1,40 @@
+"""One canonical JSON (rsm.canonical): the hashes drillrsm has published do not move."""
+
+import hashlib
+import json
+
+import pytest
+
+from drillstring import presets
+from drillstring.sweep import config_key
+from rsm import datasets
+from rsm.canonical import canonical_json
+from rsm.model import ResponseModel
+
+
+@pytest.mark.parametrize(("name", "sha"), [
+    # data_hash() of the bundled published models as printed by drillrsm before the
+    # canonicaliser was shared (main at 000a8b7); generated code and FMUs carry these.
+    ("zeta_eq6", "bcaf8cae90f08ef0bfac166e126a2f84ddaf7ca2762c109e56e55e14ad15345d"),
+    ("drag_eq7", "240f5180ff34e2f99024248a4b27337be9bdd11f2e06c67a83f9ac94992e071f"),
+])
+def test_shipped_model_hashes_are_unchanged(name, sha):
+    m = ResponseModel.load(datasets.path(f"models/{name}"))
+    assert m.data_hash() == sha
+    # independently: the standard library's sorted JSON with its default separators
+    text = json.dumps(m.to_dict(), sort_keys=True)
+    assert hashlib.sha256(text.encode()).hexdigest() == sha
+
+
+def test_sweep_keys_are_unchanged():
+    # config_key of the reference preset with Eq. 6/7 (main at 000a8b7): a resumed sweep
+    # store finds its finished points by this key
+    cfg = presets.reference_2022(damping="eq6", drag="eq7")
+    assert config_key(cfg) == "28dfc8fc685bb1de241529fd350f95bbada63c1387d4b4dd12667fed4389f4a8"
+    assert canonical_json(cfg.to_dict()) == json.dumps(cfg.to_dict(), sort_keys=True,
+                                                       separators=(",", ":"))
+
+
+def test_nan_is_refused():
+    with pytest.raises(ValueError, match="JSON compliant"):
+        canonical_json({"x": float("nan")})
