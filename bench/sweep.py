@@ -21,8 +21,8 @@ import time
 from pathlib import Path
 
 from drillstring import presets, simulate
-from drillstring.sweep import sweep
-from drillstring.sweep.runner import connect
+from drillstring.sweeps import sweep
+from drillstring.sweeps.runner import connect
 
 
 def _warm_up(config) -> None:

@@ -23,8 +23,8 @@ __all__ = ["SimulationError", "simulate", "sweep", *_LAZY, *_SUBMODULES]
 __getattr__ = lazy_getattr("drillstring", globals(), _LAZY, _SUBMODULES)
 
 
-# Eager, so that `drillstring.sweep` is the function even after a submodule such as
-# `drillstring.sweep.store` is imported (importing a submodule binds the package here).
-# The package's own import is light: pandas, Dask and the simulator load when a sweep runs.
+# The entry functions; their code lives in the module `run` and the package `sweeps`, so
+# `drillstring.sweep` is the function whatever submodule is imported. Both imports are light:
+# pandas, Dask and the simulator load when a run or a sweep starts.
 from drillstring.run import simulate  # noqa: E402, F401
-from drillstring.sweep import sweep  # noqa: E402, F401
+from drillstring.sweeps import sweep  # noqa: E402, F401

@@ -25,7 +25,7 @@ MODEL_FIELDS = {"damping": "models.damping_model", "drag": "models.drag_model"}
 
 def parse_assignment(text: str) -> tuple[str, object]:
     """``NAME=VALUE`` with VALUE parsed as a number or boolean when it is one."""
-    from drillstring.sweep.grid import parse_value
+    from drillstring.sweeps.grid import parse_value
 
     name, sep, value = text.partition("=")
     if not sep or not name.strip():
@@ -68,7 +68,7 @@ def register(subparsers) -> argparse.ArgumentParser:
     )
     p.add_argument("spec", nargs="?", type=Path, metavar="SPEC.toml",
                    help="sweep spec file: preset, t_end, [base], [grid], [samples], "
-                   "[uncertainty], [run] tables (see drillstring.sweep.grid.load_spec); "
+                   "[uncertainty], [run] tables (see drillstring.sweeps.grid.load_spec); "
                    "options given here override it")
     p.add_argument("--grid", action="append", default=[], metavar="SPEC",
                    help="grid as NAME=v1,v2,... or NAME=START:STOP:STEP, several names separated "
@@ -147,7 +147,7 @@ def _base_config(preset: str, overrides: dict, sources: dict):
 
 def run(args: argparse.Namespace) -> int:
     from drillstring.errors import SimulationError
-    from drillstring.sweep.grid import combine, grid_points, load_spec, parse_grid, sample_points
+    from drillstring.sweeps.grid import combine, grid_points, load_spec, parse_grid, sample_points
 
     spec = load_spec(args.spec) if args.spec else {"preset": "reference-2022", "base": {},
                                                    "points": [{}], "uncertainty": {}, "run": {}}
@@ -197,7 +197,7 @@ def run(args: argparse.Namespace) -> int:
             )
         if args.series:
             raise SimulationError("--series applies to plain sweeps, not to --uncertainty runs")
-        from drillstring.sweep.uncertainty import propagate
+        from drillstring.sweeps.uncertainty import propagate
 
         seed = args.seed if args.seed is not None else int(unc.get("seed", 0))
         level = args.level if args.level is not None else float(unc.get("level", 0.95))
@@ -206,13 +206,13 @@ def run(args: argparse.Namespace) -> int:
         intervals = result.intervals()
         print(intervals.to_string(index=False, float_format=lambda v: f"{v:.6g}"))
     else:
-        from drillstring.sweep.runner import sweep
+        from drillstring.sweeps.runner import sweep
 
         result = sweep(config, series=args.series or bool(run_opts.get("series")), **common)
         summary = result.summary
     print(f"drillrsm sweep: {args.store}: {summary}")
     if args.report:
-        from drillstring.sweep.report import write_report
+        from drillstring.sweeps.report import write_report
 
         print(f"drillrsm sweep: report {write_report(result, args.report, force=args.force)}")
     if summary.failed:

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from drillstring.sweep.points import PointResult
+from drillstring.sweeps.points import PointResult
 
 #: Base configuration: natural frequency f_n (Hz), damping ratio zeta (fraction),
 #: imbalance eccentricity e (m), rotary speed rpm (rev/min), simulated periods.

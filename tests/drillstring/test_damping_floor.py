@@ -18,7 +18,7 @@ from drillstring import SimulationError, presets
 from drillstring import layout as L
 from drillstring.build import build_model
 from drillstring.config import FluidModels, apply_overrides
-from drillstring.sweep import config_key
+from drillstring.sweeps import config_key
 from rsm.factors import Factor
 from rsm.model import ResponseModel
 

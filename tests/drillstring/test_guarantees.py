@@ -21,8 +21,8 @@ from drillstring import presets, simulate
 from drillstring.config import apply_overrides
 from drillstring.errors import ModelRangeWarning, SimulationError
 from drillstring.fluid import resolve_model
-from drillstring.sweep.grid import grid_points, parse_grid
-from drillstring.sweep.store import SweepStore
+from drillstring.sweeps.grid import grid_points, parse_grid
+from drillstring.sweeps.store import SweepStore
 from rsm.cli.main import main
 from rsm.codegen import compile as compile_model
 from rsm.codegen import write_module

@@ -13,7 +13,7 @@ import pytest
 from sweep_physics import BASE, imbalance_response
 
 from drillstring.errors import SimulationError
-from drillstring.sweep import sweep
+from drillstring.sweeps import sweep
 
 HERE = Path(__file__).parent
 PYTHON_M = [sys.executable, "-m"]
@@ -131,7 +131,7 @@ def test_local_cluster_gives_the_serial_results(tmp_path):
 
 def test_default_local_cluster_binds_to_loopback_only():
     # Issue 8: "a local cluster binds to loopback only".
-    from drillstring.sweep.runner import connect
+    from drillstring.sweeps.runner import connect
 
     with connect(None, workers=1) as client:
         info = client.scheduler_info()

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from drillstring.errors import SimulationError
-from drillstring.sweep.grid import (
+from drillstring.sweeps.grid import (
     grid_points,
     latin_hypercube,
     load_spec,

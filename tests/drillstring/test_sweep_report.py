@@ -6,9 +6,9 @@ import pytest
 from sweep_physics import BASE, FLUID, fluid_damped_rotor, imbalance_response
 
 from drillstring.errors import SimulationError
-from drillstring.sweep import sweep
-from drillstring.sweep.report import write_report
-from drillstring.sweep.uncertainty import propagate
+from drillstring.sweeps import sweep
+from drillstring.sweeps.report import write_report
+from drillstring.sweeps.uncertainty import propagate
 from rsm import Factor, ResponseModel
 
 
@@ -79,7 +79,7 @@ def test_report_refuses_to_overwrite_figures_without_force(tmp_path):
 
 
 def test_sweep_figures_do_not_use_pyplot(tmp_path):
-    from drillstring.sweep.report import plot_sweep
+    from drillstring.sweeps.report import plot_sweep
 
     res = sweep(BASE, grid="rpm=60,120", point=imbalance_response, store=tmp_path / "s",
                 scheduler="serial", progress=False)
@@ -91,7 +91,7 @@ def test_axes_carry_units_of_parameters_and_simulator_metrics():
     import pandas as pd
 
     from drillstring import presets, simulate
-    from drillstring.sweep.report import metric_label, plot_intervals, plot_sweep
+    from drillstring.sweeps.report import metric_label, plot_intervals, plot_sweep
 
     names = list(simulate(presets.corrected(t_end=0.05, fluid="constant")).metrics())
     # Every simulator metric has an SI unit (drillstring.result table; contact_* metrics:

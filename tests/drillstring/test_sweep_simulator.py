@@ -8,8 +8,8 @@ from sweep_physics import eq6_refits
 
 from drillstring import presets, simulate
 from drillstring.config import apply_overrides
-from drillstring.sweep import sweep
-from drillstring.sweep.uncertainty import propagate
+from drillstring.sweeps import sweep
+from drillstring.sweeps.uncertainty import propagate
 from rsm.cli.main import main
 
 T_END = 0.4  # s: short runs; the checks compare runs with each other, not with a steady state

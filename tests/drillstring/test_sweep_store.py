@@ -14,7 +14,7 @@ import sweep_physics
 from sweep_physics import BASE, imbalance_response
 
 from drillstring.errors import SimulationError
-from drillstring.sweep import SweepStore, config_key, sweep
+from drillstring.sweeps import SweepStore, config_key, sweep
 
 HERE = Path(__file__).parent
 
@@ -100,7 +100,7 @@ KILLED_RUN = """
 import sys
 sys.path.insert(0, {here!r})
 from sweep_physics import BASE, imbalance_response
-from drillstring.sweep import sweep
+from drillstring.sweeps import sweep
 if __name__ == "__main__":
     sweep(dict(BASE, periods=250), grid={{"rpm": {rpms!r}}}, point=imbalance_response,
           store={store!r}, scheduler="processes", workers=1, progress=False)
@@ -154,7 +154,7 @@ def test_killed_sweep_resumes_without_losing_or_duplicating_points(tmp_path):
 
 KILLED_SIMULATION = """
 from drillstring import presets
-from drillstring.sweep import sweep
+from drillstring.sweeps import sweep
 if __name__ == "__main__":
     sweep(presets.corrected(t_end=0.05, fluid="constant"), points={points!r},
           store={store!r}, scheduler="processes", workers=1, progress=False)
@@ -230,3 +230,13 @@ def test_lock_of_a_killed_sweep_is_taken_over(tmp_path):
     assert res.summary.succeeded == 1
     assert not (tmp_path / "s" / "sweep.lock").exists()
     assert store.keys() == set(res.frame["point_id"])
+
+
+def test_a_store_written_before_the_package_rename_still_resumes(tmp_path):
+    # the package was drillstring.sweep until the function and the package were told apart
+    (tmp_path / "s").mkdir()
+    (tmp_path / "s" / "sweep.json").write_text(
+        '{"schema": "drillrsm.sweep/1", "point": "drillstring.sweep.points:simulate_point"}')
+    SweepStore(tmp_path / "s", "drillstring.sweeps.points:simulate_point")
+    with pytest.raises(SimulationError, match="point function"):
+        SweepStore(tmp_path / "s", "drillstring.sweeps.points:other")

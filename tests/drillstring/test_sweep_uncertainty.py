@@ -9,7 +9,7 @@ from sweep_physics import BASE, FLUID, eq6_refits, fluid_damped_rotor
 
 from drillstring.casestudy.published import zeta_eq6_mm
 from drillstring.errors import SimulationError
-from drillstring.sweep.uncertainty import bootstrap_samples, coefficient_samples, propagate
+from drillstring.sweeps.uncertainty import bootstrap_samples, coefficient_samples, propagate
 
 N = 24
 #: At resonance (rpm = 60 f_n) the amplitude e/(2ζ) depends on the damping only.

@@ -6,7 +6,7 @@ import json
 import pytest
 
 from drillstring import presets
-from drillstring.sweep import config_key
+from drillstring.sweeps import config_key
 from rsm import datasets
 from rsm.canonical import canonical_json
 from rsm.model import ResponseModel

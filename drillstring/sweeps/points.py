@@ -46,7 +46,7 @@ def point_identity(point: Callable) -> str:
     """A stable name for a point function: ``module:qualname`` (partials with their arguments).
 
     >>> point_identity(simulate_point)
-    'drillstring.sweep.points:simulate_point'
+    'drillstring.sweeps.points:simulate_point'
     """
     if isinstance(point, functools.partial):
         args = [repr(a) for a in point.args] + [f"{k}={v!r}" for k, v in point.keywords.items()]

@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from drillstring.errors import SimulationError
-from drillstring.sweep.runner import (
+from drillstring.sweeps.runner import (
     CONNECT_TIMEOUT,
     SweepResult,
     default_apply,
@@ -205,9 +205,9 @@ def propagate(
     level:
         Central interval level of :meth:`UncertaintyResult.intervals`.
 
-    The other arguments are those of :func:`drillstring.sweep`.
+    The other arguments are those of :func:`drillstring.sweeps`.
     """
-    from drillstring.sweep.points import simulate_point
+    from drillstring.sweeps.points import simulate_point
 
     if not models:
         raise SimulationError("propagate needs at least one model, e.g. {'damping': fit}")

@@ -157,7 +157,7 @@ def summary_facts(result: Any) -> dict[str, str]:
     >>> summary_facts(res)["rpm [rev/min]"]
     '30 to 90 (3 values)'
     """
-    from drillstring.sweep.uncertainty import SAMPLE, UncertaintyResult
+    from drillstring.sweeps.uncertainty import SAMPLE, UncertaintyResult
 
     uncertain = isinstance(result, UncertaintyResult)
     sweep_result = result.sweep if uncertain else result
@@ -181,7 +181,7 @@ def summary_facts(result: Any) -> dict[str, str]:
 def metric_summary(result: Any) -> pd.DataFrame:
     """One row per metric: its range over the succeeded points (with its unit), or for an
     uncertainty run the medians' range and the widest interval."""
-    from drillstring.sweep.uncertainty import UncertaintyResult
+    from drillstring.sweeps.uncertainty import UncertaintyResult
 
     rows = []
     if isinstance(result, UncertaintyResult):
@@ -244,7 +244,7 @@ def write_report(result: Any, path: str | os.PathLike, force: bool = False) -> P
     Returns the HTML path; refuses to overwrite the page or any of its PNGs unless
     ``force``.
     """
-    from drillstring.sweep.uncertainty import UncertaintyResult
+    from drillstring.sweeps.uncertainty import UncertaintyResult
     from rsm.report import (
         FigureWriter,
         facts_html,

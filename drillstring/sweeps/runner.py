@@ -30,12 +30,12 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from drillstring.errors import SimulationError
-from drillstring.sweep.grid import Point, combine, grid_points, parse_grid, sample_points
+from drillstring.sweeps.grid import Point, combine, grid_points, parse_grid, sample_points
 
 if TYPE_CHECKING:  # pandas and the store load when a sweep runs, not on `import drillstring`
     import pandas as pd
 
-    from drillstring.sweep.store import SweepStore
+    from drillstring.sweeps.store import SweepStore
 
 LOOPBACK = "127.0.0.1"
 #: Address schemes of dask.distributed's comms.
@@ -83,7 +83,7 @@ class SweepResult:
     @property
     def metrics(self) -> list[str]:
         """The metric columns of ``frame``."""
-        from drillstring.sweep.store import RECORD_COLUMNS
+        from drillstring.sweeps.store import RECORD_COLUMNS
 
         return [c for c in self.frame.columns if c not in RECORD_COLUMNS
                 and c not in self.parameters]
@@ -195,7 +195,7 @@ def connect(scheduler: Any = None, workers: int | None = None,
 
 
 def _record(key: str, params: Point, config: Any, out: Mapping[str, Any]) -> dict[str, Any]:
-    from drillstring.sweep.store import config_dict
+    from drillstring.sweeps.store import config_dict
 
     return {"point_id": key, "params": params, "config": config_dict(config), **out}
 
@@ -221,7 +221,7 @@ def run_points(
     """Run ``(key, params, config)`` items; store each as it finishes. Returns (ok, failed)."""
     from tqdm.auto import tqdm
 
-    from drillstring.sweep.points import execute_point
+    from drillstring.sweeps.points import execute_point
 
     counts = {"ok": 0, "failed": 0}
     bar = tqdm(total=len(todo), desc="sweep", unit="point", disable=not progress or not todo,
@@ -342,18 +342,18 @@ def sweep(
         mapping of parameters for a custom ``point`` function).
     grid:
         ``{name: values}``, or a spec such as ``"rpm=30:120:10,rho=1000,1200"``
-        (see :func:`drillstring.sweep.grid.parse_grid`); the full factorial runs.
+        (see :func:`drillstring.sweeps.grid.parse_grid`); the full factorial runs.
     samples:
         Extra points combined with every grid point: a list of mappings, or
         ``{"ranges": {name: (low, high)}, "n": N, "method": "lhs"|"random", "seed": S}``.
     store:
-        Directory of the Parquet store (see :mod:`drillstring.sweep.store`).
+        Directory of the Parquet store (see :mod:`drillstring.sweeps.store`).
     points:
         Explicit override mappings, combined with every grid/sample point.
     point:
         ``config -> metrics`` (picklable); default :func:`simulate_point`.
     scheduler, workers:
-        Where to run (see :mod:`drillstring.sweep.runner`); ``workers`` sizes a local cluster.
+        Where to run (see :mod:`drillstring.sweeps.runner`); ``workers`` sizes a local cluster.
         An address is checked and connected to before ``store`` is created.
     connect_timeout:
         Longest wait for the scheduler at an address, s (default 10).
@@ -370,7 +370,7 @@ def sweep(
     Examples
     --------
     >>> import tempfile
-    >>> from drillstring.sweep.runner import sweep
+    >>> from drillstring.sweeps.runner import sweep
     >>> def static_stretch(c):  # fixed-free bar under its own weight: w L^2 / (2 E A)
     ...     return {"stretch_m": c["w"] * c["L"] ** 2 / (2 * c["EA"])}
     >>> res = sweep({"w": 175.48, "L": 205.04, "EA": 4.837e8}, grid="L=100,205.04",
@@ -381,7 +381,7 @@ def sweep(
     >>> round(float(res.frame["stretch_m"].iloc[1]) * 1000, 3)  # mm (simulation-notes §5.3)
     7.626
     """
-    from drillstring.sweep.points import simulate_point
+    from drillstring.sweeps.points import simulate_point
 
     point = simulate_point if point is None else point
     apply = default_apply(config) if apply is None else apply
@@ -406,10 +406,10 @@ def run_planned(
 ) -> SweepResult:
     """Run ``(params, config)`` pairs (``params`` is what the store records about each point).
 
-    The engine under :func:`sweep` and :func:`drillstring.sweep.uncertainty.propagate`;
+    The engine under :func:`sweep` and :func:`drillstring.sweeps.uncertainty.propagate`;
     the keyword arguments mean what they mean there.
     """
-    from drillstring.sweep.points import point_identity
+    from drillstring.sweeps.points import point_identity
 
     remote = None
     if isinstance(scheduler, str) and scheduler not in ("serial", "processes"):
@@ -434,7 +434,7 @@ def _is_client(obj: Any) -> bool:
 
 def _run_in_store(planned, store, identity, point, scheduler, workers, resume, force, series,
                   progress) -> SweepResult:
-    from drillstring.sweep.store import SweepStore
+    from drillstring.sweeps.store import SweepStore
 
     the_store = SweepStore(store, identity)
     with the_store.lock():
@@ -444,7 +444,7 @@ def _run_in_store(planned, store, identity, point, scheduler, workers, resume, f
 
 def _run_locked(the_store, planned, point, scheduler, workers, resume, force, series,
                 progress) -> SweepResult:
-    from drillstring.sweep.store import config_key
+    from drillstring.sweeps.store import config_key
 
     wanted: dict[str, tuple[Point, Any]] = {}
     for params, cfg in planned:

@@ -156,7 +156,10 @@ class SweepStore:
                     f"{meta_path}: schema {meta.get('schema')!r} is not {SCHEMA_ID!r}; "
                     "this directory is not a drillrsm sweep store"
                 )
-            if meta.get("point") != point:
+            # a store written before the package drillstring.sweep became drillstring.sweeps
+            # names the built-in point functions by their old module
+            recorded = str(meta.get("point")).replace("drillstring.sweep.", "drillstring.sweeps.")
+            if recorded != point:
                 raise SimulationError(
                     f"{self.path}: the store holds results of the point function "
                     f"{meta.get('point')!r}, not {point!r}; use another store directory"
