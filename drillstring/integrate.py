@@ -27,7 +27,7 @@ Methods (``method=``):
   the set of end points in contact changes. Measured against the reference
   over 30 s (metrics after 5 s; worst of the hook-load, WOB, bending-moment and
   contact statistics; bench/simulate.py and
-  tests/drillstring/test_simulator_cases.py): 4 ms stays within 0.17 % (DM,
+  tests/drillstring/integrate/test_simulator_cases.py): 4 ms stays within 0.17 % (DM,
   constant fluid), 0.14 % (FD) and 1.05 % (DM with the seeded random inputs,
   which has contacts after 5 s); 5 ms within 0.53 %, 0.67 % and 1.73 %. The
   default stays 4 ms for the margin. Without the start-up windows 4 ms missed

@@ -74,7 +74,7 @@ class Predictor:
     evaluations of a local search: the monomials are one vectorised power-and-product over
     the parsed exponents, several times cheaper per call than
     :func:`rsm.terms.model_matrix`'s loop over terms, and agree with
-    :meth:`ResponseModel.predict` to rounding (tests/rsm/test_optimize.py checks it).
+    :meth:`ResponseModel.predict` to rounding (tests/rsm/optimization/test_optimize.py checks it).
     """
 
     def __init__(self, model: ResponseModel, names: Sequence[str]):

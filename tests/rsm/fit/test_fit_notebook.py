@@ -5,7 +5,7 @@ from pathlib import Path
 import nbformat
 from nbclient import NotebookClient
 
-NOTEBOOK = Path(__file__).resolve().parents[2] / "notebooks" / "01-design-and-fit.ipynb"
+NOTEBOOK = Path(__file__).resolve().parents[3] / "notebooks" / "01-design-and-fit.ipynb"
 
 
 def test_design_and_fit_notebook_executes():

@@ -10,7 +10,7 @@ import pytest
 import rsm
 from rsm.cli.main import build_parser, main
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 FACTORS = ["--factor", "dmin:0:36.5:mm", "--factor", "tau:0:10:Pa", "--factor",
            "kappa:0:2:Pa.s^n", "--factor", "rho:800:1500:kg/m^3", "--factor", "v:0:1.5:m/s"]
 
