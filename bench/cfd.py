@@ -44,7 +44,7 @@ def _timed_campaign(sheet: pd.DataFrame, folder: Path, workers: int, numerics: d
 
 def _cluster_start(workers: int) -> float:
     """Seconds to start (and stop) a local cluster of ``workers`` with every worker up."""
-    from drillstring.sweep.runner import connect
+    from drillstring.sweeps.runner import connect
 
     start = time.perf_counter()
     with connect(None, workers=workers) as client:

@@ -12,13 +12,15 @@ module (``rsm.codegen.write_module``; it carries the model file as ``MODEL``),
 a compiled closure from ``rsm.codegen.compile`` (a numba dispatcher; its
 generated module's ``MODEL`` is used), or a path to a model JSON file.
 
-Why closures are not called inside the kernel: a cached kernel that takes a
-dispatcher argument is recompiled for every distinct closure (tens of
-seconds for the integrator loop) and its cache entries pile up per model.
-Evaluating the closure's own model data as arrays gives the same numbers
-(tested against the closure) and keeps one cached kernel for every model. Factors are matched to
+Why a generated closure is read back as arrays: its model's arrays give the same
+numbers (tested against the closure) through the kernel's polynomial path, which
+reduces the model once per right-hand side for all elements. A law that is not a
+polynomial enters as a :class:`drillstring.fluid_law.FluidLaw` instead, called in
+the kernel through a function pointer (one cached kernel for every law
+too). Factors are matched to
 simulator quantities by name (:data:`FACTOR_ALIASES`) and their declared units
-converted by :data:`UNIT_SCALES`; an unknown name or unit raises
+converted from the kernel's SI units (:data:`drillstring.layout.INPUT_UNITS`) by the
+one unit registry, :mod:`rsm.units`; an unknown name or unit raises
 :class:`~drillstring.SimulationError` naming it.
 
 Examples
@@ -45,7 +47,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from drillstring.errors import SimulationError
-from drillstring.kernel.layout import (
+from drillstring.layout import (
+    INPUT_UNITS,
     M_K,
     M_LAM,
     M_OUT,
@@ -74,15 +77,6 @@ FACTOR_ALIASES = {
     "rho": ("rho", "density"),
     "v": ("v", "velocity", "flow_velocity", "u"),
 }
-#: Multiply an SI value by this to express it in the named unit (SI first per quantity).
-UNIT_SCALES = {
-    "dmin": {"m": 1.0, "mm": 1.0e3, "cm": 1.0e2, "in": 1.0 / 0.0254},
-    "tau": {"pa": 1.0, "kpa": 1.0e-3, "lbf/100ft^2": 1.0 / 0.478803},
-    "kappa": {"pa*s^n": 1.0, "pa·s^n": 1.0, "pa.s^n": 1.0, "pa*s": 1.0, "pa·s": 1.0,
-              "pa.s": 1.0, "kg/m s": 1.0, "kg/(m*s)": 1.0, "mpa*s": 1.0e3, "cp": 1.0e3},
-    "rho": {"kg/m^3": 1.0, "kg/m3": 1.0, "kg/m³": 1.0, "g/cm^3": 1.0e-3, "g/cm3": 1.0e-3},
-    "v": {"m/s": 1.0, "mm/s": 1.0e3, "ft/s": 1.0 / 0.3048},
-}
 #: Response units → how the kernel reads the model output.
 RESPONSE_KINDS = {
     "damping": {"%": OUT_PERCENT, "percent": OUT_PERCENT, "1": OUT_FRACTION,
@@ -106,20 +100,14 @@ def resolve_model(source: Any) -> ResponseModel:
     from rsm.errors import RsmError
     from rsm.model import ResponseModel
 
-    if isinstance(source, ResponseModel):
-        return source
-    if isinstance(source, Mapping):
-        return _from_dict(source, "model dict")
-    for attr in ("model", "MODEL"):
-        inner = getattr(source, attr, None)
-        if isinstance(inner, ResponseModel):
-            return inner
-        if isinstance(inner, Mapping):
-            return _from_dict(inner, f"{getattr(source, '__name__', source)!r}.{attr}")
+    carried = isinstance(source, ResponseModel | Mapping) or any(
+        isinstance(getattr(source, a, None), ResponseModel | Mapping) for a in ("model", "MODEL"))
+    if carried:
+        return _as_model(source)
     if callable(source) and not isinstance(source, str | os.PathLike):
         owner = sys.modules.get(getattr(getattr(source, "py_func", source), "__module__", ""))
         if isinstance(getattr(owner, "MODEL", None), Mapping):
-            return _from_dict(owner.MODEL, f"module {owner.__name__!r}")
+            return _as_model(owner)
         raise SimulationError(
             f"compiled closure {source!r}: its module carries no MODEL; pass a closure from "
             "rsm.codegen.compile, the generated module, or the model itself")
@@ -142,10 +130,7 @@ def resolve_model(source: Any) -> ResponseModel:
             "drillstring.fluid.load_module(path), and pass the module — or give the model "
             "JSON it was generated from")
     if isinstance(source, str | os.PathLike):
-        try:
-            return ResponseModel.load(Path(source))
-        except RsmError as exc:
-            raise SimulationError(f"cannot load the fluid model: {exc}") from exc
+        return _as_model(source)
     raise SimulationError(
         f"unsupported fluid model {source!r}: give an rsm.ResponseModel, a FitResult, a "
         "generated module, a closure from rsm.codegen.compile, a model JSON path, or "
@@ -184,14 +169,15 @@ def load_module(path: str | os.PathLike) -> ModuleType:
             "regenerate it") from exc
 
 
-def _from_dict(data: Mapping[str, Any], source: str) -> ResponseModel:
+def _as_model(source: Any) -> ResponseModel:
+    """:func:`rsm.model.as_model`, its error in this package's family."""
     from rsm.errors import RsmError
-    from rsm.model import ResponseModel
+    from rsm.model import as_model
 
     try:
-        return ResponseModel.from_dict(data, source=source)
+        return as_model(source)
     except RsmError as exc:
-        raise SimulationError(f"cannot read the fluid model: {exc}") from exc
+        raise SimulationError(f"cannot load the fluid model: {exc}") from exc
 
 
 def _quantity(name: str) -> str:
@@ -205,15 +191,33 @@ def _quantity(name: str) -> str:
     )
 
 
-def _scale(quantity: str, unit: str, factor: str) -> float:
-    table = UNIT_SCALES[quantity]
-    key = unit.strip().lower().replace(" ", "")
-    for name, scale in table.items():
-        if name.replace(" ", "") == key:
-            return scale
+#: Units with the dimension of a quantity's SI unit besides it (κ of a Newtonian fluid, n = 1).
+ALSO_ACCEPTED = {"kappa": ("Pa*s",)}
+#: Unit examples named in errors, per quantity.
+UNIT_EXAMPLES = {"dmin": "m, mm, in", "tau": "Pa, kPa, lbf/100ft^2",
+                 "kappa": "Pa*s^n, mPa*s^n, Pa*s, cP", "rho": "kg/m^3, g/cm^3", "v": "m/s, ft/s"}
+
+
+def unit_scale(quantity: str, unit: str, factor: str) -> float:
+    """Multiply the kernel's SI value of ``quantity`` by this to get it in ``unit``.
+
+    >>> unit_scale("dmin", "mm", "dmin"), unit_scale("kappa", "cP", "kappa")
+    (1000.0, 1000.0)
+    """
+    from rsm.errors import RsmError
+    from rsm.units import scale_from_si
+
+    try:
+        for si in (INPUT_UNITS[quantity], *ALSO_ACCEPTED.get(quantity, ())):
+            scale = scale_from_si(unit, si)
+            if scale is not None:
+                return scale
+    except RsmError as exc:
+        raise SimulationError(f"model factor {factor!r}: {exc}") from exc
     raise SimulationError(
         f"model factor {factor!r} declares unit {unit!r}, which the fluid adapter cannot "
-        f"convert; use one of {list(table)}"
+        f"convert to {INPUT_UNITS[quantity]}; use a unit of the same dimension with SI "
+        f"prefixes, e.g. {UNIT_EXAMPLES[quantity]}"
     )
 
 
@@ -223,7 +227,7 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
 
     ``units="declared"`` converts each SI input to the unit the factor
     declares; ``units="metres"`` does the same except that d_min is fed in
-    metres whatever the model declares (the reference file's slip, spec §8.5).
+    metres whatever the model declares (the reference file's slip, reference model §Units).
     ``role`` is ``"damping"`` or ``"drag"`` and decides how the response unit
     is read.
     """
@@ -241,13 +245,13 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
         columns.append(k)
         if not f.unit.strip():
             # An undeclared unit is never guessed: d_min in mm vs m is exactly the
-            # slip of the reference file (spec §8.5).
+            # slip of the reference file (reference model §Units).
             raise SimulationError(
                 f"{origin}: factor {f.name!r} declares no unit; set it in the model file "
-                f"(one of {list(UNIT_SCALES[q])}), e.g. drillrsm fit --factor NAME:LOW:HIGH:UNIT"
+                f"(e.g. {UNIT_EXAMPLES[q]}): drillrsm fit --factor NAME:LOW:HIGH:UNIT"
             )
         if not (units == "metres" and q == "dmin"):
-            scales[k] = _scale(q, f.unit, f.name)
+            scales[k] = unit_scale(q, f.unit, f.name)
     terms = model.actual_term_tuples
     exps = np.zeros((len(terms), len(MODEL_INPUTS)), np.int64)
     for r, term in enumerate(terms):
@@ -283,7 +287,7 @@ def noise_knots(amplitude: float, frequency: float, seed: int, t_end: float
 
     The draws are ``A·u`` with ``u`` uniform on [−1, 1] from
     ``numpy.random.default_rng(seed)``, so inputs sharing a seed share their
-    normalised draws (20-sim's rule, spec §8.1). The abs() is applied by the
+    normalised draws (20-sim's rule, reference model §Fluid inputs). The abs() is applied by the
     kernel after the interpolation.
 
     >>> t, x = noise_knots(10.0, 0.75, 5, 4.0)

@@ -21,7 +21,7 @@ the solver's log tail; it runs again only with ``retry_failed``.
 Where cases run. Each case is one Dask task: a local cluster bound to
 127.0.0.1 by default (``jobs`` workers, one thread each — the solver is
 serial), or any cluster given by its address (every worker needs OpenFOAM
-and this package), as :mod:`drillstring.sweep.runner` does.
+and this package), as :mod:`drillstring.sweeps.runner` does.
 
 Examples
 --------
@@ -367,7 +367,7 @@ def run_campaign(
     """
     from tqdm.auto import tqdm
 
-    from drillstring.sweep.store import exclusive_lock
+    from drillstring.sweeps.store import exclusive_lock
 
     camp = Campaign.open(folder)
     if scheduler is None:
@@ -405,7 +405,7 @@ def _execute(paths: list[str], jobs, scheduler, timeout_s):
         return
     from distributed import as_completed
 
-    from drillstring.sweep.runner import connect
+    from drillstring.sweeps.runner import connect
 
     with connect(scheduler, workers=jobs if scheduler is None else None) as client:
         futures = {client.submit(run_one, p, timeout_s, pure=False,

@@ -16,11 +16,11 @@ import argparse
 import sys
 from pathlib import Path
 
+from drillstring.layout import FLUID_UNITS
 from rsm.cli.options import add_progress, show_progress
 
 PRESETS = ("reference-2022", "corrected")
-FLUID_NAMES = ("tau", "kappa", "rho", "v")
-FLUID_UNITS = {"tau": "Pa", "kappa": "Pa*s^n", "rho": "kg/m^3", "v": "m/s"}
+FLUID_NAMES = tuple(FLUID_UNITS)
 EXAMPLE = {"tau": 5, "kappa": 1, "rho": 1000, "v": 0.75}
 
 
@@ -124,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
     """Simulate, save and plot; 0 on success, 1 when the run blew up (partial result saved)."""
     from drillstring import SimulationError, presets, simulate
     from drillstring.config import apply_overrides
-    from drillstring.outputs import check_result_path, partial_path
+    from drillstring.result import check_result_path, partial_path
 
     # every file the run will write is checked before any simulated second is spent
     check_result_path(args.output, force=args.force)

@@ -24,7 +24,8 @@ wins from its first time on (the restart recomputed those steps).
 
 Units are SI as OpenFOAM writes them: positions m, velocity m/s, force N and
 moment N m *per slab depth* of a 2-D case, rotation in the ``Angle Units``
-the header declares (degrees become radians), omega rad/s.
+the header declares (rad; ``deg`` is kept as declared — the unit registry
+has no degree — and noted), omega rad/s.
 
 Default signal: the component of ``centreOfMass`` (motion) or ``total``
 (force) that moves most; pass ``signal="centreOfMass_y"`` to choose.

@@ -12,8 +12,8 @@ import numpy as np
 
 from rsm.columns import refuse_duplicates
 from rsm.decay.trace import Trace
-from rsm.decay.units import is_known, time_factor, to_si
 from rsm.errors import RsmError
+from rsm.units import parse, time_factor, to_si
 
 #: largest file a reader accepts (a decay trace is far smaller)
 MAX_BYTES = 512 * 1024 * 1024
@@ -214,7 +214,7 @@ def build_trace(
             time_unit or "s"}
     if not src_unit:
         meta["unit_note"] = "the file carries no unit; pass unit=... to convert to SI"
-    elif not is_known(src_unit):
+    elif parse(src_unit) is None:
         meta["unit_note"] = f"unit {src_unit!r} not recognised; values kept as they are"
     t = t * t_factor
     if t.size >= 2:

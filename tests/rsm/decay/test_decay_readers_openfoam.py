@@ -6,7 +6,6 @@ x(t) = X0 e^{-ζωt} cos(ω_d t), so ζ and f_n are known exactly.
 """
 
 import math
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -149,14 +148,16 @@ def test_truncated_last_row_dropped_with_warning(tmp_path):
     assert len(tr) == 398
 
 
-def test_rotation_in_degrees_becomes_radians(tmp_path):
+def test_rotation_unit_follows_the_angle_units_header(tmp_path):
     rows = [f"{0.001 * k:g}\t(0 0 0)\t(0 0 0)\t(0 0 {k:g})\t(0 0 0)\t(0 0 0)" for k in range(1, 5)]
     f = write(tmp_path / "s.dat", motion_text([], [], header=("# Motion State",
               "# Angle Units : degrees")) + "\n".join(rows) + "\n")
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        tr = read(f, signal="rotation_z")
-    assert tr.unit == "rad" and tr.x[-1] == pytest.approx(4 * math.pi / 180)
+    tr = read(f, signal="rotation_z")
+    # degrees are kept as declared (rsm.units has no degree) and the trace says so
+    assert tr.unit == "deg" and tr.x[-1] == 4.0 and "not recognised" in tr.meta["unit_note"]
+    g = write(tmp_path / "r.dat", motion_text([], [], header=("# Motion State",
+              "# Angle Units : radians")) + "\n".join(rows) + "\n")
+    assert read(g, signal="rotation_z").unit == "rad"
 
 
 def test_real_openfoam_v1912_files_read():

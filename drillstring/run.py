@@ -1,0 +1,167 @@
+"""The Python entry point: ``simulate(config)`` → :class:`~drillstring.SimulationResult`.
+
+Examples
+--------
+>>> from drillstring import presets
+>>> cfg = presets.reference_2022(damping=10000.0, drag=None, buoyancy=False)
+>>> res = simulate(cfg, t_end=0.05, output_rate=200)
+>>> round(float(res["top_speed"][0]), 4)   # reference model §Checks 2: ω₁(0⁺) = 5000/499 rad/s
+10.02
+>>> res.frame(["hook_load"]).shape
+(11, 2)
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import warnings
+
+import numpy as np
+import pandas as pd
+
+from drillstring.build import build_model, critical_damping
+from drillstring.config import ZETA_MAX
+from drillstring.errors import AccuracyWarning, ModelRangeWarning, SimulationError
+from drillstring.integrate import integrate
+from drillstring.kernel.rosw import signals_at
+from drillstring.layout import CONTACT_TOTAL_NAMES
+from drillstring.result import SimulationResult
+from rsm.limits import check_size
+
+#: Wall-contact onsets per simulated second (after the first second) above which a run of the
+#: fast scheme warns (:class:`~drillstring.errors.AccuracyWarning`). Over 30 s, metrics
+#: after 5 s: within 2 % of the reference at 0.14 onsets/s (DM, random inputs), 10.6 % and
+#: 20.7 % off at 4/s and 11/s (FD and DM at 120 rpm; 2.7 % at h = 2 ms).
+FAST_CONTACT_RATE = 0.5
+#: The lateral damper signals (N·s/m) of every element, both directions.
+_DAMPER = re.compile(r"damping_e\d+(_y)?")
+#: The fluid-model gaps d_min (m) the damping model saw, element by element.
+_GAP = re.compile(r"dmin_e\d+(_y)?")
+
+
+def simulate(config, t_end: float | None = None, method: str = "auto", rtol: float = 1e-5,
+             progress: bool = False, atol: float | None = None,
+             output_rate: float | None = None, h: float | None = None,
+             y0: np.ndarray | None = None) -> SimulationResult:
+    """Run ``config`` (a :class:`~drillstring.StringConfig`) from rest to ``t_end`` s.
+
+    ``t_end``/``output_rate`` default to the config's; ``method`` is one of
+    :data:`drillstring.integrate.METHODS` (``"auto"`` = the error-controlled
+    Rosenbrock-W reference); ``h`` is the fixed step (s) of ``"rosw-fixed"``;
+    ``y0`` an initial state (default: the file's all-zero state). A blow-up
+    raises :class:`SimulationError` naming time, element and quantity, with
+    the result up to that point in ``exc.partial``. An output larger than the
+    memory limit (:mod:`rsm.limits`) is refused before integrating; a damping
+    model whose R leaves the fixed-ζ range or whose polynomial leaves its
+    transform's range is reported as a :class:`~drillstring.errors.ModelRangeWarning`.
+    """
+    t_end = float(config.t_end if t_end is None else t_end)
+    rate = float(config.output_rate if output_rate is None else output_rate)
+    km = build_model(config, t_end)
+    _check_output_size(km, t_end, rate)
+    sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
+                    progress=progress, y0=y0, h=h)
+    sig = np.zeros((sol.t.size, len(km.signal_names)))
+    # contact totals per output interval: from the integrator's steps where it kept them,
+    # else from the samples
+    sampled = sol.contacts is None
+    data = km.data(n_out=sol.t.size if sampled else 0, signals=True)
+    signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
+    signals = pd.DataFrame(sig, columns=list(km.signal_names), copy=False)
+    signals[list(CONTACT_TOTAL_NAMES)] = data.contacts if sampled else sol.contacts
+    result = SimulationResult(
+        t=sol.t, signals=signals,
+        states=sol.y, state_names=km.state_names, stats={**sol.stats, "t_end": t_end, "rtol": rtol},
+        config=config.to_dict())
+    if method == "rosw-fixed":
+        _warn_if_contact_rich(result, t_end)
+    if config.models.damping == "model":
+        _warn_if_damping_unphysical(result, critical_damping(config))
+        _warn_if_outside_transform(result, config)
+    if sol.message is not None:
+        raise SimulationError(f"simulation stopped: {sol.message}; the result up to "
+                              f"t = {sol.t[-1] if sol.t.size else 0:.6g} s is in exc.partial. "
+                              "Try a smaller rtol, a drag guard or other inputs.",
+                              partial=result)
+    return result
+
+
+def _check_output_size(km, t_end: float, rate: float) -> None:
+    """Refuse an output that cannot fit in memory before integrating (:mod:`rsm.limits`)."""
+    if not (math.isfinite(t_end) and math.isfinite(rate)):
+        return  # integrate() names the bad value
+    samples = math.floor(t_end * rate + 1e-9) + 1
+    # states and signals per sample, each held twice on the way to the result frame
+    per_sample = 2 * 8 * (len(km.state_names) + len(km.signal_names) + len(CONTACT_TOTAL_NAMES))
+    check_size(f"the output of t_end = {t_end:g} s at output_rate = {rate:g} Hz "
+               f"({samples:.3g} samples)", samples * per_sample, error=SimulationError)
+
+
+def _warn_if_damping_unphysical(result: SimulationResult, c_crit: float) -> None:
+    """Warn when the damping model's R leaves the range a fixed ζ is allowed (0-100 %)."""
+    columns = [c for c in result.signals.columns if _DAMPER.fullmatch(c)]
+    if not columns:
+        return
+    r = result.signals[columns].to_numpy()
+    zeta = 100.0 * r / c_crit
+    bad = ~np.isfinite(zeta) | (zeta > ZETA_MAX) | (zeta < 0.0)
+    if not bad.any():
+        return
+    k, j = np.argwhere(bad)[0]
+    warnings.warn(ModelRangeWarning(
+        f"the damping model gives R = {r[k, j]:.4g} N·s/m (ζ = {zeta[k, j]:.4g} % of critical) "
+        f"in {columns[j]} at t = {result.t[k]:.6g} s ({int(bad.sum())} samples out of range); "
+        f"a fixed ζ must lie in 0-{ZETA_MAX:g} % — the model is extrapolated beyond its data, "
+        "so these results are not physical"), stacklevel=3)
+
+
+def _warn_if_outside_transform(result: SimulationResult, config) -> None:
+    """Warn where the damping model's polynomial η leaves its transform's range.
+
+    η < 0 under ``sqrt`` is squared into a positive ζ by the back-transform; the kernel
+    cannot see that, so η is re-evaluated here from the saved inputs (τ, κ, ρ, v and each
+    element's d_min in both directions), with the kernel's own model arrays.
+    """
+    from drillstring.fluid import model_arrays, resolve_model
+    from drillstring.fluid_law import FluidLaw
+    from drillstring.layout import M_SCALE, MODEL_INPUTS
+    from rsm.model import first_outside_transform, outside_transform
+    from rsm.terms import model_matrix
+
+    mo = config.models
+    if isinstance(mo.damping_model, FluidLaw):
+        return  # a law returns its quantity directly: no transform, no range to leave
+    model = resolve_model(mo.damping_model)
+    if not outside_transform(np.array([-1.0]), model.transform)[0].any():
+        return  # a transform without a restricted range (none, ln, log10)
+    exps, coefs, mpar = model_arrays(model, mo.model_units, "damping")
+    sig = result.signals
+    fluid = [sig[q].to_numpy() * mpar[M_SCALE + MODEL_INPUTS.index(q)]
+             for q in MODEL_INPUTS[1:]]
+    terms = [tuple(int(e) for e in row) for row in exps]
+    for column in (c for c in sig.columns if _GAP.fullmatch(c)):
+        x = np.column_stack([sig[column].to_numpy() * mpar[M_SCALE], *fluid])
+        hit = first_outside_transform(model_matrix(x, terms) @ coefs, model.transform)
+        if hit is not None:
+            k, count, need = hit
+            warnings.warn(ModelRangeWarning(
+                f"the damping model's polynomial leaves the range of its transform "
+                f"{model.transform.label(model.response)} ({need}) for the gap {column} at "
+                f"t = {result.t[k]:.6g} s ({count} samples); the back-transform turns that "
+                "into a ζ no data support"), stacklevel=3)
+            return
+
+
+def _warn_if_contact_rich(result: SimulationResult, t_end: float) -> None:
+    late = result.t > 1.0
+    if t_end <= 2.0 or not late.any():
+        return
+    rate = float(result.signals.loc[late, "contact_onsets"].sum()) / (result.t[-1] - 1.0)
+    if rate > FAST_CONTACT_RATE:
+        warnings.warn(AccuracyWarning(
+            f"the fast scheme (method='rosw-fixed') saw {rate:.2g} wall-contact onsets per "
+            f"simulated second after 1 s; it is validated within 2 % of the error-controlled "
+            f"reference only for runs with few contacts (up to {FAST_CONTACT_RATE:g}/s; 10-21 % "
+            "off at 4-11/s). Use method='rosw' (the default) for contact-rich runs, or a "
+            "smaller h."), stacklevel=3)
