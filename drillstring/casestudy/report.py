@@ -305,8 +305,11 @@ def _overview_blocks(out: Path, metrics: pd.DataFrame | None, main: Block) -> li
         if row in a.index and not math.isnan(a.loc[row, "p"]):
             p = a.loc[row, "p"]
             facts[row] = f"p {format_p(p)} ({'significant' if p < limit else 'not significant'})"
+    # the residual standard deviation is on the fitted scale: pp only without a transform
+    spread = ("Std. Dev. [pp]" if result.model.transform.kind == "none"
+              else f"Std. Dev. (of {result.model.transform.label(result.response)})")
     for key, label in (("r2", "R²"), ("adj_r2", "Adjusted R²"), ("pred_r2", "Predicted R²"),
-                       ("adeq_precision", "Adeq Precision"), ("std_dev", "Std. Dev. [pp]")):
+                       ("adeq_precision", "Adeq Precision"), ("std_dev", spread)):
         facts[label] = "undefined" if s.get(key) is None else format_number(s[key])
     gap, tol = summary["max_prediction_gap_pp"], summary["prediction_tolerance_pp"]
     if is_campaign(out / "traces"):  # another experiment than Eq. 6's: no tolerance applies
