@@ -51,6 +51,7 @@ from pathlib import Path
 from drillstring.cfd.mesh import AnnulusMesh
 from drillstring.cfd.rheology import Rheology
 from drillstring.cfd.section import Section, paper_pipe_unit
+from drillstring.cfd.theory import wet_frequency_hz
 from drillstring.errors import SimulationError
 
 METHODS = ("free-decay", "forced")
@@ -169,7 +170,7 @@ class CaseSpec:
         """Forcing frequency (forced) / expected frequency (free decay), Hz."""
         if self.numerics.frequency_hz is not None:
             return self.numerics.frequency_hz
-        return self.section.wet_frequency_hz(self.rho_kg_m3, self.eccentricity_m)
+        return wet_frequency_hz(self.section, self.rho_kg_m3, self.eccentricity_m)
 
     @property
     def dt_s(self) -> float:

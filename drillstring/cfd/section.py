@@ -27,8 +27,6 @@ Examples
 5.461
 >>> round(s.eccentricity_m(0.0185) * 1e3, 3)      # mm, for d_min = 18.5 mm
 18.0
->>> round(s.wet_frequency_hz(1000.0), 3)          # water, concentric potential-flow estimate
-3.391
 """
 
 from __future__ import annotations
@@ -102,22 +100,6 @@ class Section:
     def moving_mass_per_length(self, rho: float) -> float:
         """Structure + fluid in the bore per length, kg/m, for fluid density ``rho`` (kg/m³)."""
         return self.mass_per_length_kg_m + rho * math.pi * self.bore_radius_m**2
-
-    def wet_frequency_hz(self, rho: float, eccentricity_m: float = 0.0) -> float:
-        """Potential-flow estimate of the wet natural frequency, Hz.
-
-        Added mass from the inviscid C_m of the (eccentric) annulus for motion
-        along the line of centres (:func:`drillstring.cfd.theory.eccentric_added_mass_coefficient`).
-        The forced method drives the section at this frequency; the force's
-        in-phase part then measures the actual added mass (viscosity included).
-        """
-        from drillstring.cfd.theory import eccentric_added_mass_coefficient
-
-        c_m = eccentric_added_mass_coefficient(self.outer_radius_m, self.wellbore_radius_m,
-                                               eccentricity_m)
-        added = c_m * rho * math.pi * self.outer_radius_m**2
-        total = self.moving_mass_per_length(rho) + added
-        return math.sqrt(self.stiffness_per_length_n_m2 / total) / (2 * math.pi)
 
 
 #: Tool-joint upset radius of the paper's FSI unit, m (gap 36.5 mm = top of the d_min box).

@@ -44,6 +44,7 @@ from drillstring.errors import SimulationError
 __all__ = [
     "HydrodynamicCoefficients",
     "SectionPrediction",
+    "wet_frequency_hz",
     "annulus_coefficients",
     "annulus_force_coefficient",
     "concentric_added_mass_coefficient",
@@ -219,6 +220,25 @@ def concentric_added_mass_coefficient(inner_radius: float, outer_radius: float) 
     _check_geometry(inner_radius, outer_radius)
     a2, b2 = inner_radius ** 2, outer_radius ** 2
     return (b2 + a2) / (b2 - a2)
+
+
+def wet_frequency_hz(section: Section, rho: float, eccentricity_m: float = 0.0) -> float:
+    """Potential-flow estimate of a section's wet natural frequency, Hz.
+
+    Added mass from the inviscid C_m of the (eccentric) annulus for motion along the
+    line of centres (:func:`eccentric_added_mass_coefficient`); ``rho`` in kg/m³,
+    ``eccentricity_m`` in m. The forced method drives the section at this frequency;
+    the force's in-phase part then measures the actual added mass (viscosity included).
+
+    >>> from drillstring.cfd.section import paper_pipe_unit
+    >>> round(wet_frequency_hz(paper_pipe_unit(), 1000.0), 3)   # water, concentric
+    3.391
+    """
+    c_m = eccentric_added_mass_coefficient(section.outer_radius_m, section.wellbore_radius_m,
+                                           eccentricity_m)
+    added = c_m * rho * math.pi * section.outer_radius_m**2
+    total = section.moving_mass_per_length(rho) + added
+    return math.sqrt(section.stiffness_per_length_n_m2 / total) / (2 * math.pi)
 
 
 def eccentric_added_mass_coefficient(inner_radius: float, outer_radius: float,

@@ -15,6 +15,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from drillstring.cfd.campaign import parse_numerics
+
 EPILOG = """\
 Needs OpenFOAM v1912 for `run` (Debian: apt-get install -y openfoam); `cases`, `status`,
 `collect` and `export` need only Python. Factors in the run sheet: dmin mm, tau Pa,
@@ -33,14 +35,6 @@ examples:
   drillrsm decay campaign/cases --runs campaign/runs.csv --match 'run(\\d+)'
   python -m drillstring.cfd.campaign --jobs 2
 """
-
-
-def parse_numerics(text: str) -> tuple[str, str]:
-    """``NAME=VALUE`` for ``--numerics``."""
-    name, sep, value = text.partition("=")
-    if not sep or not name.strip() or not value.strip():
-        raise argparse.ArgumentTypeError(f"{text!r}: write NAME=VALUE, e.g. periods=4")
-    return name.strip(), value.strip()
 
 
 def register(subparsers) -> argparse.ArgumentParser:

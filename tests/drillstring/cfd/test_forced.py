@@ -15,7 +15,7 @@ from drillstring.cfd.forced import (
     iterate_wet_frequency,
 )
 from drillstring.cfd.section import Section
-from drillstring.cfd.theory import annulus_coefficients, predict_section
+from drillstring.cfd.theory import annulus_coefficients, predict_section, wet_frequency_hz
 
 A, B = 0.0635, 0.1
 SECTION = Section(A, B, 30.0, 30.0 * (2 * math.pi * 4.5) ** 2)   # the probe's section
@@ -112,7 +112,7 @@ def test_iterate_wet_frequency_uses_each_runs_f_n():
         return analyze_forced(t, force, amplitude=X, frequency=frequency, section=SECTION,
                               density=1000.0)
 
-    runs = iterate_wet_frequency(run, SECTION.wet_frequency_hz(1000.0), rtol=1e-4)
+    runs = iterate_wet_frequency(run, wet_frequency_hz(SECTION, 1000.0), rtol=1e-4)
     assert runs[-1].f_n == pytest.approx(predict_section(SECTION, 1000.0, nu).f_n, rel=2e-4)
     with pytest.raises(SimulationError, match="max_runs"):
         iterate_wet_frequency(run, 4.4, rtol=1e-12, max_runs=2)

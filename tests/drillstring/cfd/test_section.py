@@ -5,7 +5,7 @@ import math
 import pytest
 
 from drillstring.cfd.section import Section, paper_pipe_unit
-from drillstring.cfd.theory import concentric_added_mass_coefficient
+from drillstring.cfd.theory import concentric_added_mass_coefficient, wet_frequency_hz
 from drillstring.errors import SimulationError
 
 
@@ -32,9 +32,9 @@ def test_wet_frequency_is_the_spring_mass_with_potential_added_mass():
     rho = 1150.0
     added = concentric_added_mass_coefficient(0.0635, 0.1) * rho * math.pi * 0.0635**2
     expected = math.sqrt(s.stiffness_per_length_n_m2 / (s.moving_mass_per_length(rho) + added))
-    assert s.wet_frequency_hz(rho) == pytest.approx(expected / (2 * math.pi), rel=1e-12)
+    assert wet_frequency_hz(s, rho) == pytest.approx(expected / (2 * math.pi), rel=1e-12)
     # eccentricity raises the added mass (Chen 1987), so the wet frequency drops
-    assert s.wet_frequency_hz(rho, s.eccentricity_m(0.002)) < s.wet_frequency_hz(rho)
+    assert wet_frequency_hz(s, rho, s.eccentricity_m(0.002)) < wet_frequency_hz(s, rho)
 
 
 def test_eccentricity_from_minimum_gap():
