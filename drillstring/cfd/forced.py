@@ -311,20 +311,16 @@ def analyze_forced_case(folder: str | os.PathLike, *,
     Amplitude, frequency, direction, section and density come from the case's
     ``case.json``; the force history from its ``postProcessing/forces``.
     """
-    import json
-
-    from drillstring.cfd.case import FORCE_FILE, SPEC_FILE
+    from drillstring.cfd.case import FORCE_FILE, SPEC_FILE, read_record
 
     spec_path = os.path.join(folder, SPEC_FILE)
     try:
-        with open(spec_path, encoding="utf-8") as fh:
-            record = json.load(fh)
+        record = read_record(folder)  # a regular file, an object (no FIFO, no link)
         motion = record["motion"]
         section = Section(**record["section"])
         density = float(record["factors"]["rho_kg_m3"])
-    except FileNotFoundError:
-        raise SimulationError(f"{spec_path}: missing; not a case written by drillrsm "
-                              "(drillstring.cfd.case.write_case)") from None
+    except SimulationError:  # missing, unreadable or not an object: read_record says which
+        raise
     except (KeyError, TypeError, ValueError) as err:
         raise SimulationError(f"{spec_path}: not a forced-method case record ({err!r} missing "
                               "or invalid); write it with method='forced'") from None

@@ -343,8 +343,11 @@ def _finish(spec: UnitSpec, done: list[dict], result: UnitResult) -> UnitResult:
 
 def read_unit(folder: str | os.PathLike) -> dict:
     """The ``unit.json`` of a unit run's folder ({} when it has not finished)."""
+    from rsm.fileio import read_input_text
+
     path = Path(folder) / UNIT_FILE
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        unit = json.loads(read_input_text(path, error=OSError))  # no FIFO, no device
+    except (OSError, ValueError, RecursionError):
         return {}
+    return unit if isinstance(unit, dict) else {}

@@ -40,7 +40,7 @@ from rsm.columns import ORDER_COLUMNS, csv_columns, refuse_duplicates, refuse_re
 from rsm.design.generators import alias_list
 from rsm.errors import RsmError
 from rsm.factors import Factor, check_factors, to_actual, to_coded
-from rsm.fileio import write_files_atomic
+from rsm.fileio import open_input, read_input_text, write_files_atomic
 from rsm.limits import check_size
 from rsm.numbers import seed_number, whole_number
 from rsm.version import __version__
@@ -280,11 +280,13 @@ class Design:
         if not json_path.exists():
             raise RsmError(f"{json_path} not found; a design is saved as a CSV plus this file")
         try:
-            d = json.loads(json_path.read_text(encoding="utf-8"))
+            d = json.loads(read_input_text(json_path, "design file"))  # no FIFO, no device
         except json.JSONDecodeError as exc:
             raise RsmError(
                 f"{json_path}: not valid JSON (line {exc.lineno}, column {exc.colno})"
             ) from exc
+        except RecursionError:
+            raise RsmError(f"{json_path}: nested too deeply to be a design file") from None
         if not isinstance(d, dict):
             raise RsmError(
                 f"{json_path}: a design file holds a JSON object, got {type(d).__name__}"
@@ -313,7 +315,8 @@ def sheet_paths(path: str | os.PathLike) -> tuple[Path, Path]:
 
 def _check_sheet(design: Design, csv_path: Path) -> None:
     try:
-        sheet = pd.read_csv(csv_path)
+        with open_input(csv_path, "run sheet") as fh:
+            sheet = pd.read_csv(fh)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         raise RsmError(
             f"{csv_path}: cannot read the run sheet ({exc}); save the design again"

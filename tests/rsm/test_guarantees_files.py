@@ -112,3 +112,40 @@ def test_an_output_name_that_cannot_be_a_file_is_refused_before_the_design(tmp_p
                  "-o", str(tmp_path / name) if name else name])
     err = capsys.readouterr().err
     assert code == 2 and ("empty" in err or "longer than" in err) and "Traceback" not in err
+
+
+def _run(code: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_a_fifo_as_a_design_record_or_its_run_sheet_is_refused_never_read(tmp_path):
+    # issue 24: Design.load read design.json and its CSV with open(): a FIFO blocked it
+    assert main(["design", "bbd", "--factor", "a:0:1", "--factor", "b:0:1", "--factor",
+                 "c:0:1", "-o", str(tmp_path / "d.csv")]) == 0
+    for name in ("d.design.json", "d.csv"):
+        saved = (tmp_path / name).read_bytes()
+        (tmp_path / name).unlink()
+        os.mkfifo(tmp_path / name)
+        done = _run("from rsm.design import Design\n"
+                    f"try:\n    Design.load({str(tmp_path / 'd.csv')!r})\n"
+                    "except Exception as e:\n    print(type(e).__name__, e)")
+        assert done.returncode == 0, done.stderr
+        assert "RsmError" in done.stdout and f"{name}: cannot read it: it is a FIFO" \
+            in done.stdout
+        (tmp_path / name).unlink()
+        (tmp_path / name).write_bytes(saved)
+
+
+def test_a_fifo_beside_a_force_history_is_not_read_as_its_motion_or_unit_record(tmp_path):
+    # issue 24: decay's forced-trace check read 0/pointDisplacement and case.json with
+    # read_text(), and a unit run's unit.json was read the same way: a FIFO blocked them
+    (tmp_path / "0").mkdir()
+    os.mkfifo(tmp_path / "0" / "pointDisplacement")
+    os.mkfifo(tmp_path / "case.json")
+    os.mkfifo(tmp_path / "unit.json")
+    done = _run("from rsm.decay.readers.openfoam import prescribed_motion\n"
+                "from drillstring.cfd.resonance import read_unit\n"
+                f"print(repr(prescribed_motion({str(tmp_path)!r})), read_unit({str(tmp_path)!r}))")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["''", "{}"]

@@ -63,7 +63,10 @@ import numpy as np
 from rsm.decay.readers.text import build_trace, located, numeric_rows, pick_column, read_lines
 from rsm.decay.trace import Trace
 from rsm.errors import RsmError
+from rsm.fileio import read_input_bytes
 
+#: Largest case record or motion dictionary read beside a history (they are a few kB).
+MAX_RECORD_BYTES = 4 * 1024 * 1024
 #: a parenthesised group or a bare token of a data row / the column line
 _GROUP = re.compile(r"\(([^()]*)\)|([^\s()]+)")
 #: ``force_0.5`` → ``force`` (a restart file written beside the first one)
@@ -253,14 +256,16 @@ def prescribed_motion(case: str | os.PathLike) -> str:
     """
     case = Path(case)
     try:
-        text = (case / "0" / "pointDisplacement").read_text(encoding="utf-8", errors="replace")
-    except OSError:
+        text = read_input_bytes(case / "0" / "pointDisplacement", max_bytes=MAX_RECORD_BYTES,
+                                error=OSError).decode("utf-8", "replace")
+    except OSError:  # missing, a FIFO, a device: no record of a prescribed motion
         text = ""
     if re.search(r"\btype\s+oscillatingDisplacement\s*;", text):
         return f"{case / '0' / 'pointDisplacement'} prescribes oscillatingDisplacement"
     try:
-        record = json.loads((case / "case.json").read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        record = json.loads(read_input_bytes(case / "case.json", max_bytes=MAX_RECORD_BYTES,
+                                             error=OSError))
+    except (OSError, ValueError, RecursionError):
         return ""
     if isinstance(record, dict) and (record.get("method") == "forced" or "motion" in record):
         motion = record.get("motion", {})
