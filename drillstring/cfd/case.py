@@ -58,6 +58,9 @@ if TYPE_CHECKING:  # numpy loads with them, not when `drillrsm --help` reads MET
     from drillstring.cfd.rheology import Rheology
 
 METHODS = ("free-decay", "forced")
+#: How a campaign measures each run: one forced case, one free decay, or the pipe unit's two
+#: sections forced at the unit's wet frequency (:mod:`drillstring.cfd.resonance`).
+CAMPAIGN_METHODS = ("forced", "free-decay", "unit")
 #: Wall gap simulated for a design point with d_min below it (d_min = 0: touching), mm.
 MIN_GAP_MM = 2.0
 #: Commands of a case, in order; ``Allrun`` and :func:`drillstring.cfd.runner.run_case` run these.
@@ -77,6 +80,8 @@ class Numerics:
     amplitude A, or the initial displacement X₀ of a free decay. ``consistent``
     selects the SIMPLEC form of the PIMPLE pressure correction; without it, cases
     with ν ≳ 1e-2 m²/s (Newtonian or yield-stress) blow up (stability study).
+    ``cells_around`` overrides the mesh level's cells around the annulus
+    (:class:`~drillstring.cfd.mesh.AnnulusMesh`).
     """
 
     mesh_level: int = 0
@@ -92,6 +97,7 @@ class Numerics:
     frequency_hz: float | None = None
     min_gap_mm: float = MIN_GAP_MM
     tolerance: float = 1e-8
+    cells_around: int | None = None
 
     def __post_init__(self) -> None:
         positive = {"steps_per_period": self.steps_per_period, "periods": self.periods,
@@ -207,7 +213,7 @@ class CaseSpec:
             x -= self.numerics.amplitude_m      # released from X0 away from the narrow gap
         return AnnulusMesh(a=self.section.outer_radius_m, b=self.section.wellbore_radius_m,
                            x_centre=x, depth=self.section.depth_m, level=self.numerics.mesh_level,
-                           axial=self.v_m_s > 0)
+                           axial=self.v_m_s > 0, cells_around=self.numerics.cells_around)
 
     def record(self) -> dict:
         """Everything ``case.json`` holds (SI units in key names)."""

@@ -59,6 +59,7 @@ import numpy as np
 from scipy import linalg, optimize
 
 from drillstring.errors import SimulationError
+from drillstring.geometry import PAPER_UNIT, PAPER_WELLBORE
 
 __all__ = [
     "Part",
@@ -157,6 +158,13 @@ class UnitHarmonic:
         return self.structural_mass + self.added_mass
 
 
+def _paper_parts() -> tuple[Part, Part]:
+    """Body and joint of :data:`drillstring.geometry.PAPER_UNIT`."""
+    u, j = PAPER_UNIT, PAPER_UNIT.tool_joint
+    return (Part("body", u.body.outer_radius_m, u.body.inner_radius_m, u.length_m - j.length_m),
+            Part("joint", j.outer_radius_m, j.inner_radius_m, j.length_m))
+
+
 def _hermite(length: float) -> tuple[np.ndarray, np.ndarray]:
     """Stiffness (per EI) and consistent mass (per μ) matrices of a Hermite beam element."""
     h = length
@@ -172,17 +180,18 @@ def _hermite(length: float) -> tuple[np.ndarray, np.ndarray]:
 class PipeUnitModel:
     """The clamped–clamped pipe unit: two half bodies and a mid-span tool joint (SI units).
 
-    Defaults are the paper's unit (3½ in 13.30 lb/ft pipe, NC38 joint of 5 in OD, API
-    Spec 5DP pin + box tong length 18½ in; 196.8 kg over 9.32 m, E = 200 GPa) in the
-    r_w = 0.1 m wellbore. The steel density is the one that puts the unit's mass on this
-    geometry (:attr:`steel_density_kg_m3`, 7850 kg/m³ for the defaults).
+    Defaults are the paper's unit of the one geometry (:data:`drillstring.geometry.PAPER_UNIT`:
+    3½ in 13.30 lb/ft pipe, NC38 joint of 5 in OD, API Spec 5DP pin + box tong length 18½ in;
+    196.8 kg over 9.32 m, E = 200 GPa) in its r_w = 0.1 m wellbore. The steel density is the
+    one that puts the unit's mass on this geometry (:attr:`steel_density_kg_m3`, 7850 kg/m³
+    for the defaults).
     """
 
-    body: Part = field(default_factory=lambda: Part("body", 0.04445, 0.0351, 9.32 - 0.4699))
-    joint: Part = field(default_factory=lambda: Part("joint", 0.0635, 0.0325438, 0.4699))
-    mass_kg: float = 196.8
-    youngs_modulus_pa: float = 2.0e11
-    wellbore_radius_m: float = 0.1
+    body: Part = field(default_factory=lambda: _paper_parts()[0])
+    joint: Part = field(default_factory=lambda: _paper_parts()[1])
+    mass_kg: float = PAPER_UNIT.mass_kg
+    youngs_modulus_pa: float = PAPER_UNIT.youngs_modulus_pa
+    wellbore_radius_m: float = PAPER_WELLBORE.radius_m
 
     def __post_init__(self) -> None:
         for name in ("mass_kg", "youngs_modulus_pa", "wellbore_radius_m"):
@@ -317,7 +326,12 @@ class PipeUnitModel:
             return math.sqrt(lam[0]), vec[:, :1]
 
         def gap(omega: float) -> float:
-            return first_mode(omega)[0] - omega
+            try:
+                return first_mode(omega)[0] - omega
+            except linalg.LinAlgError:
+                # a measured q continued far from its frequencies can make the mass indefinite;
+                # a vanishing mass means a high frequency: the root lies above this ω
+                return omega
 
         low, high = 2 * math.pi * self.dry_frequency_hz() * np.array([0.5, 1.0])
         for _ in range(60):          # bracket the fixed point ω = ω₁(ω)
@@ -410,14 +424,21 @@ class PipeUnitModel:
         raise SimulationError(f"PipeUnitModel.decay_root: no convergence in {max_iter} "
                               "iterations (strongly overdamped mode?)")
 
-    def theory_fluid(self, rho: float, kinematic_viscosity: float) -> dict[str, FluidMass]:
-        """q_p(s) of each part in a concentric Newtonian annulus (Chen et al. 1976)."""
+    def theory_fluid(self, rho: float, kinematic_viscosity: float,
+                     eccentricity_m: float = 0.0) -> dict[str, FluidMass]:
+        """q_p(s) of each part in a Newtonian annulus: concentric (Chen et al. 1976) or, at
+        a uniform ``eccentricity_m``, the exact eccentric solution of
+        :mod:`drillstring.cfd.eccentric`."""
+        from drillstring.cfd.eccentric import eccentric_force_coefficient
         from drillstring.cfd.theory import annulus_force_coefficient
 
         def law(part: Part) -> FluidMass:
             ref = rho * part.fluid_reference_mass_kg_m
-            return lambda s: ref * annulus_force_coefficient(
-                part.outer_radius_m, self.wellbore_radius_m, s, kinematic_viscosity)
+            a, b = part.outer_radius_m, self.wellbore_radius_m
+            if eccentricity_m > 0:
+                return lambda s: ref * eccentric_force_coefficient(a, b, eccentricity_m, s,
+                                                                   kinematic_viscosity)
+            return lambda s: ref * annulus_force_coefficient(a, b, s, kinematic_viscosity)
 
         return {p.name: law(p) for p in self.parts}
 
@@ -425,32 +446,37 @@ class PipeUnitModel:
 def measured_coefficient(points: list[tuple[float, float, float]]) -> FluidMass:
     """q(s) of a section from forced runs: (frequency Hz, added mass kg/m, damping N·s/m²).
 
-    At s = iω a run measures q(iω) = m_a − i c/ω. One point: q constant (no frequency
-    dependence known); two or more: the straight line in s through the two points nearest
-    in frequency to where it is evaluated (first-order analytic continuation, which moves
-    the free-decay root off the forcing frequency by the slope the runs measured).
+    At s = iω a run measures q(iω) = m_a − i c/ω, i.e. the force per length −(m_a s² + c s)
+    of an added mass and a damper. The continuation off the imaginary axis keeps that form,
+    q(s) = A + B/s: one point gives A = m_a, B = c (exact for a frequency-independent added
+    mass and damper, whatever ζ); two or more give complex A, B through the two points
+    nearest in frequency to where q is evaluated (the fluid's frequency dependence there,
+    to first order). A continuation straight in s instead misplaces the root of a heavily
+    damped unit, whose s lies far from the forcing frequency's iω.
 
-    >>> q = measured_coefficient([(4.0, 10.0, 8.0), (4.2, 9.8, 8.4)])
-    >>> w = 2 * math.pi * 4.0
-    >>> abs(q(1j * w) - (10.0 - 1j * 8.0 / w)) < 1e-12
+    >>> q = measured_coefficient([(4.0, 10.0, 8.0), (4.2, 10.0, 8.0)])
+    >>> s = complex(-5.0, 20.0)                 # a constant m_a and c are continued exactly
+    >>> abs(q(s) - (10.0 + 8.0 / s)) < 1e-12
     True
     """
     if not points:
         raise SimulationError("measured_coefficient: give at least one (frequency, added mass, "
                               "damping) point")
-    pts = sorted((float(f), complex(m, -c / (2 * math.pi * f))) for f, m, c in points)
-    for f, _ in pts:
+    pts = sorted((float(f), float(m), float(c)) for f, m, c in points)
+    for f, _, _ in pts:
         if not (math.isfinite(f) and f > 0):
             raise SimulationError(f"measured_coefficient: frequency {f!r} Hz must be positive")
     if len(pts) == 1:
-        value = pts[0][1]
-        return lambda s: value
+        _, mass, damping = pts[0]
+        return lambda s: mass + damping / s
 
     def q(s: complex) -> complex:
         f_eval = abs(s) / (2 * math.pi)
         near = sorted(pts, key=lambda p: abs(p[0] - f_eval))[:2]
-        (f1, q1), (f2, q2) = sorted(near)
+        (f1, m1, c1), (f2, m2, c2) = sorted(near)
         s1, s2 = 2j * math.pi * f1, 2j * math.pi * f2
-        return q1 + (q2 - q1) * (s - s1) / (s2 - s1)
+        q1, q2 = m1 + c1 / s1, m2 + c2 / s2
+        b = (q1 - q2) / (1 / s1 - 1 / s2)
+        return q1 - b / s1 + b / s
 
     return q

@@ -200,7 +200,10 @@ def test_cases_defaults_are_the_shipped_campaigns_numerics():
     from rsm.datasets import data_dir
 
     shipped = json.loads((data_dir() / "openfoam_campaign" / "campaign.json").read_text())
-    assert asdict(Numerics()) == shipped["numerics"]
+    defaults = asdict(Numerics())
+    # a setting newer than the shipped record is at its neutral default (None: the level's)
+    assert {k: defaults[k] for k in shipped["numerics"]} == shipped["numerics"]
+    assert all(defaults[k] is None for k in defaults.keys() - shipped["numerics"].keys())
 
 
 def test_status_says_running_for_a_case_its_live_process_runs(tmp_path):
