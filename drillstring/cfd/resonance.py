@@ -193,7 +193,7 @@ class UnitSpec:
                        f["rho_kg_m3"], f["v_m_s"], unit=unit,
                        numerics=Numerics(**record["numerics"]), n=f["n"],
                        amplitude_scale=record.get("amplitude_scale", 1.0))
-        except (KeyError, TypeError) as exc:
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
             raise SimulationError(f"unit record of run {record.get('run_id', '?')}: {exc!r} "
                                   "missing or invalid; rewrite it (drillrsm cfd cases)") from None
 
@@ -387,9 +387,9 @@ def run_unit(folder: str | os.PathLike, spec: UnitSpec | None = None, *,
         + "\n", force=True)
     result = UnitResult(state="failed")
     done: list[dict] = []
-    start = potential_flow(spec)
-    frequency, amp = start.f_n, amplitudes(spec, start)
     try:
+        start = potential_flow(spec)  # a planted record's values fail the run here, recorded
+        frequency, amp = start.f_n, amplitudes(spec, start)
         for iteration in range(1, MAX_ITERATIONS + 1):
             parts = {p: _run_part(folder, spec, p, iteration, frequency, amp[p], run_case,
                                   timeout_s) for p in PARTS}
@@ -423,7 +423,7 @@ def run_unit(folder: str | os.PathLike, spec: UnitSpec | None = None, *,
     except (SimulationError, RsmError) as exc:   # one bad run: its record says why
         result.state, result.error = "failed", str(exc)
         result.iterations = done
-    except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+    except (ArithmeticError, ValueError, TypeError, np.linalg.LinAlgError) as exc:
         result.state, result.error = "failed", f"analysis failed: {type(exc).__name__}: {exc}"
         result.iterations = done
     record = {**spec.record(), "result": result.as_dict()}

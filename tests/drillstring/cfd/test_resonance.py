@@ -192,3 +192,37 @@ def test_a_unit_campaign_runs_on_dask_with_openfoam(tmp_path):
     # a power-law fluid of κ = 0.1 Pa·sⁿ at the unit's shear rates: lightly damped, f_n below
     # the bore-fluid-only frequency
     assert 0.001 < row["zeta"] < 0.2 and row["f_n"] < 5.19
+
+
+@pytest.mark.parametrize("edit", [
+    {"factors": "not factors"}, {"unit": {"body": "x"}}, {"numerics": {"cells": "many"}},
+    {"factors": {"d_min_mm": "wide", "tau_pa": 0, "kappa_pa_sn": 0.1, "rho_kg_m3": 1000,
+                 "v_m_s": 0, "n": 1}}],
+    ids=["factors-string", "body-string", "numerics-unknown", "d_min-string"])
+def test_a_unit_record_that_is_not_one_fails_its_run_with_the_reason_and_runs_nothing(
+        tmp_path, edit):
+    # issue 24: a campaign folder is data — a planted unit.json fails its run, recorded,
+    # instead of escaping the campaign's task; no sub-case is written or run
+    import pandas as pd
+
+    from drillstring.cfd import cases
+    from drillstring.cfd.execute import run_one
+
+    sheet = pd.DataFrame({"run": [1], "dmin": [36.5], "tau": [0.0], "kappa": [0.1],
+                          "rho": [RHO], "v": [0.0]})
+    units = {"dmin": "mm", "tau": "Pa", "kappa": "Pa*s^n", "rho": "kg/m^3", "v": "m/s"}
+    out = cases.write_cases(sheet, tmp_path / "camp", method="unit", units=units)
+    run = out / "cases" / "run001"
+    (run / "unit.json").write_text(json.dumps({**read_unit(run), **edit}))
+    calls: list[str] = []
+    try:
+        run_unit(run, run_case=_theory_runner(calls))
+    except Exception as exc:  # the record is refused before the run starts: a clear error
+        from drillstring.errors import SimulationError
+
+        assert isinstance(exc, SimulationError) and "unit record of run" in str(exc)
+        assert run_one(str(run))["state"] == "failed"
+    else:
+        status = json.loads((run / STATUS_FILE).read_text())
+        assert status["state"] == "failed" and status["reason"]
+    assert calls == [] and not list(run.glob("it*-*"))

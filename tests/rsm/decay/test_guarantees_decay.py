@@ -113,3 +113,25 @@ def test_a_large_but_finite_amplitude_still_gives_the_true_damping():
     tr = synthetic(zeta=0.04, f_n=4.5, dt=0.01, duration=6.0)
     res = analyze(dataclasses.replace(tr, x=tr.x * 1e40))
     assert res.zeta == pytest.approx(0.04, rel=1e-3)  # synthetic truth; zeta is scale-free
+
+
+@pytest.mark.parametrize("failure", [
+    __import__("numpy").linalg.LinAlgError("SVD did not converge"),
+    ValueError("array must not contain infs or NaNs")], ids=["svd", "value-error"])
+def test_an_estimator_that_fails_numerically_is_the_traces_rsm_error(traces, monkeypatch,
+                                                                     capsys, failure):
+    # issue 24: rsm.decay.analyze raised raw ValueError / LinAlgError and the CLI wrote
+    # "LinAlgError: SVD did not converge" into the error column
+    from rsm.decay.methods import pencil
+
+    def fails(*args, **kwargs):
+        raise failure
+
+    monkeypatch.setattr(pencil, "fit", fails)
+    trace = read(traces / "run1.csv")
+    with pytest.raises(RsmError, match="run1.csv.*the estimators failed on this record"):
+        analyze(trace)
+    out = traces / "out.csv"
+    assert main(["decay", str(traces / "run1.csv"), "-o", str(out), "--no-progress"]) == 1
+    error = pd.read_csv(out)["error"].iloc[0]
+    assert "the estimators failed on this record" in error and "Traceback" not in error
