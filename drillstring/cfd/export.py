@@ -52,7 +52,9 @@ def export(folder: str | os.PathLike, target: str | os.PathLike, *, force: bool 
     case has finished (done or failed) — its trace (the history file of ``runs.csv``'s
     ``trace`` column, restart segments included); the complete dictionaries of one
     ``representative`` case (default: the first). Every other case's dictionaries are
-    regenerated from its case.json by :func:`drillstring.cfd.cases.write_cases`.
+    regenerated from its case.json by :func:`drillstring.cfd.cases.write_cases`. Of a unit
+    campaign each run keeps its unit.json and the sub-cases its readings come from, with the
+    last :data:`EXPORT_PERIODS` periods of their force histories (:func:`_export_unit`).
     """
     from rsm.design.runsheet import record_path
 
@@ -73,27 +75,20 @@ def export(folder: str | os.PathLike, target: str | os.PathLike, *, force: bool 
     unit = camp.record.get("method") == "unit"
     for name, trace in zip(camp.runs["case"], camp.runs["trace"], strict=True):
         src, dst = camp.case(name), stage / CASES / name
-        if unit:   # the unit's record, and each finished sub-case as a case of its own
-            _copy(src / UNIT_FILE, dst / UNIT_FILE)
-            _copy(src / KEEP[1], dst / KEEP[1])
-            cases = [(sub, dst / sub.name, camp.path / sub / FORCE_FILE)
-                     for sub in sorted(src.glob("it*-*")) if sub.is_dir()]
-            finished_cases = {sub for sub, _, _ in cases
-                              if read_status(sub).get("state") in ("done", "failed")}
-        else:
-            cases = [(src, dst, camp.path / trace)]
-            finished_cases = {src} if name in finished else set()
-        for case_src, case_dst, history in cases:
-            for rel in KEEP:
-                _copy(case_src / rel, case_dst / rel)
-            if case_src in finished_cases and history.is_file():  # not a running case's
-                from rsm.decay.readers.openfoam import segments
+        if unit:   # the unit's record, and the sub-cases its readings come from
+            _export_unit(src, dst, dictionaries=name == representative)
+            continue
+        history = camp.path / trace
+        for rel in KEEP:
+            _copy(src / rel, dst / rel)
+        if name in finished and history.is_file():  # not a running case's
+            from rsm.decay.readers.openfoam import segments
 
-                for seg in segments(history):
-                    _copy(seg, case_dst / seg.relative_to(case_src))
-            if name == representative and case_src == cases[0][0]:
-                for rel in DICTIONARIES:
-                    _copy(case_src / rel, case_dst / rel, skip=("polyMesh",))
+            for seg in segments(history):
+                _copy(seg, dst / seg.relative_to(src))
+        if name == representative:
+            for rel in DICTIONARIES:
+                _copy(src / rel, dst / rel, skip=("polyMesh",))
     from rsm.fileio import write_text_atomic
 
     write_text_atomic(stage / "README.md", provenance(stage, representative))
@@ -270,8 +265,11 @@ def unit_provenance(camp: Campaign, representative: str | None = None) -> str:
         "unit's ζ (free decay and harmonic), f_n, modal values, the element damper (N·s/m), each "
         "part's added mass, damping, C_m, C_v, and the run's quality state with its reasons.",
         "* `cases/runNNN/unit.json` — the run's spec, every iteration's frequency, amplitude and "
-        "measured coefficients, and its result; `cases/runNNN/it<i>-<part>[-x<k>]/` — each "
-        "sub-case's case.json, status and force history as OpenFOAM wrote it.",
+        "measured coefficients, and its result; `cases/runNNN/it<i>-<part>[-x<k>]/` — the "
+        "sub-cases of the iterations the readings come from (the one at resonance and its "
+        "same-amplitude partner): case.json, status and the last 2.05 periods of the force "
+        "history as OpenFOAM wrote them (the analysis fits the last two; the other iterations "
+        "steered the search and their coefficients are in unit.json).",
         "",
         "## Regenerate (needs OpenFOAM v1912)",
         "```bash",
@@ -290,6 +288,59 @@ def unit_provenance(camp: Campaign, representative: str | None = None) -> str:
                          f"{str(why).replace('|', '/')} |")
         lines += ["", "Gates: " + "; ".join(f"**{k}** — {v}" for k, v in GATES.items()) + "."]
     return "\n".join(lines) + "\n"
+
+
+#: periods of a unit sub-case's force history an export keeps: the fitted last two and a margin
+EXPORT_PERIODS = 2.05
+
+
+def _export_unit(src: Path, dst: Path, *, dictionaries: bool) -> None:
+    """A unit run's export: its unit.json and status, and per sub-case its readings use
+    (:func:`_used_cases`) the case.json, status and last periods of the force history; with
+    ``dictionaries``, the first such sub-case's dictionaries too."""
+    _copy(src / UNIT_FILE, dst / UNIT_FILE)
+    _copy(src / KEEP[1], dst / KEEP[1])
+    used = _used_cases(src)
+    for case in used:
+        for rel in KEEP:
+            _copy(src / case / rel, dst / case / rel)
+        if (src / case / FORCE_FILE).is_file():
+            _last_periods(src / case, src / case / FORCE_FILE, dst / case / FORCE_FILE)
+    if dictionaries and used:
+        for rel in DICTIONARIES:
+            _copy(src / used[0] / rel, dst / used[0] / rel, skip=("polyMesh",))
+
+
+def _used_cases(unit_folder: Path) -> list[str]:
+    """Sub-case folders of the iterations a finished unit's readings come from."""
+    from drillstring.cfd.resonance import read_unit, used_iterations
+
+    result = read_unit(unit_folder).get("result") or {}
+    if result.get("state") != "done":
+        return []
+    return [part["case"] for it in used_iterations(result["iterations"])
+            for part in it["parts"].values()]
+
+
+def _last_periods(case: Path, history: Path, target: Path) -> None:
+    """The force history's header and its rows of the last :data:`EXPORT_PERIODS` periods,
+    as OpenFOAM wrote them (the analysis fits the last two periods: the same numbers)."""
+    record = case_record(case)
+    period = 1.0 / float(record["frequency_hz"])
+    end = float(record["end_time_s"])
+    keep = []
+    for line in history.read_text(encoding="utf-8").splitlines():
+        if line.startswith("#") or not line.strip():
+            keep.append(line)
+            continue
+        try:
+            t = float(line.split()[0])
+        except ValueError:
+            continue
+        if t >= end - EXPORT_PERIODS * period:
+            keep.append(line)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text("\n".join(keep) + "\n", encoding="utf-8")
 
 
 def _copy(src: Path, dst: Path, skip: tuple[str, ...] = ()) -> None:

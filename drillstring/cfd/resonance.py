@@ -446,11 +446,17 @@ def _slope_partner(done: list[dict], point: dict) -> dict | None:
                default=None)
 
 
-def _finish(spec: UnitSpec, done: list[dict], result: UnitResult) -> UnitResult:
-    """The unit's readings from the iteration at its f_n and its same-amplitude partner."""
+def used_iterations(done: list[dict]) -> list[dict]:
+    """The iterations a unit's readings come from: the last one at resonance, and its
+    same-amplitude partner for the frequency slope (when there is one)."""
     resonant = [it for it in done if not it.get("slope")][-1]
     partner = _slope_partner(done, resonant)
-    nearest = [resonant] + ([partner] if partner is not None else [])
+    return [resonant] + ([partner] if partner is not None else [])
+
+
+def _finish(spec: UnitSpec, done: list[dict], result: UnitResult) -> UnitResult:
+    """The unit's readings from the iteration at its f_n and its same-amplitude partner."""
+    nearest = used_iterations(done)
     fluid, harmonic = _measure(spec, nearest)
     root = spec.unit.decay_root(fluid, spec.rho_kg_m3)
     last = nearest[0]
@@ -489,11 +495,12 @@ def read_unit(folder: str | os.PathLike) -> dict:
 def reanalyse(folder: str | os.PathLike) -> dict:
     """A finished unit run's result recomputed from its sub-cases' force histories.
 
-    Every iteration's parts are analysed again (:func:`drillstring.cfd.forced.analyze_forced_case`,
-    the last two periods) and the unit's readings formed as :func:`run_unit` forms them, so
-    the responses follow the current analysis, not the one the run happened to use. Returns
-    the ``unit.json`` result as a dict (``{}`` when the run has not ended; a failed run's
-    record as it is).
+    The parts of the iterations the readings use (:func:`used_iterations`) are analysed
+    again (:func:`drillstring.cfd.forced.analyze_forced_case`, the last two periods; the
+    other iterations only steered the search and keep their recorded values) and the unit's
+    readings formed as :func:`run_unit` forms them, so the responses follow the current
+    analysis, not the one the run happened to use. Returns the ``unit.json`` result as a dict
+    (``{}`` when the run has not ended; a failed run's record as it is).
     """
     from drillstring.cfd.forced import analyze_forced_case
 
@@ -505,7 +512,11 @@ def reanalyse(folder: str | os.PathLike) -> dict:
     spec = UnitSpec.from_record(record)
     done = []
     try:
+        used = {it["iteration"] for it in used_iterations(result["iterations"])}
         for it in result["iterations"]:
+            if it["iteration"] not in used:
+                done.append(it)
+                continue
             parts = {}
             for p, old in it["parts"].items():
                 case = folder / old["case"]

@@ -166,8 +166,14 @@ def test_unit_campaign_cases_collect_export(tmp_path):
     assert "pipe unit" in readme and "**1 done**" in readme and "**1 pending**" in readme
     kept = sorted(p.relative_to(shipped / "cases/run001").as_posix()
                   for p in (shipped / "cases/run001").rglob("*") if p.is_file())
-    assert "unit.json" in kept and "it1-joint/case.json" in kept
-    assert "it1-joint/postProcessing/forces/0/force.dat" in kept
+    from drillstring.cfd.resonance import used_iterations
+
+    used = [part["case"] for it in used_iterations(read_unit(out / "cases/run001")["result"][
+        "iterations"]) for part in it["parts"].values()]
+    assert "unit.json" in kept and len(used) >= 2
+    for case in used:   # only the sub-cases the readings come from, their last periods
+        assert f"{case}/case.json" in kept
+        assert f"{case}/postProcessing/forces/0/force.dat" in kept
     again = collect.collect(shipped, write=False)
     assert again.loc[0, "zeta"] == pytest.approx(table.loc[0, "zeta"], rel=1e-12)
 
