@@ -16,7 +16,7 @@ potential-flow wet first-mode frequency (:func:`segment.unit_wet_frequency_hz`),
 the amplitude the campaign's 0.5 mm. Finished case folders whose ``case.json``
 is unchanged are re-analysed, not rerun, so the command resumes::
 
-    nice -n 10 python -m drillstring.cfd.study3d --workdir /scratch/cfd3d \\
+    nice -n 10 drillrsm cfd segment-study --workdir /scratch/cfd3d \\
         --out results/ --cases gap2-newtonian --meshes 0:0 1:0
 
 ``--out`` receives ``segment-study.csv`` (one row per case and mesh),
@@ -403,7 +403,12 @@ def _convergence_markdown(conv: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _parse_mesh(text: str) -> tuple[int, int]:
+def parse_mesh(text: str) -> tuple[int, int]:
+    """``LEVEL:AXIAL`` of ``drillrsm cfd segment-study --meshes``.
+
+    >>> parse_mesh("1:0")
+    (1, 0)
+    """
     try:
         level, axial = (int(x) for x in text.split(":"))
     except ValueError:
@@ -411,25 +416,22 @@ def _parse_mesh(text: str) -> tuple[int, int]:
     return level, axial
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        prog="python -m drillstring.cfd.study3d", description=__doc__.split("\n\n")[0],
-        epilog="example: nice -n 10 python -m drillstring.cfd.study3d --workdir scratch "
-               "--out results --cases gap2-newtonian --meshes 0:0 1:0")
-    parser.add_argument("--workdir", required=True, type=Path, help="case folders (large)")
-    parser.add_argument("--out", required=True, type=Path, help="results folder (small files)")
-    parser.add_argument("--cases", nargs="+", choices=[c.name for c in CASES],
-                        default=[c.name for c in CASES])
-    parser.add_argument("--meshes", nargs="+", type=_parse_mesh, default=list(MESHES),
-                        metavar="LEVEL:AXIAL")
-    args = parser.parse_args(argv)
+def run_study(workdir: Path, out: Path, cases: list[str] | None = None,
+              meshes: list[tuple[int, int]] | None = None) -> list[str]:
+    """Run (or re-analyse) each case on each mesh and write the study's tables to ``out``.
+
+    The tables are rewritten after every run, keeping the rows of earlier invocations, so an
+    interrupted study loses nothing finished. Returns the ``case L<l>A<a>`` names that failed
+    (each reported on stderr; the study goes on past them).
+    """
     by_name = {c.name: c for c in CASES}
+    names = list(cases) if cases else list(by_name)
     rows, failed = [], []
-    csv = args.out / "segment-study.csv"
-    for level, axial in args.meshes:
-        for name in args.cases:
+    csv = out / "segment-study.csv"
+    for level, axial in meshes or MESHES:
+        for name in names:
             try:
-                rows.append(evaluate(by_name[name], level, axial, args.workdir, args.out))
+                rows.append(evaluate(by_name[name], level, axial, workdir, out))
             except SimulationError as err:
                 print(f"{name} L{level}A{axial}: {err}", file=sys.stderr)
                 failed.append(f"{name} L{level}A{axial}")
@@ -442,15 +444,9 @@ def main(argv: list[str] | None = None) -> int:
                 old = old[old["_merge"] == "left_only"].drop(columns="_merge")
                 table = pd.concat([old, table], ignore_index=True)
             table = table.sort_values(["case", "level", "axial_level"])
-            args.out.mkdir(parents=True, exist_ok=True)
+            out.mkdir(parents=True, exist_ok=True)
             write_text_atomic(csv, table.to_csv(index=False, float_format="%.6g"), force=True)
-            write_text_atomic(args.out / "segment-study.md", markdown_table(table), force=True)
-            write_text_atomic(args.out / "segment-convergence.md",
+            write_text_atomic(out / "segment-study.md", markdown_table(table), force=True)
+            write_text_atomic(out / "segment-convergence.md",
                               _convergence_markdown(convergence_table(table)), force=True)
-    if failed:
-        print("failed: " + ", ".join(failed), file=sys.stderr)
-    return 1 if failed else 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    return failed

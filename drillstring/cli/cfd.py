@@ -16,8 +16,8 @@ import argparse
 from pathlib import Path
 
 EPILOG = """\
-Needs OpenFOAM v1912 for `run`, `campaign` and `validate`; `cases`, `status`, `collect`
-and `export` need only Python. The run sheet's factors dmin, tau, kappa, rho, v are read in
+Needs OpenFOAM v1912 for `run`, `campaign`, `validate` and `segment-study`; `cases`,
+`status`, `collect` and `export` need only Python. The run sheet's factors dmin, tau, kappa, rho, v are read in
 the units its .design.json names (a sheet from `drillrsm design`), or declared with
 --unit NAME=UNIT; a sheet with neither is refused. zeta is a FRACTION (zeta_percent beside
 it), f_n in Hz. `run` is resumable: run it again after a kill; `collect` writes
@@ -34,6 +34,8 @@ examples:
   drillrsm cfd export campaign/ shipped/ --force
   drillrsm cfd campaign --jobs 2
   drillrsm cfd validate --workdir cfd-validation --only mesh-heavy-L1
+  nice -n 10 drillrsm cfd segment-study --workdir cfd3d-cases --out cfd3d-results \\
+      --cases gap2-newtonian --meshes 0:0 1:0
 """
 
 
@@ -176,6 +178,26 @@ def register(subparsers) -> argparse.ArgumentParser:
     v.add_argument("--timeout", type=float, default=900.0, metavar="S",
                    help="wall-time limit per case, s (default 900)")
     v.set_defaults(func=run_validate)
+
+    t = sub.add_parser(
+        "segment-study", help="the strip model checked in 3-D: segment runs with the tool "
+        "joint vs 2-D strip sections", epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Run the 3-D segment (pipe body, tapers and tool joint) and the strip "
+        "model's 2-D sections of each case on each mesh, one OpenFOAM process at a time, and "
+        "write segment-study.csv/.md, segment-convergence.md, the force profiles along the "
+        "segment and the figures to --out (drillstring/docs/cfd.md). Finished case folders "
+        "whose case.json is unchanged are re-analysed, not rerun: the command resumes.")
+    t.add_argument("--workdir", type=Path, required=True, metavar="DIR",
+                   help="folder for the case folders (large)")
+    t.add_argument("--out", type=Path, required=True, metavar="DIR",
+                   help="folder for the results (small files)")
+    t.add_argument("--cases", nargs="+", metavar="NAME",
+                   help="cases to run (default all: concentric-newtonian, gap2-newtonian, "
+                   "gap2-hb)")
+    t.add_argument("--meshes", nargs="+", metavar="LEVEL:AXIAL",
+                   help="meshes as cross-section level:axial level (default 0:0 1:0 0:1 0:2)")
+    t.set_defaults(func=run_segment_study)
     return p
 
 
@@ -278,3 +300,22 @@ def run_validate(args: argparse.Namespace) -> int:
 
         write_text_atomic(args.out, table.to_csv(index=False))
     return 0
+
+
+def run_segment_study(args: argparse.Namespace) -> int:
+    from drillstring.cfd.study3d import CASES, parse_mesh, run_study
+    from drillstring.errors import SimulationError
+
+    known = [c.name for c in CASES]
+    unknown = [c for c in args.cases or () if c not in known]
+    if unknown:
+        raise SimulationError(f"--cases {' '.join(unknown)}: not a case of the study; "
+                              f"choose from {', '.join(known)}")
+    try:
+        meshes = [parse_mesh(m) for m in args.meshes] if args.meshes else None
+    except argparse.ArgumentTypeError as err:
+        raise SimulationError(str(err)) from None
+    failed = run_study(args.workdir, args.out, args.cases, meshes)
+    if failed:
+        print("drillrsm cfd segment-study: failed: " + ", ".join(failed))
+    return 1 if failed else 0

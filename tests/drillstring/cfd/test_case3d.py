@@ -108,3 +108,15 @@ def test_tiny_segment_runs_and_its_forces_add_up(tmp_path):
                                            kinematic_viscosity=1e-4, density=1000.0)
     strip, _ = strip_prediction(json.loads((folder / "case.json").read_text()), theory)
     assert total["added_mass_kg"] == pytest.approx(strip["added_mass_kg"].sum(), rel=0.15)
+
+
+def test_segment_study_command_refuses_unknown_cases_and_meshes(tmp_path, capsys):
+    from rsm.cli.main import main
+
+    base = ["cfd", "segment-study", "--workdir", str(tmp_path / "w"), "--out", str(tmp_path / "o")]
+    assert main(base + ["--cases", "nope"]) == 2
+    assert "--cases nope: not a case of the study; choose from concentric-newtonian" in (
+        capsys.readouterr().err)
+    assert main(base + ["--meshes", "1-0"]) == 2
+    assert "--meshes '1-0': give LEVEL:AXIAL" in capsys.readouterr().err
+    assert not (tmp_path / "w").exists() and not (tmp_path / "o").exists()
