@@ -17,11 +17,12 @@ from pathlib import Path
 
 EPILOG = """\
 Needs OpenFOAM v1912 for `run`, `campaign`, `validate` and `segment-study`; `cases`,
-`status`, `collect` and `export` need only Python. The run sheet's factors dmin, tau, kappa, rho, v are read in
-the units its .design.json names (a sheet from `drillrsm design`), or declared with
---unit NAME=UNIT; a sheet with neither is refused. zeta is a FRACTION (zeta_percent beside
-it), f_n in Hz. `run` is resumable: run it again after a kill; `collect` writes
-campaign/responses.csv; `export` keeps the traces and records only (small, to ship).
+`status`, `collect` and `export` need only Python. The run sheet's factors dmin, tau,
+kappa, rho, v are read in the units its .design.json names (a sheet from `drillrsm
+design`), or declared with --unit NAME=UNIT; a sheet with neither is refused. zeta is a
+FRACTION (zeta_percent beside it), f_n in Hz. `run` is resumable: run it again after a
+kill; `collect` writes campaign/responses.csv; `export` keeps the traces and records only
+(small, to ship).
 
 examples:
   drillrsm cfd cases datasets/virtual_fsi/design.csv -o campaign/
