@@ -217,14 +217,16 @@ def unit_provenance(camp: Campaign, representative: str | None = None) -> str:
     rec, num, unit = camp.record, camp.record.get("numerics", {}), camp.record.get("unit", {})
     counts = table["state"].value_counts()
     subs = [read_status(p) for p in camp.path.glob(f"{CASES}/*/it*-*")]
-    done_subs = [s for s in subs if s.get("state") == "done"]
-    wall = pd.Series([float(s.get("wall_time_s") or 0.0) for s in done_subs])
+    ended = table[table["state"].isin(("done", "suspect", "failed"))]
+    wall = ended["wall_s"].astype(float) if "wall_s" in ended else pd.Series(dtype=float)
     units = camp.sheet.units
     factors = ", ".join(f"{c} {units.get(c, '(unit not recorded)')}" for c in FACTORS)
     finished = table[table["state"].isin(("done", "suspect"))]
     body, joint = unit.get("body", {}), unit.get("joint", {})
     lines = [
-        "# OpenFOAM campaign of the pipe unit — REAL CFD RUNS",
+        "# OpenFOAM campaign of the pipe unit — REAL CFD RUNS"
+        + (f" — PARTIAL ({len(ended)} of {len(table)} runs ended)" if len(ended) < len(table)
+           else ""),
         "",
         f"{len(table)} runs of the run sheet `{rec.get('run_sheet')}` ({factors}), each the "
         "paper's experiment on its fixed–fixed pipe unit: the two half pipe bodies and the tool "
@@ -238,10 +240,11 @@ def unit_provenance(camp: Campaign, representative: str | None = None) -> str:
         "## Measured",
         f"* OpenFOAM version(s): {_listed({s.get('openfoam_version') for s in subs})}; "
         f"drillrsm version(s): {_listed({s.get('drillrsm_version') for s in subs})}.",
-        f"* {len(done_subs)} sub-cases done (two parts per iteration, "
-        f"{finished['iterations'].median():.0f} iterations per unit in the median); solver wall "
-        f"time per sub-case median {wall.median():.1f} s, {wall.sum() / 3600:.2f} h in all."
-        if len(done_subs) and len(finished) else "* no sub-case done yet.",
+        f"* {len(ended)} units ended ({finished['iterations'].median():.0f} iterations per "
+        "finished unit in the median, each two sub-cases and their extensions); solver wall "
+        f"time of all of a unit's sub-cases median {wall.median():.0f} s, "
+        f"{wall.sum() / 3600:.2f} h in all (`unit.json`)."
+        if len(ended) and len(finished) else "* no unit finished yet.",
         (f"* unit ζ (log decrement, done and suspect runs with one): "
          f"{finished['zeta_percent'].min():.3g}–{finished['zeta_percent'].max():.3g} %; f_n "
          f"{finished['f_n'].min():.4g}–{finished['f_n'].max():.4g} Hz; "
@@ -276,6 +279,11 @@ def unit_provenance(camp: Campaign, representative: str | None = None) -> str:
         regenerate_command(rec),
         "```",
     ]
+    if len(ended) < len(table):
+        lines[3:3] = ["", f"PARTIAL: exported before every run ended; the "
+                      f"{len(table) - len(ended)} runs not ended were not run to their end "
+                      "(they are not failures); `drillrsm cfd run` on the campaign's work "
+                      "folder (the full cases, which an export does not keep) resumes it."]
     quality = table[table["state"].isin(("suspect", "failed"))]
     if len(quality):
         lines += ["", "## Suspect and failed runs (left out of the refit by default)", "",

@@ -164,6 +164,7 @@ def test_unit_campaign_cases_collect_export(tmp_path):
     shipped = export.export(out, tmp_path / "shipped")
     readme = (shipped / "README.md").read_text(encoding="utf-8")
     assert "pipe unit" in readme and "**1 done**" in readme and "**1 pending**" in readme
+    assert "PARTIAL (1 of 2 runs ended)" in readme.splitlines()[0]
     kept = sorted(p.relative_to(shipped / "cases/run001").as_posix()
                   for p in (shipped / "cases/run001").rglob("*") if p.is_file())
     from drillstring.cfd.resonance import used_iterations
