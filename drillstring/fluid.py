@@ -260,28 +260,9 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
     declare. ``role`` is ``"damping"`` or ``"drag"`` and decides how the response unit
     is read.
     """
-    if units not in ("declared", "metres"):
-        raise SimulationError(f"model_units {units!r}: use 'declared' or 'metres'")
     model = resolve_model(source)
-    slip = units == "metres" and is_published(model)
     origin = source if isinstance(source, str | os.PathLike) else f"model {model.response!r}"
-    columns = []
-    scales = np.ones(len(MODEL_INPUTS))
-    for f in model.factors:
-        q = _quantity(f.name)
-        k = MODEL_INPUTS.index(q)
-        if k in columns:
-            raise SimulationError(f"model has two factors for {q!r}: rename one")
-        columns.append(k)
-        if not f.unit.strip():
-            # An undeclared unit is never guessed: d_min in mm vs m is exactly the
-            # slip of the reference file (reference model §Units).
-            raise SimulationError(
-                f"{origin}: factor {f.name!r} declares no unit; set it in the model file "
-                f"(e.g. {UNIT_EXAMPLES[q]}): drillrsm fit --factor NAME:LOW:HIGH:UNIT"
-            )
-        if not (slip and q == "dmin"):
-            scales[k] = unit_scale(q, f.unit, f.name)
+    columns, scales = _input_scales(model, units, origin)
     terms = model.actual_term_tuples
     exps = np.zeros((len(terms), len(MODEL_INPUTS)), np.int64)
     for r, term in enumerate(terms):
@@ -310,6 +291,47 @@ def model_arrays(source: Any, units: str, role: str) -> tuple[np.ndarray, np.nda
     mpar[M_OUT] = kinds[unit]
     mpar[M_SCALE:] = scales
     return exps, coefs, mpar
+
+
+def _input_scales(model: ResponseModel, units: str, origin: str) -> tuple[list[int],
+                                                                         np.ndarray]:
+    """(the kernel input each factor is, and per kernel input the scale from its SI value to
+    what the model is fed) under ``units`` (see :func:`model_arrays`)."""
+    if units not in ("declared", "metres"):
+        raise SimulationError(f"model_units {units!r}: use 'declared' or 'metres'")
+    slip = units == "metres" and is_published(model)
+    columns = []
+    scales = np.ones(len(MODEL_INPUTS))
+    for f in model.factors:
+        q = _quantity(f.name)
+        k = MODEL_INPUTS.index(q)
+        if k in columns:
+            raise SimulationError(f"model has two factors for {q!r}: rename one")
+        columns.append(k)
+        if not f.unit.strip():
+            # An undeclared unit is never guessed: d_min in mm vs m is exactly the
+            # slip of the reference file (reference model §Units).
+            raise SimulationError(
+                f"{origin}: factor {f.name!r} declares no unit; set it in the model file "
+                f"(e.g. {UNIT_EXAMPLES[q]}): drillrsm fit --factor NAME:LOW:HIGH:UNIT"
+            )
+        if not (slip and q == "dmin"):
+            scales[k] = unit_scale(q, f.unit, f.name)
+    return columns, scales
+
+
+def factor_box(source: Any, units: str) -> dict[str, tuple[float, float]]:
+    """The model's data box in the kernel's SI inputs: per kernel input its factor covers,
+    (low, high) of that factor's range as the kernel's value that the model is fed at it
+    (d_min in m; under ``units="metres"`` the published models' d_min range reads as m).
+
+    >>> factor_box("eq6", "declared")["dmin"], factor_box("eq6", "metres")["dmin"]
+    ((0.0, 0.03646), (0.0, 36.46))
+    """
+    model = resolve_model(source)
+    columns, scales = _input_scales(model, units, f"model {model.response!r}")
+    return {MODEL_INPUTS[k]: (float(f.low / scales[k]), float(f.high / scales[k]))
+            for k, f in zip(columns, model.factors, strict=True)}
 
 
 def no_model() -> tuple[np.ndarray, np.ndarray, np.ndarray]:

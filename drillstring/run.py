@@ -77,7 +77,8 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     if method == "rosw-fixed":
         _warn_if_contact_rich(result, t_end)
     if config.models.damping == "model":
-        _warn_if_damping_unphysical(result, critical_damping(config))
+        _warn_if_damping_unphysical(result, critical_damping(config), km,
+                                    config.models.model_units)
         _warn_if_outside_transform(result, km)
     if sol.message is not None:
         raise SimulationError(f"simulation stopped: {sol.message}; the result up to "
@@ -98,22 +99,66 @@ def _check_output_size(km, t_end: float, rate: float) -> None:
                f"({samples:.3g} samples)", samples * per_sample, error=SimulationError)
 
 
-def _warn_if_damping_unphysical(result: SimulationResult, c_crit: float) -> None:
-    """Warn when the damping model's R leaves the range a fixed ζ is allowed (0-100 %)."""
+def _warn_if_damping_unphysical(result: SimulationResult, c_crit: float, km,
+                                units: str) -> None:
+    """Warn when the damping model's R leaves the range a fixed ζ is allowed (0-100 %).
+
+    A negative or non-finite R is not physical (an energy source), and neither is a ζ above
+    100 % where the model is extrapolated (an input beyond its factors' ranges,
+    :func:`drillstring.fluid.factor_box`). Above 100 % with every input inside the model's
+    data the element is overdamped, as the model's own data say: warned as such, not as
+    unphysical. One warning per kind, at its first sample.
+    """
     columns = [c for c in result.signals.columns if _DAMPER.fullmatch(c)]
     if not columns:
         return
     r = result.signals[columns].to_numpy()
     zeta = 100.0 * r / c_crit
-    bad = ~np.isfinite(zeta) | (zeta > ZETA_MAX) | (zeta < 0.0)
-    if not bad.any():
+    with np.errstate(invalid="ignore"):
+        over = np.isfinite(zeta) & (zeta > ZETA_MAX)
+        wrong = ~np.isfinite(zeta) | (zeta < 0.0)
+    if not (over.any() or wrong.any()):
         return
-    k, j = np.argwhere(bad)[0]
-    warnings.warn(ModelRangeWarning(
-        f"the damping model gives R = {r[k, j]:.4g} N·s/m (ζ = {zeta[k, j]:.4g} % of critical) "
-        f"in {columns[j]} at t = {result.t[k]:.6g} s ({int(bad.sum())} samples out of range); "
-        f"a fixed ζ must lie in 0-{ZETA_MAX:g} % — the model is extrapolated beyond its data, "
-        "so these results are not physical"), stacklevel=3)
+    outside = _outside_box(result, km, units, columns) if over.any() else None
+    extrapolated = over & outside if outside is not None else over
+    kinds = [
+        (wrong, "a negative or non-finite damper is an energy source, so these results are "
+                "not physical"),
+        (extrapolated, f"a fixed ζ must lie in 0-{ZETA_MAX:g} % — "
+         + ("the model is extrapolated beyond its data (an input outside its factors' "
+            "ranges), so these results are not physical" if outside is not None else
+            "a fluid law has no data range to check this against")),
+        (over & ~outside if outside is not None else np.zeros_like(over),
+         "every model input inside its factors' ranges: the model's data give more than "
+         "critical damping here (an overdamped element), which a fixed ζ (0-"
+         f"{ZETA_MAX:g} %) cannot express; not an extrapolation"),
+    ]
+    for bad, why in kinds:
+        if bad.any():
+            k, j = np.argwhere(bad)[0]
+            warnings.warn(ModelRangeWarning(
+                f"the damping model gives R = {r[k, j]:.4g} N·s/m (ζ = {zeta[k, j]:.4g} % of "
+                f"critical) in {columns[j]} at t = {result.t[k]:.6g} s ({int(bad.sum())} "
+                f"samples); {why}"), stacklevel=3)
+
+
+def _outside_box(result: SimulationResult, km, units: str, columns: list[str]) -> np.ndarray | None:
+    """Per sample and damper column: whether an input of the damping model (that element's
+    d_min in that direction, τ, κ, ρ, v) lies outside the model's factor ranges; None for a
+    fluid law (no ranges)."""
+    from drillstring.fluid import factor_box
+
+    if km.damping_model is None:
+        return None
+    box = factor_box(km.damping_model, units)
+    sig = result.signals
+    out = np.zeros((len(result.t), len(columns)), dtype=bool)
+    for j, column in enumerate(columns):
+        for q, (low, high) in box.items():
+            x = sig[column.replace("damping_", "dmin_")] if q == "dmin" else sig[q]
+            tol = 1e-9 * max(abs(low), abs(high), 1.0)
+            out[:, j] |= (x.to_numpy() < low - tol) | (x.to_numpy() > high + tol)
+    return out
 
 
 def _warn_if_outside_transform(result: SimulationResult, km) -> None:

@@ -248,3 +248,20 @@ def test_a_sqrt_damping_model_with_negative_eta_is_warned_not_squared_silently()
     with warnings.catch_warnings():
         warnings.simplefilter("error", ModelRangeWarning)
         simulate(in_range, t_end=0.02)
+
+
+def test_an_overdamped_element_inside_the_models_data_is_not_called_unphysical():
+    # ζ = 150 % at every input: over critical damping, but inside the model's factor box it is
+    # what its data say (the CFD measures overdamped units), not an extrapolation
+    over = ResponseModel(factors=FACTORS, response="zeta", response_unit="%",
+                         terms=("Intercept",), coefficients_actual={"Intercept": 150.0})
+    cfg = presets.reference_2022(damping=over, drag=None, fluid="constant")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        simulate(cfg, t_end=0.02)
+    texts = [str(w.message) for w in caught if issubclass(w.category, ModelRangeWarning)]
+    inside = [t for t in texts if "inside its factors' ranges" in t]
+    assert len(inside) == 1 and "ζ = 150 % of critical) in damping_e1 at t = 0 s" in inside[0]
+    assert "not physical" not in inside[0]
+    # where the string's signed d_min leaves 0-36.5 mm (Quirk 3) the model is extrapolated
+    assert all("an input outside its factors' ranges" in t for t in texts if t not in inside)
