@@ -61,7 +61,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--end", type=float, metavar="S", help="analysis window end in s")
     p.add_argument("--n-peaks", type=int, metavar="N",
                    help="logdec: number of periods n in Eq. 1 (default: all usable peaks)")
-    p.add_argument("--plots", metavar="DIR", help="write one diagnostic PNG per trace here")
+    p.add_argument("--plots", metavar="DIR", help="write one diagnostic PNG per trace here "
+                   "(drawn by a second process while the analysis goes on)")
     p.add_argument("--json", action="store_true", help="print the table as JSON records")
     p.add_argument("--resume", action="store_true",
                    help="continue an interrupted batch: skip traces already in the journal "

@@ -22,6 +22,7 @@ by :class:`rsm.design.RunSheet` (its id column, the id normalisation that makes
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import math
@@ -36,7 +37,7 @@ import pandas as pd
 from rsm.columns import refuse_reserved
 from rsm.decay.analyze import analyze
 from rsm.decay.readers import read
-from rsm.decay.result import COLUMNS
+from rsm.decay.result import COLUMNS, DecayResult
 from rsm.design.runsheet import RunSheet, normalise_id
 from rsm.errors import RsmError
 from rsm.fileio import write_text_atomic
@@ -96,7 +97,8 @@ def batch(
     resume : skip traces already in the journal with the same file size,
         modification time and options; allows replacing ``output``.
     force : replace an existing ``output``.
-    plots : folder for one diagnostic PNG per trace.
+    plots : folder for one diagnostic PNG per trace (with ``jobs=1`` drawn by a second
+        process while the next traces are analysed).
     read_options : ``format``, ``time``, ``signal``, ``unit`` for :func:`rsm.decay.read`.
     jobs : worker processes; with ``jobs > 1`` traces are analysed in parallel by
         fresh interpreters with single-threaded BLAS (many small matrix
@@ -147,14 +149,16 @@ def batch(
     reanalysed = sum(1 for k in keys if k in done and k not in rows)
     todo = [(k, item) for k, item in zip(keys, items, strict=True) if k not in rows]
     task = (method, options["read"], options["analyze"], plots, force or resume)
-    bar = _progress(len(items), progress)
-    bar.update(len(rows))
-    for key, row in _run_all(todo, task, jobs):
-        if journal is not None:
-            _append(journal, key, prints[key], row)
-        rows[key] = row
-        bar.update(1)
-    bar.close()
+    # the plotting process is forked before the progress bar starts its thread
+    with _plotter(plots is not None and jobs <= 1 and len(todo) > 1) as plotter:
+        bar = _progress(len(items), progress)
+        bar.update(len(rows))
+        for key, row in _run_all(todo, task, jobs, plotter):
+            if journal is not None:
+                _append(journal, key, prints[key], row)
+            rows[key] = row
+            bar.update(1)
+        bar.close()
     table = _join(pd.DataFrame([rows[k] for k in keys]), sheet, id_col)
     table.attrs.update(resumed=len(keys) - len(todo), reanalysed=reanalysed)
     if out is not None:
@@ -255,8 +259,16 @@ def _run_sheet(runs, run_column):
     return sheet.frame, sheet.id_column
 
 
-def _run_all(todo, task, jobs):
-    """Yield ``(key, row)`` as traces finish, in-process or on ``jobs`` workers."""
+def _run_all(todo, task, jobs, plotter=None):
+    """Yield ``(key, row)`` as traces finish, in-process or on ``jobs`` workers.
+
+    With a ``plotter`` (a one-process pool, :func:`_plotter`) the traces are analysed here
+    while that process draws the plots of the ones already analysed; a row is yielded once
+    its plot is written, with the plot's warnings.
+    """
+    if plotter is not None:
+        yield from _analyse_while_plotting(todo, task, plotter)
+        return
     if jobs <= 1 or len(todo) < 2:
         for key, (rid, path) in todo:
             yield key, _one(rid, path, *task)
@@ -279,15 +291,88 @@ def _run_all(todo, task, jobs):
                 os.environ[var] = value
 
 
+@contextlib.contextmanager
+def _plotter(wanted: bool):
+    """A one-process pool drawing the diagnostic plots beside the analysis, or ``None``.
+
+    Drawing 78 PNGs cost more CPU than analysing the 78 traces; on a second core it costs
+    no wall time. The process is forked (it inherits the loaded modules; a spawned one
+    would import them again), so only where fork exists and while this process runs no
+    other thread (a fork copies locks other threads may hold); otherwise ``None`` and the
+    plots are drawn in-process after each analysis.
+    """
+    import multiprocessing
+    import threading
+
+    if not wanted or threading.active_count() > 1 \
+            or "fork" not in multiprocessing.get_all_start_methods():
+        yield None
+        return
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
+        pool.submit(_warm_up)  # forks now; matplotlib loads there meanwhile
+        yield pool
+
+
+def _analyse_while_plotting(todo, task, pool):
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    *analysis, plots, force = task
+    pending = {}
+
+    def finished(fut):
+        key, row, messages = pending.pop(fut)
+        try:
+            messages = messages + fut.result()
+        except Exception as exc:  # a dead plotting process is a warning, as an unwritable plot
+            messages = [*messages, f"plot not written: {type(exc).__name__}: {exc}"]
+        row["warnings"] = " | ".join(messages)
+        return key, row
+
+    for key, (rid, path) in todo:
+        row, res, messages = _analyse(rid, path, *analysis)
+        if res is None:
+            yield key, row
+            continue
+        png = Path(plots) / f"{rid}.png"
+        pending[pool.submit(_plot_recorded, res, png, force)] = (key, row, messages)
+        for fut in [f for f in pending if f.done()]:
+            yield finished(fut)
+    while pending:
+        done, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+        for fut in done:
+            yield finished(fut)
+
+
+def _plot_recorded(res, png: Path, force: bool) -> list[str]:
+    """:func:`_plot` in the plotting process; its warnings as messages."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        _plot(res, png, force)
+    return [str(w.message) for w in caught]
+
+
 _BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def _one(rid: str, path: str, method: str, read_options: Mapping, analyze_options: Mapping,
          plots, force: bool) -> dict:
+    row, res, messages = _analyse(rid, path, method, read_options, analyze_options)
+    if res is not None and plots is not None:
+        messages += _plot_recorded(res, Path(plots) / f"{rid}.png", force)
+    row["warnings"] = " | ".join(messages)
+    return row
+
+
+def _analyse(rid: str, path: str, method: str, read_options: Mapping,
+             analyze_options: Mapping) -> tuple[dict, DecayResult | None, list[str]]:
+    """The row of one trace, its result (``None`` if it failed) and the warnings raised."""
     row = {"run": rid, "path": path.split("\0")[0], "error": "", "warnings": ""}
     if "\0" in path:
         row["error"] = path.split("\0", 1)[1]
-        return row
+        return row, None, []
+    res = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -296,11 +381,8 @@ def _one(rid: str, path: str, method: str, read_options: Mapping, analyze_option
         except Exception as exc:  # a bad file must not stop the batch
             kind = "" if isinstance(exc, RsmError) else f"{type(exc).__name__}: "
             row["error"] = f"{kind}{exc}"
-        else:
-            if plots is not None:
-                _plot(res, Path(plots) / f"{rid}.png", force)
-    row["warnings"] = " | ".join(str(w.message) for w in caught)
-    return row
+            res = None
+    return row, res, [str(w.message) for w in caught]
 
 
 def _plot(res, png: Path, force: bool) -> None:
@@ -315,6 +397,10 @@ def _plot(res, png: Path, force: bool) -> None:
         write_bytes_atomic(png, _decay_figure().png(res, BATCH_DPI), force=force)
     except (RsmError, OSError) as exc:
         warnings.warn(f"plot {png} not written: {exc}", stacklevel=2)
+
+
+def _warm_up() -> None:
+    _decay_figure()
 
 
 @functools.cache

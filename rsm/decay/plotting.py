@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -73,7 +74,9 @@ class DecayFigure:
         if tr is None:
             raise RsmError("plot: this result carries no trace")
         empty = np.empty(0)
-        unit = f" [{tr.unit}]" if tr.unit else ""
+        unit = f" [{tr.unit}]" if tr.unit else ""  # none: the title says so
+        # the file's channel name without the unit it may carry (the trace is in SI)
+        name = re.sub(r"\s*[\[(][^\[(]*[\])]\s*$", "", str(tr.meta.get("channel") or "")) or "x"
         self.trace.set_data(tr.t, tr.x)
         fitted = result.fitted is not None
         self.fitted.set_data((tr.t, result.fitted) if fitted else (empty, empty))
@@ -92,7 +95,7 @@ class DecayFigure:
             self.upper.set_data(empty, empty)
             self.lower.set_data(empty, empty)
         self.title.set_text(_title(result))
-        self.top.set_ylabel("x" + unit)
+        self.top.set_ylabel(name + unit)
         self.bottom.set_ylabel("residual" + unit)
         for ax in (self.top, self.bottom):
             ax.relim()
@@ -140,9 +143,13 @@ class DecayFigure:
         canvas.restore_region(background)
         for artist in (*self._lines, self.title):
             artist.axes.draw_artist(artist)
+        # a palette PNG: the plot has a few colours and their anti-aliased blends, which
+        # 256 colours keep; encoding it takes half the time of RGBA, for a third of the bytes
+        image = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(),
+                                 "raw", "RGBA", 0, 1).convert("RGB")
         buf = io.BytesIO()
-        Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(),
-                         "raw", "RGBA", 0, 1).save(buf, format="png", compress_level=1)
+        image.quantize(256, method=Image.Quantize.FASTOCTREE).save(
+            buf, format="png", compress_level=1)
         return buf.getvalue()
 
     def _apply(self, limits: tuple) -> None:
@@ -154,7 +161,10 @@ class DecayFigure:
 
 def _title(result: DecayResult) -> str:
     title = f"ζ = {result.zeta:.4g}, f_n = {result.f_n:.4g} Hz ({result.method})"
-    return title + ("\n" + ", ".join(result.flags) if result.flags else "")
+    notes = list(result.flags)
+    if result.trace is not None and not result.trace.unit:
+        notes.append("the file gives no unit for the signal (--unit sets it)")
+    return title + ("\n" + ", ".join(notes) if notes else "")
 
 
 def _round_limits(lo: float, hi: float) -> tuple[float, float]:

@@ -4,6 +4,8 @@ Each test is named after the guarantee it checks (docs/guarantees.md lists them)
 """
 
 import dataclasses
+import subprocess
+import sys
 import warnings
 from pathlib import Path
 
@@ -61,6 +63,36 @@ def test_an_existing_plot_is_kept_and_is_not_a_failed_analysis(traces):
     assert "1.png exists and was kept" in table.loc[0, "warnings"]
     assert (plots / "1.png").read_bytes() == b"user's picture"
     assert (plots / "2.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_plots_drawn_by_the_plotting_process_keep_the_same_guarantees(traces):
+    # a fresh interpreter runs no other thread, so the plots are drawn by a forked process
+    # beside the analysis; its warnings reach the rows as the in-process ones do
+    code = f"""
+import pathlib
+from rsm.decay import batching
+used = []
+def spy(todo, task, pool):
+    used.append(pool)
+    yield from analyse(todo, task, pool)
+analyse, batching._analyse_while_plotting = batching._analyse_while_plotting, spy
+folder = pathlib.Path({str(traces)!r})
+(folder / "plots").mkdir()
+(folder / "plots" / "1.png").write_bytes(b"user's picture")
+table = batching.batch({{"1": folder / "run1.csv", "2": folder / "run2.csv",
+                         "3": folder / "none.csv"}}, plots=folder / "plots")
+print(len(used), table["zeta"].round(4).tolist(),
+      table["warnings"].str.contains("1.png exists").tolist(),
+      table["error"].str.len().gt(0).tolist())
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split("\n")[0] == ("1 [0.02, 0.04, nan] [True, False, False] "
+                                         "[False, False, True]")
+    assert (traces / "plots" / "1.png").read_bytes() == b"user's picture"
+    assert (traces / "plots" / "2.png").read_bytes()[:4] == b"\x89PNG"
+    assert not (traces / "plots" / "3.png").exists()
 
 
 @pytest.mark.parametrize("column", ["zeta", "error", "f_n", "path"])
