@@ -450,11 +450,17 @@ def _slope_partner(done: list[dict], point: dict) -> dict | None:
                default=None)
 
 
-def _finish(spec: UnitSpec, done: list[dict], result: UnitResult) -> UnitResult:
-    """The unit's readings from the iteration at its f_n and its same-amplitude partner."""
+def used_iterations(done: list[dict]) -> list[dict]:
+    """The iterations a unit's readings come from: the last one at resonance, and its
+    same-amplitude partner for the frequency slope (when there is one)."""
     resonant = [it for it in done if not it.get("slope")][-1]
     partner = _slope_partner(done, resonant)
-    nearest = [resonant] + ([partner] if partner is not None else [])
+    return [resonant] + ([partner] if partner is not None else [])
+
+
+def _finish(spec: UnitSpec, done: list[dict], result: UnitResult) -> UnitResult:
+    """The unit's readings from the iteration at its f_n and its same-amplitude partner."""
+    nearest = used_iterations(done)
     fluid, harmonic = _measure(spec, nearest)
     root = spec.unit.decay_root(fluid, spec.rho_kg_m3)
     last = nearest[0]
@@ -493,14 +499,27 @@ def read_unit(folder: str | os.PathLike) -> dict:
     return unit if isinstance(unit, dict) else {}
 
 
+def sub_case(folder: str | os.PathLike, name: object) -> Path:
+    """The sub-case folder ``name`` a unit run's record names: one folder of the unit's own
+    (no path, no ``..``, no link), else a :class:`~drillstring.SimulationError`."""
+    from rsm.fileio import path_inside
+
+    path = path_inside(folder, name, f"{Path(folder) / UNIT_FILE}: sub-case", SimulationError)
+    if path.parent != Path(folder):
+        raise SimulationError(f"{Path(folder) / UNIT_FILE}: sub-case {name!r} is not a folder "
+                              "name of the unit's own folder")
+    return path
+
+
 def reanalyse(folder: str | os.PathLike) -> dict:
     """A finished unit run's result recomputed from its sub-cases' force histories.
 
-    Every iteration's parts are analysed again (:func:`drillstring.cfd.forced.analyze_forced_case`,
-    the last two periods) and the unit's readings formed as :func:`run_unit` forms them, so
-    the responses follow the current analysis, not the one the run happened to use. Returns
-    the ``unit.json`` result as a dict (``{}`` when the run has not ended; a failed run's
-    record as it is).
+    The parts of the iterations the readings use (:func:`used_iterations`) are analysed
+    again (:func:`drillstring.cfd.forced.analyze_forced_case`, the last two periods; the
+    other iterations only steered the search and keep their recorded values) and the unit's
+    readings formed as :func:`run_unit` forms them, so the responses follow the current
+    analysis, not the one the run happened to use. Returns the ``unit.json`` result as a dict
+    (``{}`` when the run has not ended; a failed run's record as it is).
     """
     from drillstring.cfd.forced import analyze_forced_case
 
@@ -512,10 +531,14 @@ def reanalyse(folder: str | os.PathLike) -> dict:
     spec = UnitSpec.from_record(record)
     done = []
     try:
+        used = {it["iteration"] for it in used_iterations(result["iterations"])}
         for it in result["iterations"]:
+            if it["iteration"] not in used:
+                done.append(it)
+                continue
             parts = {}
             for p, old in it["parts"].items():
-                case = folder / old["case"]
+                case = sub_case(folder, old["case"])
                 periods = read_record(case)["numerics"]["periods"]
                 res = analyze_forced_case(case, transient_periods=periods - 2.0)
                 flags = [f for f in res.flags if f != "off-resonance"]

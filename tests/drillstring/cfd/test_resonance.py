@@ -164,10 +164,17 @@ def test_unit_campaign_cases_collect_export(tmp_path):
     shipped = export.export(out, tmp_path / "shipped")
     readme = (shipped / "README.md").read_text(encoding="utf-8")
     assert "pipe unit" in readme and "**1 done**" in readme and "**1 pending**" in readme
+    assert "PARTIAL (1 of 2 runs ended)" in readme.splitlines()[0]
     kept = sorted(p.relative_to(shipped / "cases/run001").as_posix()
                   for p in (shipped / "cases/run001").rglob("*") if p.is_file())
-    assert "unit.json" in kept and "it1-joint/case.json" in kept
-    assert "it1-joint/postProcessing/forces/0/force.dat" in kept
+    from drillstring.cfd.resonance import used_iterations
+
+    used = [part["case"] for it in used_iterations(read_unit(out / "cases/run001")["result"][
+        "iterations"]) for part in it["parts"].values()]
+    assert "unit.json" in kept and len(used) >= 2
+    for case in used:   # only the sub-cases the readings come from, their last periods
+        assert f"{case}/case.json" in kept
+        assert f"{case}/postProcessing/forces/0/force.dat" in kept
     again = collect.collect(shipped, write=False)
     assert again.loc[0, "zeta"] == pytest.approx(table.loc[0, "zeta"], rel=1e-12)
 
@@ -226,3 +233,32 @@ def test_a_unit_record_that_is_not_one_fails_its_run_with_the_reason_and_runs_no
         status = json.loads((run / STATUS_FILE).read_text())
         assert status["state"] == "failed" and status["reason"]
     assert calls == [] and not list(run.glob("it*-*"))
+
+
+@pytest.mark.parametrize("name", ["../../victim", "/etc", "it1-body/../../run002", 7])
+def test_a_sub_case_a_unit_record_names_outside_its_folder_is_refused_by_collect_and_export(
+        tmp_path, name):
+    # issue 24: every path a campaign names stays inside it — a unit.json's result names its
+    # sub-cases, which collect re-analyses and export ships
+    import pandas as pd
+
+    from drillstring.cfd import cases, collect, export
+    from drillstring.errors import SimulationError
+
+    sheet = pd.DataFrame({"run": [1], "dmin": [36.5], "tau": [0.0], "kappa": [0.1],
+                          "rho": [RHO], "v": [0.0]})
+    units = {"dmin": "mm", "tau": "Pa", "kappa": "Pa*s^n", "rho": "kg/m^3", "v": "m/s"}
+    out = cases.write_cases(sheet, tmp_path / "camp", method="unit", units=units)
+    run = out / "cases" / "run001"
+    run_unit(run, run_case=_theory_runner([]))
+    record = read_unit(run)
+    for it in record["result"]["iterations"]:
+        for part in it["parts"].values():
+            part["case"] = name
+    (run / "unit.json").write_text(json.dumps(record))
+    row = collect.collect(out, write=False).iloc[0]
+    assert row["state"] == "failed" and "sub-case" in str(row["error"])
+    with pytest.raises(SimulationError, match="sub-case"):
+        export.export(out, tmp_path / "shipped")
+    assert not (tmp_path / "shipped").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["camp"]
