@@ -331,8 +331,8 @@ class SimulationResult:
         from rsm.fileio import write_bytes_atomic, write_files_atomic
 
         p = check_result_path(path, force=force)
-        frame = self.frame()
         if _format(p) == "csv":
+            frame = self.frame()
             units = json.dumps({"format": UNITS_FORMAT, "units": frame.attrs["units"]},
                                indent=1, ensure_ascii=False)
             # the table and its units sidecar: both or neither
@@ -343,13 +343,17 @@ class SimulationResult:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        table = pa.Table.from_pandas(frame, preserve_index=False)
+        # Arrow columns straight from the arrays: through a DataFrame with the units in its
+        # attrs, pandas deep-copies those attrs at every column it hands over (0.11 s of
+        # CPU for the 500 columns of a 30 s run, against 4 ms this way).
+        names = ["t", *self.signals.columns]
+        columns = [pa.array(np.asarray(self.t)),
+                   *(pa.array(self.signals[c].to_numpy()) for c in self.signals.columns)]
         meta = {b"drillstring": json.dumps(
             {"stats": plain(self.stats), "config": self.config}).encode()}
-        schema = pa.schema([f.with_metadata({b"unit": self.units[f.name].encode()})
-                            for f in table.schema],
-                           metadata={**(table.schema.metadata or {}), **meta})
-        table = table.cast(schema)
+        schema = pa.schema([pa.field(n, col.type, metadata={b"unit": self.units[n].encode()})
+                            for n, col in zip(names, columns)], metadata=meta)
+        table = pa.Table.from_arrays(columns, schema=schema)
         buf = io.BytesIO()
         pq.write_table(table, buf)
         return _wrap(lambda: write_bytes_atomic(p, buf.getvalue(), force=force))

@@ -62,6 +62,17 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     _check_output_size(km, t_end, rate)
     sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
                     progress=progress, y0=y0, h=h)
+    return result_of(config, km, sol, t_end, rtol, method)
+
+
+def result_of(config, km, sol, t_end: float, rtol: float, method: str) -> SimulationResult:
+    """The :class:`SimulationResult` of an integrator's :class:`~drillstring.integrate.Solution`.
+
+    Signals from the states, the contact totals (the integrator's, else from the samples),
+    the range and accuracy warnings, and a :class:`SimulationError` with the partial result
+    if the run stopped early. :func:`simulate` ends with it; a peer integrator outside the
+    package (``bench/cvode_peer.py``) builds its result the same way.
+    """
     sig = np.zeros((sol.t.size, len(km.signal_names)))
     # contact totals per output interval: from the integrator's steps where it kept them,
     # else from the samples
@@ -113,7 +124,7 @@ def _warn_if_damping_unphysical(result: SimulationResult, c_crit: float) -> None
         f"the damping model gives R = {r[k, j]:.4g} N·s/m (ζ = {zeta[k, j]:.4g} % of critical) "
         f"in {columns[j]} at t = {result.t[k]:.6g} s ({int(bad.sum())} samples out of range); "
         f"a fixed ζ must lie in 0-{ZETA_MAX:g} % — the model is extrapolated beyond its data, "
-        "so these results are not physical"), stacklevel=3)
+        "so these results are not physical"), stacklevel=4)
 
 
 def _warn_if_outside_transform(result: SimulationResult, km) -> None:
@@ -148,7 +159,7 @@ def _warn_if_outside_transform(result: SimulationResult, km) -> None:
                 f"the damping model's polynomial leaves the range of its transform "
                 f"{model.transform.label(model.response)} ({need}) for the gap {column} at "
                 f"t = {result.t[k]:.6g} s ({count} samples); the back-transform turns that "
-                "into a ζ no data support"), stacklevel=3)
+                "into a ζ no data support"), stacklevel=4)
             return
 
 
@@ -163,4 +174,4 @@ def _warn_if_contact_rich(result: SimulationResult, t_end: float) -> None:
             f"simulated second after 1 s; it is validated within 2 % of the error-controlled "
             f"reference only for runs with few contacts (up to {FAST_CONTACT_RATE:g}/s; 10-21 % "
             "off at 4-11/s). Use method='rosw' (the default) for contact-rich runs, or a "
-            "smaller h."), stacklevel=3)
+            "smaller h."), stacklevel=4)

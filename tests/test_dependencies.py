@@ -17,9 +17,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 _PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+#: Import names of distributions whose import name is not their distribution name.
+_IMPORT_NAME = {"scikit_sundae": "sksundae"}
 #: Import names of the test extras ("fmpy>=0.3.20" -> "fmpy").
-TEST_ONLY = tuple(re.split(r"[<>=!~\[ ;]", d, maxsplit=1)[0].replace("-", "_").lower()
-                  for d in _PROJECT["optional-dependencies"]["test"])
+TEST_ONLY = tuple(_IMPORT_NAME.get(n, n) for n in (
+    re.split(r"[<>=!~\[ ;]", d, maxsplit=1)[0].replace("-", "_").lower()
+    for d in _PROJECT["optional-dependencies"]["test"]))
 
 
 def _imported_modules(path: Path) -> set[str]:
@@ -44,6 +47,7 @@ def test_statsmodels_is_a_test_extra_not_a_runtime_dependency():
     runtime = " ".join(_PROJECT["dependencies"])
     assert "statsmodels" not in runtime
     assert "statsmodels" in TEST_ONLY and "fmpy" in TEST_ONLY
+    assert "sksundae" in TEST_ONLY and "sundae" not in runtime
 
 
 def test_fitting_and_reporting_run_with_statsmodels_blocked(tmp_path):
