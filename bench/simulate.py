@@ -33,8 +33,10 @@ on the branch).
 ``--added-mass`` instead measures what the fluid's added mass costs: the reference case
 (DampingModel, constant fluid) as published and with each element's lateral added mass —
 the potential-flow C_m, and a coefficient model C_m(b/a, β) of the kernel's dimensionless
-groups — runs interleaved, both methods, wall time per run, per step and per right-hand
-side, with the ratios to the run without added mass.
+groups — runs interleaved, both methods, CPU time per run and per right-hand-side
+evaluation (the whole run's cost over its evaluations) and of the right-hand side alone,
+with the ratios to the run without added mass (the added mass changes the dynamics, so the
+step counts differ: compare the cost per evaluation).
 
 ``--cases DIR`` instead runs the four reference cases of the 20-sim files
 (DampingModel and FixedDamping, 30 s with constant fluid and 100 s with the
@@ -183,39 +185,43 @@ def added_mass_overhead(t_end: float, repeat: int) -> None:
     cfgs = {"published": base,
             "potential": apply_overrides(base, {"models.added_mass": "potential"}),
             "C_m model": apply_overrides(base, {"models.added_mass": c_m})}
+    methods = ("rosw", "rosw-fixed")
     for cfg in cfgs.values():
-        for method in ("rosw", "rosw-fixed"):
+        for method in methods:
             simulate(cfg, t_end=0.05, method=method)
     print(f"load average before: {load()}; {repeat} interleaved rounds, {t_end:g} s, "
-          "reference-2022 DampingModel, constant fluid")
-    walls = {(k, m): [] for k in cfgs for m in ("rosw", "rosw-fixed")}
+          "reference-2022 DampingModel, constant fluid; CPU time of this process (less "
+          "sensitive to the machine's load than wall time), best of the rounds")
+    cpu = {(k, m): [] for k in cfgs for m in methods}
     rhs_us: dict[str, list[float]] = {k: [] for k in cfgs}
-    steps = {}
+    stats = {}
     for _ in range(repeat):
         for name, cfg in cfgs.items():
-            for method in ("rosw", "rosw-fixed"):
-                start = time.perf_counter()
+            for method in methods:
+                start = time.process_time()
                 res = simulate(cfg, t_end=t_end, method=method)
-                walls[name, method].append(time.perf_counter() - start)
-                steps[name, method] = res.stats["steps"]
+                cpu[name, method].append(time.process_time() - start)
+                stats[name, method] = res.stats
             km = build_model(cfg, 1.0)
             data, y = km.data(), res.states[-1].copy()
             dy = np.empty(km.n_states)
-            start = time.perf_counter()
-            for _ in range(5000):
+            start = time.process_time()
+            for _ in range(20000):
                 rhs(0.5, y, dy, km.model, data)
-            rhs_us[name].append((time.perf_counter() - start) / 5000 * 1e6)
-    for method in ("rosw", "rosw-fixed"):
-        ref = min(walls["published", method])
+            rhs_us[name].append((time.process_time() - start) / 20000 * 1e6)
+    for method in methods:
+        ref = min(cpu["published", method]) / stats["published", method]["rhs_evaluations"]
         for name in cfgs:
-            best = min(walls[name, method])
-            print(f"{method:10s} {name:9s}: best wall {best:.3f} s (median "
-                  f"{statistics.median(walls[name, method]):.3f} s), {steps[name, method]} "
-                  f"steps, {1e6 * best / steps[name, method]:.1f} us/step; wall / published "
-                  f"{best / ref:.3f}")
+            best, st = min(cpu[name, method]), stats[name, method]
+            per_rhs = best / st["rhs_evaluations"]
+            print(f"{method:10s} {name:9s}: CPU {best:.3f} s (median "
+                  f"{statistics.median(cpu[name, method]):.3f} s), {st['steps']} steps, "
+                  f"{st['rhs_evaluations']} rhs; CPU / published "
+                  f"{best / min(cpu['published', method]):.3f}, per rhs evaluation "
+                  f"{per_rhs / ref:.3f}")
     for name in cfgs:
-        print(f"rhs {name:9s}: {min(rhs_us[name]):.2f} us/call (median "
-              f"{statistics.median(rhs_us[name]):.2f}); / published "
+        print(f"rhs alone {name:9s}: {min(rhs_us[name]):.3f} us/call (median "
+              f"{statistics.median(rhs_us[name]):.3f}); / published "
               f"{min(rhs_us[name]) / min(rhs_us['published']):.3f}")
     print(f"load average after: {load()}")
 

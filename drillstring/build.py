@@ -27,7 +27,7 @@ from drillstring.config import StringConfig, choice_code
 from drillstring.errors import SimulationError
 from drillstring.fluid_law import FluidLaw
 from drillstring.kernel.banded import band_storage
-from drillstring.kernel.element import damping_point, drag_point
+from drillstring.kernel.fluid_force import fluid_point
 from drillstring.zeta_convention import file_critical_damping
 
 
@@ -76,9 +76,11 @@ class KernelModel:
                    _degree(m.added_mass_exps, m.added_mass_mpar)) + 1
         return L.Data(
             y=np.zeros(n), f=np.zeros(n), wk=np.zeros((n_elem, L.N_SLOTS, 3)),
-            scratch=np.zeros((L.N_SCRATCH, max(3, L.N_FLUID_SIGNALS, L.N_QUANTITIES, poly))),
+            scratch=np.zeros((L.N_SCRATCH, max(3, len(L.QUANTITIES_KEY), poly))),
             sig=np.zeros(len(self.signal_names) if signals else 0),
             contact_start=np.zeros((2, 2 * n_elem)),
+            fluid=np.zeros((n_elem, L.N_FLUID_SIGNALS)),
+            quantities=np.zeros((n_elem, L.N_QUANTITIES)),
             contacts=np.zeros((n_out, L.N_CONTACT_TOTALS)),
             ranges=np.zeros((len(L.ROLES), L.MODEL_SLOTS, L.N_RANGE)), st=np.zeros(L.N_ST),
             buf=np.zeros((L.N_BUF, n)), jb=np.zeros((n, kl + ku + 1)),
@@ -89,14 +91,14 @@ class KernelModel:
         """Lateral damper R (N·s/m) the kernel applies to ``element`` (1-based) at gap ``d``
         (m) and fluid inputs τ (Pa), κ (Pa·s^n), ρ (kg/m³), v (m/s): the fixed value, fixed
         ζ or model, raised to the floor (reference model §Fluid damping)."""
-        return damping_point(d, tau, kappa, rho, v, self._element(element), self.model,
-                             self.data())
+        return fluid_point(d, tau, kappa, rho, v, self._element(element), self.model,
+                           self.data())[0]
 
     def drag(self, d: float, tau: float, kappa: float, rho: float, v: float,
              element: int = 1) -> float:
         """Upward axial drag F_a (N) on ``element`` (1-based), guard included."""
-        return drag_point(d, tau, kappa, rho, v, self._element(element), self.model,
-                          self.data())
+        return fluid_point(d, tau, kappa, rho, v, self._element(element), self.model,
+                           self.data())[1]
 
     def _element(self, number: int) -> int:
         n = int(self.lay[L.LAY_N])

@@ -268,9 +268,10 @@ JOINT_SIGNALS = (Field("bending_moment_j{j}_x", 1, "N·m"),
                  Field("bending_moment_j{j}_y", 1, "N·m"), Field("bending_moment_j{j}", 1, "N·m"))
 SJ_X, SJ_Y, SJ_MAGNITUDE = starts(JOINT_SIGNALS)
 PER_JOINT = width(JOINT_SIGNALS)
-#: The fluid quantities of an element, in the order ``field_forces`` writes them to
-#: the scratch row ``X_FLUID``: d_min,x, d_min,y, R_x, R_y, F_a and the lateral added mass
-#: M_a (kg: the fluid's added mass and the bore's fluid, 0 without added mass).
+#: The fluid quantities of an element, in the order the fluid stage
+#: (:func:`drillstring.kernel.fluid_force.fluid_stage`) writes them to its row of
+#: ``Data.fluid``: d_min,x, d_min,y, R_x, R_y, F_a and the lateral added mass M_a (kg: the
+#: fluid's added mass and the bore's fluid, 0 without added mass).
 FLUID_SIGNALS = (Field("dmin_e{e}", 1, "m"), Field("dmin_e{e}_y", 1, "m"),
                  Field("damping_e{e}", 1, "N·s/m"), Field("damping_e{e}_y", 1, "N·s/m"),
                  Field("drag_e{e}", 1, "N"), Field("added_mass_e{e}", 1, "kg"))
@@ -357,7 +358,6 @@ N_SLOTS = width(SLOTS)
 
 # --- right-hand-side scratch rows ``Data.scratch`` ------------------------------------------
 SCRATCH = (Field("top_omega", 1, "rad/s"), Field("top_omega_dot", 1, "rad/s²"),
-           Field("fluid", 1, "SI"),  # one element's FLUID_SIGNALS
            Field("contact_effort", 2, "N"),  # at end A, at end B
            # the damping and drag models reduced to polynomials in d_min (coefficients of
            # d_min^0 … up to the highest degree) at the current fluid inputs
@@ -367,11 +367,17 @@ SCRATCH = (Field("top_omega", 1, "rad/s"), Field("top_omega_dot", 1, "rad/s²"),
            # contact at the last evaluation (0 = none); the integrator refreshes its
            # Jacobian when it changes
            Field("contacts", 1, "1"),
-           # one element's QUANTITIES (SI), what a model not reduced in d_min reads
-           Field("quantities", 1, "SI"))
-(X_TOP_OMEGA, X_TOP_OMEGA_DOT, X_FLUID, X_CONTACT, X_DAMPING_POLY, X_DRAG_POLY,
- X_ADDED_MASS_POLY, X_CONTACTS, X_QUANTITIES) = starts(SCRATCH)
+           # the fluid inputs (τ, κ, ρ, v) the elements' section quantities in
+           # ``Data.quantities`` were computed at, and 1 once they are (they are recomputed
+           # only when the inputs change: never for constant inputs)
+           Field("quantities_key", 1, "SI"))
+(X_TOP_OMEGA, X_TOP_OMEGA_DOT, X_CONTACT, X_DAMPING_POLY, X_DRAG_POLY,
+ X_ADDED_MASS_POLY, X_CONTACTS, X_QUANTITIES_KEY) = starts(SCRATCH)
 N_SCRATCH = width(SCRATCH)
+#: The row ``scratch[X_QUANTITIES_KEY]``: the fluid inputs, then 1 once computed.
+QUANTITIES_KEY = (Field("tau", 1, "Pa"), Field("kappa", 1, "Pa*s^n"),
+                  Field("rho", 1, "kg/m^3"), Field("v", 1, "m/s"), Field("valid", 1, "flag"))
+K_TAU, K_KAPPA, K_RHO, K_V, K_VALID = starts(QUANTITIES_KEY)
 
 # --- integrator counters ``Data.st`` and stage buffers ``Data.buf`` --------------------------
 COUNTERS = (Field("t", 1, "s"), Field("h", 1, "s"), Field("h_w", 1, "s"),
@@ -439,7 +445,10 @@ class Data(NamedTuple):
     ``scratch`` (:data:`SCRATCH`) the right-hand side's; ``sig`` the derived signals of
     the last evaluation (empty: derivatives only); ``contact_start`` the penetration and
     magnitude of every end point at the step start (rows 0 and 1, index 2·element +
-    end); ``contacts`` the :data:`CONTACT_TOTALS` of every output interval; ``ranges``
+    end); ``fluid`` each element's :data:`FLUID_SIGNALS` (the fluid stage's, a row per
+    element); ``quantities`` each element's :data:`QUANTITIES` (a row per element: what a model
+    not reduced in d_min reads); ``contacts`` the :data:`CONTACT_TOTALS` of every output
+    interval; ``ranges``
     (:data:`ROLES` × :data:`MODEL_SLOTS` × :data:`RANGE_FIELDS`) the inputs of each model
     outside its factor box at the evaluations with signals; ``st`` (:data:`COUNTERS`),
     ``buf`` (:data:`BUFFERS`), ``jb`` (band Jacobian) and ``lu`` (its factors) the
@@ -452,6 +461,8 @@ class Data(NamedTuple):
     scratch: np.ndarray
     sig: np.ndarray
     contact_start: np.ndarray
+    fluid: np.ndarray
+    quantities: np.ndarray
     contacts: np.ndarray
     ranges: np.ndarray
     st: np.ndarray

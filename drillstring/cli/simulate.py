@@ -73,16 +73,31 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "      --no-buoyancy --t-end 30 -o fd.parquet --plot figs/\n"
         "  drillrsm simulate --damping eq6 --drag eq7 --fluid tau=5,kappa=1,rho=1000,v=0.75 "
         "-o dm.csv\n"
-        "  drillrsm simulate --preset corrected --damping zeta_model.json --rpm 50 -o run.parquet",
+        "  drillrsm simulate --preset corrected --damping zeta_model.json --rpm 50 -o run.parquet\n"
+        "  drillrsm simulate --preset corrected --added-mass potential --damping zeta:5 \\\n"
+        "      --zeta-convention unit -o wet.parquet\n"
+        "  drillrsm simulate --preset corrected --added-mass c_m.json \\\n"
+        "      --damping coefficient:c_v.json -o cfd.parquet",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--preset", choices=PRESETS, default="reference-2022",
                    help="reference-2022 reproduces the published file with its quirks; "
                    "corrected fixes them (see drillstring.presets). Default: reference-2022")
     p.add_argument("--damping", default="eq6", metavar="SPEC",
-                   help="lateral damping: fixed:R (N*s/m), zeta:PERCENT (of C_c = 2*sqrt(k_s*m)),"
-                   " eq6 (published model), MODEL.json, or py:MODULE.py to import and run a "
-                   "generated module (Python code: only files you trust). Default: eq6")
+                   help="lateral damping: fixed:R (N*s/m), zeta:PERCENT, eq6 (published "
+                   "model), MODEL.json (of zeta in %% or 1, or R in N*s/m), coefficient:MODEL"
+                   ".json (of C_v, unit 1, or c' in N*s/m^2 per length), or py:MODULE.py to "
+                   "import and run a generated module (Python code: only files you trust). "
+                   "Default: eq6")
+    p.add_argument("--zeta-convention", choices=("critical-shear", "unit"), default=None,
+                   help="how a zeta becomes a damper: critical-shear, the file's C_c = "
+                   "2*sqrt(k_s*m) (the presets' default), or unit, c' = 2*zeta*omega_wet*(m' + "
+                   "m_a') of the pipe unit (drillstring.zeta_convention)")
+    p.add_argument("--added-mass", default="none", metavar="SPEC",
+                   help="lateral added mass of each element: none (the file), potential (the "
+                   "bore's fluid and the potential-flow C_m of the concentric annulus), "
+                   "MODEL.json (of C_m, unit 1, or m_a' in kg/m) or py:MODULE.py. "
+                   "Default: none")
     p.add_argument("--drag", default="eq7", metavar="SPEC",
                    help="axial drag: none, eq7 (published model), MODEL.json or py:MODULE.py. "
                    "Default: eq7")
@@ -133,9 +148,18 @@ def run(args: argparse.Namespace) -> int:
         raise SimulationError(f"{png} exists; pass --force to overwrite it, or another --plot DIR")
     make = presets.reference_2022 if args.preset == "reference-2022" else presets.corrected
     fluid = "noise" if args.fluid is None else "constant"
-    cfg = make(damping=model_source(args.damping), drag=model_source(args.drag),
-               buoyancy=args.buoyancy, fluid=fluid)
+    coefficient = args.damping.startswith("coefficient:")
+    cfg = make(damping="fixed:0" if coefficient else model_source(args.damping),
+               drag=model_source(args.drag), buoyancy=args.buoyancy, fluid=fluid)
     overrides = dict(args.fluid or {})
+    if coefficient:
+        overrides["models.damping"] = "coefficient"
+        overrides["models.damping_model"] = model_source(args.damping[len("coefficient:"):])
+    if args.added_mass != "none":
+        overrides["models.added_mass"] = "potential" if args.added_mass == "potential" \
+            else model_source(args.added_mass)
+    if args.zeta_convention is not None:
+        overrides["models.zeta_convention"] = args.zeta_convention
     # t_end and the output rate go through the config so its range checks apply
     for name in ("rpm", "t_end", "output_rate"):
         if getattr(args, name) is not None:

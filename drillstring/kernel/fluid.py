@@ -217,6 +217,17 @@ def model_at(d: float, tau: float, kappa: float, rho: float, v: float, red, exps
         if law != 0:
             return law_at(law, d, tau, kappa, rho, v, mpar)
         return poly_in_d(red, mpar, d)
+    return model_at_quantities(exps, coefs, mpar, law, q)
+
+
+@njit(cache=True, error_model="numpy")
+def model_at_quantities(exps, coefs, mpar, law, q) -> float:
+    """:func:`model_at` of a model not reduced in d_min, at its quantities in ``q``.
+
+    Not inlined: the reduced path stays small inside the right-hand side (the general one
+    inlined four times over made the whole right-hand side ~50 % slower).
+    """
+    d, tau, kappa, rho, v = q[0], q[1], q[2], q[3], q[4]
     x0 = model_input(0, d, tau, kappa, rho, v, mpar, q)
     x1 = model_input(1, d, tau, kappa, rho, v, mpar, q)
     x2 = model_input(2, d, tau, kappa, rho, v, mpar, q)

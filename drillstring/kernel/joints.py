@@ -19,10 +19,10 @@ from drillstring.kernel.kinematics import cross_add, mat_vec
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def joint(j: int, y, dy, jo: int, par, jp, wk, sig, so: int) -> None:
+def joint(j: int, y, dy, jo: int, par, joints, wk, sig, so: int) -> None:
     """Rates of joint ``j``'s states and its loads on both elements (``so`` < 0: no signals).
 
-    ``jp`` is the joint's row of ``Model.joints`` (stiffnesses and dampers).
+    ``joints`` is ``Model.joints`` (each joint's stiffnesses and dampers).
     """
     u, lo = j, j + 1
     au, al = wk[u, L.W_A:L.W_A + 3], wk[lo, L.W_A:L.W_A + 3]
@@ -38,8 +38,8 @@ def joint(j: int, y, dy, jo: int, par, jp, wk, sig, so: int) -> None:
     for c in range(3):
         dy[q + c] -= va[c]
         dy[b + c] -= wl[c]
-    ks, ka, kb, kt = jp[L.JP_KS], jp[L.JP_KA], jp[L.JP_KB], jp[L.JP_KT]
-    rb, rt = jp[L.JP_RB], jp[L.JP_RT]
+    ks, ka, kb, kt = joints[j, L.JP_KS], joints[j, L.JP_KA], joints[j, L.JP_KB], joints[j, L.JP_KT]
+    rb, rt = joints[j, L.JP_RB], joints[j, L.JP_RT]
     f0, f1, f2 = ks * y[q], ks * y[q + 1], ka * y[q + 2]
     m0 = kb * y[b] + rb * dy[b]
     m1 = kb * y[b + 1] + rb * dy[b + 1]

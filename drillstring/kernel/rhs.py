@@ -16,16 +16,9 @@ from numba import njit
 
 from drillstring import layout as L
 from drillstring.kernel.contact import contact_effort
-from drillstring.kernel.element import (
-    added_mass,
-    field_forces,
-    gap_quantities,
-    kinematics,
-    needs_quantities,
-    point_load,
-    section_quantities,
-)
-from drillstring.kernel.fluid import check_range, fluid_input, reduce_in_d
+from drillstring.kernel.element import field_forces, kinematics, point_load
+from drillstring.kernel.fluid import fluid_input
+from drillstring.kernel.fluid_force import fluid_stage
 from drillstring.kernel.joints import joint
 from drillstring.kernel.kinematics import cross_add
 from drillstring.kernel.topdrive import top_drive
@@ -35,12 +28,12 @@ from drillstring.kernel.topdrive import top_drive
 def rhs(t: float, y, dy, model, data) -> None:
     """Write ẏ into ``dy`` (and the signals into ``data.sig`` when it is not empty).
 
-    With signals, the inputs of every fluid model outside its factor box are also counted
-    into ``data.ranges`` (:func:`drillstring.kernel.fluid.check_range`).
+    The fluid stage (:func:`drillstring.kernel.fluid_force.fluid_stage`) first fills every
+    element's gaps, dampers, drag and added mass into ``data.fluid``; with signals, it also
+    counts the inputs of every fluid model outside its factor box into ``data.ranges``.
     """
     par, lay, wk, aux, sig = model.par, model.lay, data.wk, data.scratch, data.sig
-    dm_p, dr_p, am_p = model.damping_mpar, model.drag_mpar, model.added_mass_mpar
-    am_law = model.laws[L.LAW_ADDED_MASS]
+    elem, fl = model.elem, data.fluid
     n, pid, unb = lay[L.LAY_N], lay[L.LAY_PID], lay[L.LAY_UNB]
     bot, ue = lay[L.LAY_BOT], lay[L.LAY_UE]
     want = sig.shape[0] > 0
@@ -49,52 +42,30 @@ def rhs(t: float, y, dy, model, data) -> None:
     kappa = fluid_input(t, fl_t, fl_v, fl_n, fl_abs, 1)
     rho = fluid_input(t, fl_t, fl_v, fl_n, fl_abs, 2)
     v = fluid_input(t, fl_t, fl_v, fl_n, fl_abs, 3)
-    # the fluid models reduced once to polynomials in d_min (same inputs for every element)
-    dm_red, dr_red = aux[L.X_DAMPING_POLY], aux[L.X_DRAG_POLY]
-    am_red, q = aux[L.X_ADDED_MASS_POLY], aux[L.X_QUANTITIES]
-    reduce_in_d(model.damping_exps, model.damping_coefs, dm_p, tau, kappa, rho, v, dm_red)
-    reduce_in_d(model.drag_exps, model.drag_coefs, dr_p, tau, kappa, rho, v, dr_red)
-    reduce_in_d(model.added_mass_exps, model.added_mass_coefs, am_p, tau, kappa, rho, v,
-                am_red)
-    sections = needs_quantities(par, model)
-    am_mode = int(par[L.P_ADDED_MASS_MODE])
+    fluid_stage(t, y, tau, kappa, rho, v, model, data, want)
     omega_top, omega_top_dot = aux[L.X_TOP_OMEGA], aux[L.X_TOP_OMEGA_DOT]
     top_drive(t, y, dy, pid, par, omega_top, omega_top_dot)
     kw, law, rwb = par[L.P_KW], int(par[L.P_CONTACT_LAW]), par[L.P_RWB]
     rwb_always = par[L.P_RWB_ALWAYS] != 0.0
     pulse_on = par[L.P_PULSE_T0] <= t < par[L.P_PULSE_T1]
-    diag = aux[L.X_FLUID]
     signature = 0.0
     ebase = L.N_FIXED_SIGNALS + L.PER_JOINT * (n - 1)
     for i in range(n):
         eo, ho = lay[L.LAY_EO + i], lay[L.LAY_EO + n + i]
-        ep = model.elem[i]
         force, moment = wk[i, L.W_F], wk[i, L.W_M]
         for c in range(3):
             force[c] = 0.0
             moment[c] = 0.0
-        if sections:
-            section_quantities(ep, tau, kappa, rho, v, par, q)
-        added = 0.0
-        if am_mode != L.ADDED_NONE:
-            x, yy = y[eo + L.E_DISPLACEMENT], y[eo + L.E_DISPLACEMENT + 1]
-            radial = ep[L.EP_FLUID_CLEARANCE] - math.sqrt(x * x + yy * yy)
-            added = added_mass(radial, tau, kappa, rho, v, ep, par, am_red,
-                               model.added_mass_exps, model.added_mass_coefs, am_p, am_law, q)
-            if want and am_mode == L.ADDED_MODEL:
-                check_range(t, i, radial, tau, kappa, rho, v, am_p, q,
-                            data.ranges[L.LAW_ADDED_MASS])
-        kinematics(i, y, dy, eo, ho, ep, par, added, omega_top, wk)
-        field_forces(i, y, eo, tau, kappa, rho, v, ep, par, model, dm_red, dr_red, q, added,
-                     wk, diag)
-        if want:
-            _check_fluid_ranges(t, i, tau, kappa, rho, v, ep, par, model, q, diag, data.ranges)
+        added = fl[i, L.D_ADDED_MASS]
+        kinematics(i, y, dy, eo, ho, elem, par, added, omega_top, wk)
+        field_forces(i, y, eo, rho, fl[i, L.D_DAMPING_X], fl[i, L.D_DAMPING_Y],
+                     fl[i, L.D_DRAG], added, elem, par, wk, force, moment)
         if pulse_on and i == int(par[L.P_PULSE_ELEM]):
             force[0] += par[L.P_PULSE_FX]
             force[1] += par[L.P_PULSE_FY]
             force[2] += par[L.P_PULSE_FZ]
         so = ebase + L.PER_ELEMENT * i
-        cw = ep[L.EP_CW]
+        cw = elem[i, L.EP_CW]
         for end in range(2):
             s = wk[i, L.W_SB] if end == 1 else wk[i, L.W_SA]
             vp = wk[i, L.W_VB] if end == 1 else wk[i, L.W_VA]
@@ -116,14 +87,15 @@ def rhs(t: float, y, dy, model, data) -> None:
                     sig[o + L.SC_COMPONENTS + c] = fc[c]
         if want:
             for k in range(L.N_FLUID_SIGNALS):
-                sig[so + L.SE_FLUID + k] = diag[k]
+                sig[so + L.SE_FLUID + k] = fl[i, k]
             for c in range(3):
                 sig[so + L.SE_POSITION + c] = y[eo + L.E_DISPLACEMENT + c]
                 sig[so + L.SE_ANGLE + c] = y[eo + L.E_ANGLE + c]
             sig[so + L.SE_POSITION + 2] += (i + 0.5) * par[L.P_L]
     aux[L.X_CONTACTS, 0] = signature
+    joints = model.joints
     for j in range(n - 1):
-        joint(j, y, dy, lay[L.LAY_EO + 2 * n + j], par, model.joints[j], wk, sig,
+        joint(j, y, dy, lay[L.LAY_EO + 2 * n + j], par, joints, wk, sig,
               L.N_FIXED_SIGNALS + L.PER_JOINT * j if want else -1)
     _supports(y, dy, n, bot, par, wk, sig, want)
     if ue >= 0:
@@ -141,21 +113,6 @@ def rhs(t: float, y, dy, model, data) -> None:
             dy[ho + 2] = moment[2] - (w[0] * h1 - w[1] * h0)
     if want:
         _top_signals(y, t, tau, kappa, rho, v, pulse_on, par, lay, wk, aux, sig)
-
-
-@njit(cache=True, error_model="numpy")
-def _check_fluid_ranges(t: float, i: int, tau: float, kappa: float, rho: float, v: float, ep,
-                        par, model, q, diag, ranges) -> None:
-    """Count the damping and drag models' inputs outside their factor boxes (both gaps)."""
-    if int(par[L.P_DAMP_MODE]) >= L.DAMP_MODEL:
-        for d in (diag[L.D_DMIN_X], diag[L.D_DMIN_Y]):
-            gap_quantities(d, ep, q)
-            check_range(t, i, d, tau, kappa, rho, v, model.damping_mpar, q,
-                        ranges[L.LAW_DAMPING])
-    if int(par[L.P_DRAG_MODE]) == L.DRAG_MODEL:
-        gap_quantities(diag[L.D_DMIN_X], ep, q)
-        check_range(t, i, diag[L.D_DMIN_X], tau, kappa, rho, v, model.drag_mpar, q,
-                    ranges[L.LAW_DRAG])
 
 
 @njit(cache=True, error_model="numpy")

@@ -115,7 +115,7 @@ def test_leaving_the_data_warns_with_element_time_and_factor():
                            coefficients_actual={"Intercept": 2.0})
     beta, _ = _stokes(_config())
     with pytest.warns(ModelRangeWarning, match=rf"models\.added_mass \(C_m\) is fed stokes = "
-                                               rf"{beta:.4g} 1, outside its data's range "
+                                               rf"{beta:.6g} 1, outside its data's range "
                                                r"\[1, 10\] 1, first at element 1, t = 0 s"):
         simulate(_config(added_mass=narrow), t_end=0.05)
 

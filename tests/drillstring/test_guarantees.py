@@ -249,7 +249,9 @@ def test_a_sqrt_damping_model_with_negative_eta_is_warned_not_squared_silently()
     with pytest.warns(ModelRangeWarning, match=r"range of its transform sqrt\(zeta\) "
                       r"\(η >= 0\) for the gap dmin_e1 at t = 0 s"):
         simulate(cfg, t_end=0.02)
-    in_range = apply_overrides(cfg, {"tau": 5.0})  # η = 1: ζ = 1 %, no warning
+    in_range = apply_overrides(cfg, {"tau": 5.0})  # η = 1: ζ = 1 %, no transform warning
     with warnings.catch_warnings():
-        warnings.simplefilter("error", ModelRangeWarning)
+        # (the signed gap passes 36.5 mm, the box's top: that is the range check's warning)
+        warnings.filterwarnings("error", message=".*range of its transform",
+                                category=ModelRangeWarning)
         simulate(in_range, t_end=0.02)

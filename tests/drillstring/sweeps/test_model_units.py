@@ -15,7 +15,7 @@ from sweep_physics import eq6_refits
 from drillstring import presets, simulate
 from drillstring.build import build_model
 from drillstring.fluid import resolve_model
-from drillstring.layout import M_SCALE
+from drillstring.layout import M_SCALE, MODEL_SLOTS
 from drillstring.sweeps import sweep
 from drillstring.sweeps.uncertainty import propagate
 from rsm.cli.main import main
@@ -45,7 +45,7 @@ def test_the_reference_preset_feeds_a_users_model_its_declared_units(fits):
     expected = np.array(list(mm.coefficients_actual.values())) * 1000.0 ** dmin
     assert np.array_equal(kernel["mm"].damping_coefs, expected)
     assert np.array_equal(kernel["m"].damping_coefs, kernel["mm"].damping_coefs)
-    assert (kernel["mm"].damping_mpar[M_SCALE:] == 1.0).all()
+    assert (kernel["mm"].damping_mpar[M_SCALE:M_SCALE + MODEL_SLOTS] == 1.0).all()
     # The file's slip (metres into the published mm polynomial) is kept for Eq. 6 itself,
     # reference model §Units: its coefficients reach the kernel unscaled.
     eq6 = resolve_model("eq6")
