@@ -33,7 +33,14 @@ import pandas as pd
 
 from drillstring.casestudy import figures
 from drillstring.casestudy.cfd_source import describe, is_campaign
-from drillstring.casestudy.findings import FLUCTUATION, INTERACTION, RULE, check_findings
+from drillstring.casestudy.design import CASE_FACTORS
+from drillstring.casestudy.findings import (
+    FLUCTUATION,
+    INTERACTION,
+    RULE,
+    check_findings,
+    simulation_notes,
+)
 from drillstring.casestudy.simulations import FIXED_DAMPING_NS_M, FLUID, TRANSIENT_S, result_path
 from rsm.design.runsheet import RunSheet
 from rsm.errors import RsmError
@@ -188,10 +195,10 @@ def _forced_examples(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[
     good = responses[np.isfinite(responses["zeta_percent"])]
     if good.empty:
         return [("p", "No CFD run gave a damping ratio; see the errors in responses.csv.")]
-    if str(responses["method"].iloc[0]) != "forced":
+    if str(responses["method"].iloc[0]) not in ("forced", "unit"):
         return _decay_examples(out, responses, fig_dir, None)
     fig = example_fits_figure(out / "traces", responses, fig_dir / "forced_fits.png")
-    return [("figure", "figures/forced_fits.png", "Fluid force per length on the section "
+    return [("figure", "figures/forced_fits.png", "Fluid force per length on the sections "
              "(prescribed x = A sin ωt) and its first harmonic: the in-phase part is the added "
              "mass, the out-of-phase part the damping", fig)]
 
@@ -209,20 +216,27 @@ def _cfd_comparison_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) ->
                         ("cfd_vs_eq6_effects.csv", effects)):
         write_text_atomic(out / name, frame.to_csv(index=False), force=True)
     fig = cc.comparison_figure(points, model, fig_dir / "cfd_vs_eq6.png")
+    axial = cc.axial_points(responses)
+    write_text_atomic(out / "cfd_axial_points.csv", axial.to_csv(index=False), force=True)
     return ([("h2", "5. CFD model vs published Eq. 6 (d_min in mm)"),
-             ("p", "The refit above is a model of the OpenFOAM runs; Eq. 6 is the paper's model "
-                   "of its ANSYS FSI runs. They are different experiments: a rigid 2-D section "
-                   "of the upset on a spring (mass and stiffness of the pipe unit's first mode, "
-                   "slab one cell deep, axial flow as a z-invariant mean flow, gaps below "
-                   "2 mm meshed at 2 mm) against the paper's 3-D fixed–fixed beam. Where the "
-                   "two disagree the factor effects below say which physics differs.")]
+             ("p", "Both sides are the same quantity: the log-decrement ζ (paper Eq. 1–2) of the "
+                   "fixed–fixed pipe unit's first mode — two half pipe bodies (r = 44.45 mm) and "
+                   "the NC38 tool joint (r = 63.5 mm, 0.47 m) at mid-span, d_min measured from "
+                   "the joint's radius. The CFD measures each part's added mass and damping per "
+                   "length in its own annulus (2-D OpenFOAM sections, forced at the unit's own "
+                   "wet frequency with the paper's impulse amplitude), and the clamped–clamped "
+                   "mode integrates them into the unit's free decay; Eq. 6 is the paper's model "
+                   "of its ANSYS FSI runs of the same unit. The measured runs come first; the "
+                   "refitted model interpolates between them.")]
             + [("p", v) for v in cc.findings(points, regions, effects)]
-            + [("h3", "Why they can differ")] + [("p", m) for m in cc.MECHANISMS]
-            + [("figure", "figures/cfd_vs_eq6.png", "ζ of the CFD runs and of the refitted CFD "
+            + [("h3", "What the measured runs show")] + [("p", m) for m in cc.mechanisms(responses)]
+            + [("h3", "One factor at a time: the axial runs and the centre (ζ in %)"),
+               ("table", axial),
+               ("figure", "figures/cfd_vs_eq6.png", "ζ of the CFD runs and of the refitted CFD "
                 "model against Eq. 6, and each factor's main effect in both models", fig),
-               ("h3", "Main effects (ζ in %, other factors at the box centre)"),
+               ("h3", "Main effects of the two models (ζ in %, other factors at the box centre)"),
                ("table", effects),
-               ("h3", f"Agreement within {cc.AGREE_PP:g} pp by region of the box"),
+               ("h3", f"Agreement within {cc.AGREE_PP:g} pp by region of the box (models)"),
                ("table", regions),
                ("h3", "Point by point at the design runs (ζ in %)"),
                ("table", points)])
@@ -277,6 +291,10 @@ def _fit_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block
         ("h3", "Fit statistics"), ("table", stats),
         ("figure", "figures/zeta_fit.png", "Refitted ζ against the decay estimates", fig),
     ]
+    if "state" in responses:
+        blocks[1:1] = _quality_blocks(responses, summary)
+    if "damper_model" in summary:
+        blocks += _damper_blocks(out, responses, summary)
     if truth is not None:
         merged = responses.merge(truth, on="run", suffixes=("", "_truth"))
         err = (merged["zeta_percent"] - merged["zeta_percent_truth"]).dropna()
@@ -284,6 +302,53 @@ def _fit_blocks(out: Path, responses: pd.DataFrame, fig_dir: Path) -> list[Block
                                f"{err.mean():+.3f} pp, standard deviation {err.std():.3f} pp, "
                                f"largest {err.abs().max():.3f} pp over {len(err)} runs."))
     return blocks
+
+
+def _quality_blocks(responses: pd.DataFrame, summary: dict) -> list[Block]:
+    """Done / suspect / failed counts and every suspect or failed run with its reasons."""
+    from drillstring.cfd.quality import GATES, counts
+
+    n = counts(responses["state"])
+    keep = summary.get("keep_suspect", False)
+    over = int((responses["state"].eq("done") & ~np.isfinite(responses["zeta_percent"])).sum())
+    out: list[Block] = [("p", f"Quality gates (drillstring.cfd.quality): {n['done']} done, "
+                              f"{n['suspect']} suspect, {n['failed']} failed. The refit uses the "
+                              f"done runs{' and the suspect ones (--keep-suspect)' if keep else ''}"
+                              f" that have a log-decrement ζ ({over} done runs are overdamped "
+                              "units: no oscillatory free decay, so no ζ; their damper enters "
+                              "the damper model).")]
+    bad = responses[responses["state"].isin(("suspect", "failed"))]
+    if len(bad):
+        table = bad[["run", *[f.name for f in CASE_FACTORS], "state"]].copy()
+        table["reasons"] = [r.reasons if r.state == "suspect" else r.error
+                            for r in bad.itertuples(index=False)]
+        out += [("table", table.reset_index(drop=True)),
+                ("p", "Gates: " + "; ".join(f"{k}: {v}" for k, v in GATES.items()) + ".")]
+    return out
+
+
+def _damper_blocks(out: Path, responses: pd.DataFrame, summary: dict) -> list[Block]:
+    """The damper model (ln N·s/m) the simulator uses, and how it reproduces the measured one."""
+    import rsm
+    from drillstring.casestudy.refit import DAMPER, usable
+
+    info = summary["damper_model"]
+    model = rsm.load_model(out / info["file"])
+    used = usable(responses, DAMPER, summary.get("keep_suspect", False))
+    ratio = model.predict(used[[f.name for f in CASE_FACTORS]]) / used[DAMPER].to_numpy()
+    stats = info["fit_statistics"]
+    return [("h3", "The damper model the simulator uses"),
+            ("p", f"{DAMPER} (N·s/m): the damper of a lumped element standing for the unit, "
+                  "c'_eq × 9.32 m with c'_eq the unit's modal damping over its mode weight ∫φ² "
+                  "(drillstring.zeta_convention: a uniform string of these per-length values has "
+                  "the unit's first-mode ζ and f_n). Modelled as ln, reduced cubic, backward "
+                  f"elimination on {info['n_runs_used']} runs, {len(info['terms'])} terms; "
+                  f"R² {stats.get('r2', float('nan')):.4f}, Predicted R² "
+                  f"{(stats.get('pred_r2') or float('nan')):.4f}. At the runs it was fitted to "
+                  f"the model gives {np.median(ratio):.4f} × the measured damper in the median "
+                  f"({ratio.min():.3f}–{ratio.max():.3f}); the simulator's damper is the "
+                  "model's value (the round trip CFD → model → simulator is tested in "
+                  "tests/drillstring/casestudy/test_damper_round_trip.py).")]
 
 
 def _overview_blocks(out: Path, metrics: pd.DataFrame | None, main: Block) -> list[Block]:
@@ -309,16 +374,28 @@ def _overview_blocks(out: Path, metrics: pd.DataFrame | None, main: Block) -> li
                        ("adeq_precision", "Adeq Precision"), ("std_dev", spread)):
         facts[label] = "undefined" if s.get(key) is None else format_number(s[key])
     gap, tol = summary["max_prediction_gap_pp"], summary["prediction_tolerance_pp"]
-    if is_campaign(out / "traces"):  # another experiment than Eq. 6's: no tolerance applies
-        facts["CFD model vs Eq. 6"] = (f"differ by up to {gap:.4g} pp over the box; where and "
-                                       "why: section 5")
+    if is_campaign(out / "traces"):  # another experiment than Eq. 6's: measured runs only
+        import numpy as np
+
+        from drillstring.casestudy import cfd_comparison as cc
+
+        points = cc.point_table(pd.read_csv(out / "responses.csv"), result)
+        measured = points[np.isfinite(points["zeta_cfd"])]
+        if "state" in measured:
+            measured = measured[measured["state"] == "done"]
+        facts["Measured runs vs Eq. 6"] = (
+            f"{int(measured['agree'].sum())} of {len(measured)} within {cc.AGREE_PP:g} pp; "
+            f"CFD/Eq. 6 {measured['cfd_over_eq6'].min():.2g}–"
+            f"{measured['cfd_over_eq6'].max():.2g} (section 5)" if len(measured) else "none")
     else:
         facts["Refit vs Eq. 6"] = (f"max {gap:.3f} pp (tolerance {tol:g} pp): "
                                    + ("PASS" if gap <= tol else "FAIL"))
     if metrics is not None:
         for finding, name in zip(check_findings(metrics), ("Finding 1", "Finding 2a", "Finding 2b"),
                                  strict=True):
-            facts[name] = finding.outcome
+            notes = simulation_notes(metrics, finding)
+            facts[name] = finding.outcome + (f" ({len(notes)} simulation note(s) beside it under "
+                                             "Findings)" if notes else "")
     return [
         ("h2", "Overview"),
         ("p", "Damping ratio ζ in percent of critical"
@@ -369,6 +446,27 @@ def _comparison_blocks(out: Path) -> list[Block]:
             + ([("h3", "Coefficients outside the tolerance band")] + reasons if reasons else []))
 
 
+def _convention_note() -> str:
+    """The file's ζ → damper rule against the damper the same ζ means for the unit."""
+    from drillstring.casestudy import cfd_comparison as cc
+    from drillstring.casestudy.published import zeta_eq6_mm
+
+    centre = {"dmin": 18.25, **FLUID}
+    zeta = float(zeta_eq6_mm().predict(pd.DataFrame([centre]))[0])
+    conv = cc.file_convention(zeta, FLUID["rho"], centre["dmin"])
+    return (f"Preset reference-2022 keeps the 20-sim file's rule R = ζ/100 · C_c with C_c = "
+            f"2√(m/C_S) = 57,633 N·s/m (the dry element mass on the stiff joint shear spring; "
+            f"reference model Quirk 14), so that Eq. 6 reproduces the paper's simulations. At "
+            f"the box centre Eq. 6 gives ζ = {zeta:.3g} % and the file a damper of "
+            f"{conv['file_damper']:,.0f} N·s/m per element. Read as the log-decrement ζ of the "
+            f"unit's free decay (what the paper measured), the same ζ is a damper of "
+            f"{conv['unit_damper']:,.0f} N·s/m (2ζω_wet(M + M_a) over the clamped–clamped mode, "
+            f"f_wet = {conv['f_wet']:.3g} Hz, drillstring.zeta_convention): the file's rule "
+            f"makes it {conv['file_damper'] / conv['unit_damper']:.2g} times larger. The CFD "
+            "model enters the simulator as the damper the CFD measured (N·s/m), not through "
+            "this rule.")
+
+
 def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[Block]:
     runs = {}
     for row in metrics.itertuples(index=False):
@@ -392,8 +490,12 @@ def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[
         ("p", f"22-element reference model (presets.reference_2022) at "
               f"{', '.join(f'{r:g}' for r in sorted(metrics['rpm'].unique()))} rpm for "
               f"{metrics['t_end_s'].iloc[0]:g} s each. 'fixed': lateral R = "
-              f"{FIXED_DAMPING_NS_M:,.0f} N·s/m, no drag, no buoyancy. 'model': the refitted "
-              f"ζ model (zeta_model.json), published drag Eq. 7 and buoyancy, inputs converted "
+              f"{FIXED_DAMPING_NS_M:,.0f} N·s/m, no drag, no buoyancy. 'model': "
+              + ("the CFD damper model (damper_model.json: the element damper the CFD "
+                 "measured, N·s/m, entering the simulator as that damper)"
+                 if (out / "damper_model.json").is_file() else
+                 "the refitted ζ model (zeta_model.json, through the file's R = ζ·C_c)")
+              + ", published drag Eq. 7 and buoyancy, inputs converted "
               f"to the units the models declare (d_min in mm). Fluid held constant at the box "
               f"centre ({fluid}; SI units). Metrics use t ≥ {TRANSIENT_S:g} s."),
         ("figure", "figures/fig19_bending_moment.png", "Joint bending moment, fixed vs model",
@@ -401,6 +503,8 @@ def _simulation_blocks(out: Path, metrics: pd.DataFrame, fig_dir: Path) -> list[
         ("figure", "figures/fig20_apparent_weight.png",
          "Apparent weight (hook load), fixed vs model", fig20),
         ("figure", "figures/metrics_vs_rpm.png", "Metrics against rotary speed", vs_rpm),
+        ("h3", "What the reference preset's ζ convention does"),
+        ("p", _convention_note()),
         ("h3", "Lateral damping, bending moment and wellbore contact"),
         ("p", "Contact duration is summed over the 44 element end points; the largest "
               "end-point displacement is the lateral distance of an element end point from the "
@@ -443,15 +547,20 @@ def build_blocks(out: Path) -> list[Block]:
     blocks += _overview_blocks(out, metrics, main)
     if metrics is not None:
         blocks.append(("h2", "Findings"))
-        blocks += [("p", f"{f.claim} Here: {f.evidence} → {f.verdict}.")
-                   for f in check_findings(metrics)]
+        for f in check_findings(metrics):
+            blocks.append(("p", f"{f.claim} Here: {f.evidence} → {f.verdict}."))
+            blocks += [("p", note) for note in simulation_notes(metrics, f)]
         blocks.append(("p", RULE))
     blocks += _design_blocks(out, fig_dir)
     blocks += [("h2", "2. Traces"), ("p", f"{len(responses)} runs, {source}.")]
-    how = ("from the forced-oscillation analysis of every OpenFOAM force history "
+    method = str(responses["method"].iloc[0]) if cfd else ""
+    how = ("from each unit run: its body and joint sections forced at the unit's own wet "
+           "frequency (drillstring.cfd.resonance), their added mass and damping per length "
+           "integrated over the clamped–clamped mode into the unit's free-decay root (the "
+           "paper's log-decrement ζ, Eq. 1–2)" if method == "unit" else
+           "from the forced-oscillation analysis of every OpenFOAM force history "
            "(drillstring.cfd.forced: added mass and damping per length → ζ and f_n of the "
-           "section)" if cfd and str(responses["method"].iloc[0]) == "forced" else
-           "from rsm.decay for every trace")
+           "section)" if method == "forced" else "from rsm.decay for every trace")
     blocks += [("h2", "3. Damping analysis" if cfd else "3. Decay analysis"),
                ("p", f"ζ (percent of critical) and f_n {how}; "
                      f"{n_failed} trace(s) gave no damping ratio. ζ ranges "

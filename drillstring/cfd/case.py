@@ -47,13 +47,19 @@ import tempfile
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from drillstring.cfd.mesh import AnnulusMesh
-from drillstring.cfd.rheology import Rheology
 from drillstring.cfd.section import Section, paper_pipe_unit
 from drillstring.errors import SimulationError
 
+if TYPE_CHECKING:  # numpy loads with them, not when `drillrsm --help` reads METHODS, Numerics
+    from drillstring.cfd.mesh import AnnulusMesh
+    from drillstring.cfd.rheology import Rheology
+
 METHODS = ("free-decay", "forced")
+#: How a campaign measures each run: one forced case, one free decay, or the pipe unit's two
+#: sections forced at the unit's wet frequency (:mod:`drillstring.cfd.resonance`).
+CAMPAIGN_METHODS = ("forced", "free-decay", "unit")
 #: Wall gap simulated for a design point with d_min below it (d_min = 0: touching), mm.
 MIN_GAP_MM = 2.0
 #: Commands of a case, in order; ``Allrun`` and :func:`drillstring.cfd.runner.run_case` run these.
@@ -73,6 +79,8 @@ class Numerics:
     amplitude A, or the initial displacement X₀ of a free decay. ``consistent``
     selects the SIMPLEC form of the PIMPLE pressure correction; without it, cases
     with ν ≳ 1e-2 m²/s (Newtonian or yield-stress) blow up (stability study).
+    ``cells_around`` overrides the mesh level's cells around the annulus
+    (:class:`~drillstring.cfd.mesh.AnnulusMesh`).
     """
 
     mesh_level: int = 0
@@ -88,6 +96,7 @@ class Numerics:
     frequency_hz: float | None = None
     min_gap_mm: float = MIN_GAP_MM
     tolerance: float = 1e-8
+    cells_around: int | None = None
 
     def __post_init__(self) -> None:
         positive = {"steps_per_period": self.steps_per_period, "periods": self.periods,
@@ -146,6 +155,8 @@ class CaseSpec:
 
     @property
     def rheology(self) -> Rheology:
+        from drillstring.cfd.rheology import Rheology
+
         try:
             return Rheology(self.tau_pa, self.kappa_pa_sn, self.rho_kg_m3, n=self.n,
                             regularisation=self.numerics.regularisation,
@@ -188,12 +199,14 @@ class CaseSpec:
         return max(1, round(self.numerics.periods / (self.frequency_hz * self.dt_s)))
 
     def mesh(self) -> AnnulusMesh:
+        from drillstring.cfd.mesh import AnnulusMesh
+
         x = self.eccentricity_m
         if self.method == "free-decay":
             x -= self.numerics.amplitude_m      # released from X0 away from the narrow gap
         return AnnulusMesh(a=self.section.outer_radius_m, b=self.section.wellbore_radius_m,
                            x_centre=x, depth=self.section.depth_m, level=self.numerics.mesh_level,
-                           axial=self.v_m_s > 0)
+                           axial=self.v_m_s > 0, cells_around=self.numerics.cells_around)
 
     def record(self) -> dict:
         """Everything ``case.json`` holds (SI units in key names)."""
