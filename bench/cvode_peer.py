@@ -22,7 +22,9 @@ CVODE as it can be used from Python. The project's integrators are measured in t
 process, interleaved with CVODE, on the same cases (``bench/simulate.py --peer cvode``
 runs this; ``python bench/cvode_peer.py`` too):
 
-* ``reference``: the reference-2022 DampingModel string with constant fluid, 30 s;
+* ``reference``: the reference-2022 DampingModel string with constant fluid, 30 s, and
+  the same with each element's lateral added mass (potential-flow C_m,
+  ``models.added_mass = "potential"``);
 * ``120rpm``: the case study's fitted-model case at 120 rpm (``case_config("model", …)``,
   20 s), the damping model fitted by the case study's own fit stage on the shipped data
   (or ``--model PATH``).
@@ -124,6 +126,7 @@ def cvode(km, t_end: float, rtol: float = 1e-5, atol: float | None = None,
     y = np.zeros(n)
     ts, ys = [t_out[:1]], [y[None, :].copy()]
     nfev = njev = onsets = releases = seen = 0
+    onset_times: list[float] = []
     message = None
     edges = [0.0, *(b for b in km.breakpoints if 0.0 < b < t_end), t_end]
     for a, b in zip(edges[:-1], edges[1:]):
@@ -134,6 +137,7 @@ def cvode(km, t_end: float, rtol: float = 1e-5, atol: float | None = None,
         njev += res.njev
         if res.i_events is not None:   # scikit-sundae keeps the events of earlier solves
             located = res.i_events[seen:]
+            onset_times.extend(np.repeat(res.t_events[seen:], (located > 0).sum(axis=1)))
             seen = res.i_events.shape[0]
             onsets += int((located > 0).sum())
             releases += int((located < 0).sum())
@@ -147,7 +151,8 @@ def cvode(km, t_end: float, rtol: float = 1e-5, atol: float | None = None,
         y = res.y[-1].copy()
     stats = {"rhs_evaluations": nfev + extra["jacobian_rhs"] + extra["root_rhs"],
              "cvode_rhs": nfev, "jacobians": njev, **extra, "contact_onsets_located": onsets,
-             "contact_releases_located": releases, "bandwidth": (kl, ku)}
+             "contact_releases_located": releases,
+             "contact_onset_times": np.array(onset_times), "bandwidth": (kl, ku)}
     return Solution(np.concatenate(ts), np.vstack(ys), None, stats=stats, message=message)
 
 
@@ -177,13 +182,18 @@ def fitted_model(folder: Path) -> Path:
 
 
 def cases(model: Path | None, only: str) -> dict:
-    """name → (config, t_end): the reference case and the case study's 120 rpm model case."""
+    """name → (config, t_end): the reference case (without and with added mass) and the case
+    study's 120 rpm model case."""
     from drillstring import presets
     from drillstring.casestudy.simulations import case_config
+    from drillstring.config import apply_overrides
 
     out = {}
     if only in ("all", "reference"):
-        out["reference"] = (presets.reference_2022(fluid="constant"), 30.0)
+        ref = presets.reference_2022(fluid="constant")
+        out["reference"] = (ref, 30.0)
+        out["reference+added-mass"] = (
+            apply_overrides(ref, {"models.added_mass": "potential"}), 30.0)
     if only in ("all", "120rpm"):
         if model is None:
             model = fitted_model(Path(tempfile.mkdtemp(prefix="cvode-peer-")))
@@ -209,7 +219,9 @@ def compare(cfgs: dict, repeat: int, steps: tuple[float, ...], variants: tuple[s
     bench_dir = str(Path(__file__).resolve().parent)
     if bench_dir not in sys.path:
         sys.path.insert(0, bench_dir)
-    from simulate import load, worst_difference
+    from simulate import METRICS, load, worst_difference
+
+    smooth = tuple(m for m in METRICS if not m.startswith("contact_"))
 
     runners = {}
     for name, (cfg, t_end) in cfgs.items():
@@ -263,9 +275,20 @@ def compare(cfgs: dict, repeat: int, steps: tuple[float, ...], variants: tuple[s
                             f"{st['contact_releases_located']} releases located"
                             if label.endswith("roots") else ""))
             diff = ""
-            if label != "rosw":
+            if label.startswith("rosw-fixed"):
                 key, worst = worst_difference(m_ref, res.metrics(after=after))
                 diff = f"; worst metric vs rosw {100 * worst:.2f} % ({key})"
+            elif label != "rosw":
+                # CVODE's contact totals come from the 100 Hz samples, not from every step as
+                # the project's integrators keep them: a different quantity (short contacts
+                # fall between samples), so only the other metrics are compared; with root
+                # finding, its located onsets against rosw's count
+                key, worst = worst_difference(m_ref, res.metrics(after=after), smooth)
+                diff = f"; worst non-contact metric vs rosw {100 * worst:.2f} % ({key})"
+                if label.endswith("roots"):
+                    late = int((st["contact_onset_times"] >= after).sum())
+                    diff += (f"; onsets after {after:g} s: {late} located, rosw "
+                             f"{m_ref['contact_count']:.0f}")
             print(f"  {label:22s} {min(c):7.3f} s ({min(w):.3f}), median "
                   f"{statistics.median(c):.3f} ({statistics.median(w):.3f}); real-time factor "
                   f"{t_end / min(c):6.1f}; {min(c) / best_ref:5.2f}x rosw's time; "

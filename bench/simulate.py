@@ -13,7 +13,8 @@ excluded by a warm-up run) of
   relative difference of the case-study metrics against the reference.
 
 Usage: ``python bench/simulate.py [--t-end 30] [--baseline-t-end 30] [--steps 2e-3,4e-3]
-[--fluid constant|noise] [--repeat 5] [--record DIR | --compare DIR | --added-mass]``.
+[--fluid constant|noise] [--repeat 5] [--record DIR | --compare DIR | --added-mass |
+--peer cvode]``.
 Timings depend on the machine's load (printed before and after); the best and the median
 of ``--repeat`` runs are reported.
 
@@ -37,6 +38,10 @@ groups — runs interleaved, both methods, CPU time per run and per right-hand-s
 evaluation (the whole run's cost over its evaluations) and of the right-hand side alone,
 with the ratios to the run without added mass (the added mass changes the dynamics, so the
 step counts differ: compare the cost per evaluation).
+
+``--peer cvode`` instead runs the same cases through SUNDIALS CVODE (scikit-sundae, a
+bench/test extra) interleaved with the project's integrators, ratios printed
+(``bench/cvode_peer.py``, whose options follow: ``--peer cvode --repeat 3 --case 120rpm``).
 
 ``--cases DIR`` instead runs the four reference cases of the 20-sim files
 (DampingModel and FixedDamping, 30 s with constant fluid and 100 s with the
@@ -304,7 +309,17 @@ def main() -> None:
                     help="run the four reference cases into DIR instead of the benchmark")
     ap.add_argument("--closure", action="store_true",
                     help="measure a compiled law against the array path instead")
-    args = ap.parse_args()
+    ap.add_argument("--peer", choices=("cvode",),
+                    help="run the cases through SUNDIALS CVODE too (bench/cvode_peer.py; its "
+                         "options follow)")
+    args, rest = ap.parse_known_args()
+    if args.peer:
+        from cvode_peer import main as peer_main
+
+        peer_main([*rest, "--repeat", str(args.repeat), "--steps", args.steps])
+        return
+    if rest:
+        ap.error(f"unrecognized arguments: {' '.join(rest)}")
     if args.record or args.compare:
         raise SystemExit(1 if record(args.record or args.compare, bool(args.compare)) else 0)
     if args.cases:
