@@ -57,7 +57,9 @@ VARIANTS = {"band-jac": ("compiled", False), "band-dq": ("cvode", False),
             "band-jac-roots": ("compiled", True)}
 
 
-@njit(cache=True, error_model="numpy")
+# not cached on disk: a module loaded from its path (the tests do) has no importable name,
+# and numba's cache entry would then name a module no other process can import
+@njit(error_model="numpy")
 def _band_to_dense(jb, kl: int, ku: int, out) -> None:
     """Scatter band storage ``jb[i, j - i + kl]`` into the dense template CVODE hands over."""
     n = jb.shape[0]

@@ -12,6 +12,7 @@ tolerance: measured, the largest difference is ≤ 1e-6 of each signal's range (
 from __future__ import annotations
 
 import importlib.util
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +27,7 @@ ROOT = Path(__file__).resolve().parents[3]
 def peer():
     spec = importlib.util.spec_from_file_location("cvode_peer", ROOT / "bench" / "cvode_peer.py")
     module = importlib.util.module_from_spec(spec)
+    sys.modules["cvode_peer"] = module
     spec.loader.exec_module(module)
     return module
 
