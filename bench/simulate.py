@@ -288,7 +288,7 @@ def closure_overhead(t_end: float, repeat: int) -> None:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("--t-end", type=float, default=30.0)
     ap.add_argument("--baseline-t-end", type=float, default=None,
                     help="simulated span of the scipy baseline (default: --t-end)")
