@@ -69,6 +69,7 @@ from drillstring.kernel.banded import band_jacobian
 from drillstring.kernel.contact import contact_start
 from drillstring.kernel.rhs import rhs
 from drillstring.kernel.rosw import RUNAWAY_LIMIT, rosw_chunk
+from rsm.progress import ticking
 
 METHODS = ("auto", "rosw", "rosw-fixed", "bdf", "bdf-dense")
 #: Default step (s) of the fixed-step fast scheme.
@@ -261,6 +262,25 @@ def integrate(km, t_end: float, method: str = "auto", rtol: float = 1e-5,
 
 def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, facmax,
           rej_jac, substeps, refine, tab=ROS34PW2) -> Solution:
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        # before the first calls: on a first run they compile the kernel (a minute or more),
+        # and the bar's clock keeps moving meanwhile
+        bar = tqdm(total=float(t_end), unit="s", desc="simulate (a first run compiles the "
+                   "kernel first)", leave=False)
+    with ticking(bar):
+        try:
+            return _rosw_run(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, bar,
+                             facmax, rej_jac, substeps, refine, tab)
+        finally:
+            if bar is not None:
+                bar.close()
+
+
+def _rosw_run(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, bar, facmax,
+              rej_jac, substeps, refine, tab) -> Solution:
     kl, ku = band_structure(km)
     data = km.data(n_out=t_out.size, kl=kl, ku=ku)
     st = data.st
@@ -279,36 +299,29 @@ def _rosw(km, y, t_out, t_end, rtol, atol, fixed_h, jac_every, hmax, progress, f
     y_out[0] = data.y
     k_out = 1
     chunks = max(1, min(200, int(math.ceil(t_end / 0.1))))
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=float(t_end), unit="s", desc="simulate", leave=False)
     message = None
-    try:
-        for c in range(1, chunks + 1):
-            t_stop = t_end * c / chunks
-            if fixed_h > 0.0:
-                # chunk ends on the step grid: a clipped step would cost two refactorizations
-                t_stop = min(t_end, math.ceil(t_stop / fixed_h - 1e-9) * fixed_h)
-            k_out = rosw_chunk(km.model, data, stepper, t_stop, t_out, y_out, k_out)
-            if bar is not None:
-                bar.update(st[L.ST_T] - bar.n)
-            status = int(st[L.ST_STATUS])
-            if status != L.OK:
-                message = {
-                    L.NON_FINITE: _state_message(km, int(st[L.ST_BAD]), st[L.ST_T],
-                                                 "non-finite value (NaN/Inf)"),
-                    L.STEP_COLLAPSE: f"step size collapsed at t = {st[L.ST_T]:.6g} s",
-                    L.SINGULAR: f"singular iteration matrix at t = {st[L.ST_T]:.6g} s",
-                    L.RUNAWAY: _state_message(km, int(st[L.ST_BAD]), st[L.ST_T],
-                                              f"runaway displacement beyond {RUNAWAY_LIMIT} "
-                                              "m (energy growth)"),
-                }[status]
-                break
-    finally:
+    for c in range(1, chunks + 1):
+        t_stop = t_end * c / chunks
+        if fixed_h > 0.0:
+            # chunk ends on the step grid: a clipped step would cost two refactorizations
+            t_stop = min(t_end, math.ceil(t_stop / fixed_h - 1e-9) * fixed_h)
+        k_out = rosw_chunk(km.model, data, stepper, t_stop, t_out, y_out, k_out)
         if bar is not None:
-            bar.close()
+            if c == 1:
+                bar.set_description("simulate", refresh=False)
+            bar.update(st[L.ST_T] - bar.n)
+        status = int(st[L.ST_STATUS])
+        if status != L.OK:
+            message = {
+                L.NON_FINITE: _state_message(km, int(st[L.ST_BAD]), st[L.ST_T],
+                                             "non-finite value (NaN/Inf)"),
+                L.STEP_COLLAPSE: f"step size collapsed at t = {st[L.ST_T]:.6g} s",
+                L.SINGULAR: f"singular iteration matrix at t = {st[L.ST_T]:.6g} s",
+                L.RUNAWAY: _state_message(km, int(st[L.ST_BAD]), st[L.ST_T],
+                                          f"runaway displacement beyond {RUNAWAY_LIMIT} "
+                                          "m (energy growth)"),
+            }[status]
+            break
     stats = {"steps": int(st[L.ST_STEPS]), "rejected": int(st[L.ST_REJECT]),
              "jacobians": int(st[L.ST_JAC]), "factorizations": int(st[L.ST_LU]),
              "pivoted_factorizations": int(st[L.ST_PIVOTED]),

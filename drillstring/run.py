@@ -28,6 +28,7 @@ from drillstring.kernel.rosw import signals_at
 from drillstring.layout import CONTACT_TOTAL_NAMES
 from drillstring.result import SimulationResult
 from rsm.limits import check_size
+from rsm.progress import status_line
 
 #: Wall-contact onsets per simulated second (after the first second) above which a run of the
 #: fast scheme warns (:class:`~drillstring.errors.AccuracyWarning`). Over 30 s, metrics
@@ -58,7 +59,11 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     """
     t_end = float(config.t_end if t_end is None else t_end)
     rate = float(config.output_rate if output_rate is None else output_rate)
-    km = build_model(config, t_end)
+    # a first run after installing compiles the kernel (numba, cached beside the sources):
+    # a minute or more in which only these status lines move
+    with status_line("simulate: building the model (a first run compiles the kernel)",
+                     on=progress):
+        km = build_model(config, t_end)
     _check_output_size(km, t_end, rate)
     sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
                     progress=progress, y0=y0, h=h)
@@ -67,7 +72,9 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     # else from the samples
     sampled = sol.contacts is None
     data = km.data(n_out=sol.t.size if sampled else 0, signals=True)
-    signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
+    with status_line("simulate: computing the signals (a first run compiles them)",
+                     on=progress):
+        signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
     signals = pd.DataFrame(sig, columns=list(km.signal_names), copy=False)
     signals[list(CONTACT_TOTAL_NAMES)] = data.contacts if sampled else sol.contacts
     result = SimulationResult(

@@ -79,13 +79,13 @@ def canonical_section(result: FitResult) -> str:
     blocked = " (blocks averaged)" if m.statistics.get("blocks") else ""
     facts = {"Nature": can.nature,
              f"Predicted {m.response} at the stationary point{blocked}":
-                 f"{can.predicted:.6g}{_unit(m.response_unit)}",
+                 f"{can.predicted:.6g} {m.response_unit}".rstrip(),
              "Distance from the centre": f"{can.distance:.4g} coded units ("
                                          + ("inside" if can.inside else "outside")
                                          + " the design region)"}
     if can.ridge_predicted is not None:
         facts[f"Predicted {m.response} at the ridge point"] = (
-            f"{can.ridge_predicted:.6g}{_unit(m.response_unit)}")
+            f"{can.ridge_predicted:.6g} {m.response_unit}".rstrip())
     note = (f"Eigenvalues with |λ| below {can.threshold:.4g} (0.1 × the largest, R rsm's "
             "default) count as zero. On a ridge the stationary point is far away or "
             "meaningless; the ridge point (R rsm's altered stationary point) is the centre of the "
@@ -141,11 +141,12 @@ def confirmation_section(c: Confirmation) -> str:
     m = c.model
     row = {**{f.label(): c.point[f.name] for f in m.factors},
            **{f"{f.name} (coded)": f.to_coded(c.point[f.name]) for f in m.factors},
-           f"Predicted{_unit(m.response_unit)}": c.predicted, "SE Mean": c.se_mean, "n": c.n,
+           f"Predicted {m.response}{_unit(m.response_unit)}": c.predicted,
+           "SE Mean": c.se_mean, "n": c.n,
            f"{100 * c.level:g}% PI low": c.pi_low, f"{100 * c.level:g}% PI high": c.pi_high,
-           "TI low": c.ti_low, "TI high": c.ti_high}
+           f"{100 * c.level:g}% TI low": c.ti_low, f"{100 * c.level:g}% TI high": c.ti_high}
     if c.observed_mean is not None:
-        row["Data mean"] = c.observed_mean
+        row[f"Data mean{_unit(m.response_unit)}"] = c.observed_mean
     notes = [f"The mean of {c.n} confirmation run(s) should fall inside the "
              f"{100 * c.level:g}% prediction interval; the tolerance interval covers "
              f"{100 * c.proportion:g}% of single runs with {100 * c.confidence:g}% confidence."]

@@ -51,6 +51,7 @@ table.data th, table.data td { padding: 0.2em 0.5em; border-bottom: 1px solid #e
 table.data td { white-space: nowrap; }
 table.data td.long { white-space: normal; min-width: 16em; text-align: left; }
 table.data td.text { white-space: normal; overflow-wrap: break-word; text-align: left; }
+table.data td.word, table.data th.word { text-align: left; }
 table.data th { vertical-align: bottom; }
 @media (max-width: 1000px) {
   table.data { font-size: 0.78em; }
@@ -92,7 +93,11 @@ def table_html(frame: pd.DataFrame, float_format: str = "{:.6g}", index: bool = 
     def fmt(v: object) -> str:
         return cell_text(v, number=float_format.format)
 
-    if index and frame.index.name:  # one header row: the index name heads its column
+    if index and isinstance(frame.columns, pd.MultiIndex):
+        # the column levels' names head the index column (pandas writes an empty index
+        # column even with index=False for such columns); the index's own name would add a row
+        frame = frame.rename_axis(None)
+    elif index and frame.index.name:  # one header row: the index name heads its column
         frame, index = frame.reset_index(), False
     table = frame.to_html(classes="data", border=0, escape=True, index=index,
                           formatters={c: fmt for c in frame.columns}, na_rep="")
@@ -102,9 +107,36 @@ def table_html(frame: pd.DataFrame, float_format: str = "{:.6g}", index: bool = 
     table = re.sub(rf"<td>([^<]{{{TEXT_CELL},}})</td>",
                    lambda m: m.group(0) if NUMBER.fullmatch(m.group(1).strip())
                    else f'<td class="text">{_breaks(m.group(1))}</td>', table)
+    # shorter words align left as the longer ones in their column do ("ok", "wob_std [N]")
+    table = re.sub(r"<td>([^<]+)</td>", lambda m: m.group(0) if _numeric(m.group(1))
+                   else f'<td class="word">{m.group(1)}</td>', table)
+    if not isinstance(frame.columns, pd.MultiIndex):  # a column of words is headed on the left
+        words = [i + int(index) for i, c in enumerate(frame.columns)
+                 if _word_column([fmt(v) for v in frame.iloc[:, i]])]
+        head, body = table.split("</thead>", 1)
+        cells = iter(range(10**9))
+        head = re.sub(r"<th>", lambda m: '<th class="word">' if next(cells) in words
+                      else m.group(0), head)
+        table = head + "</thead>" + body
     # snake_case headers (model_minus_eq6_pp) break after their underscores, not mid-word
-    table = re.sub(r"<th>([^<]*)</th>", lambda m: f"<th>{_breaks(m.group(1))}</th>", table)
+    table = re.sub(r"<th( class=\"word\")?>([^<]*)</th>",
+                   lambda m: f"<th{m.group(1) or ''}>{_breaks(m.group(2))}</th>", table)
     return f'<div class="scroll">{table}</div>'
+
+
+def _word_column(cells: Sequence[str]) -> bool:
+    filled = [c for c in cells if c.strip()]
+    return bool(filled) and not any(_numeric(_html.escape(c)) for c in filled)
+
+
+def _numeric(cell: str) -> bool:
+    """Whether an (escaped) cell reads as a number or holds no letter at all (``—``).
+
+    >>> _numeric("&lt; 0.0001"), _numeric("1e-05"), _numeric("—"), _numeric("ok")
+    (True, True, True, False)
+    """
+    text = _html.unescape(cell).strip()
+    return bool(NUMBER.fullmatch(text)) or not re.search(r"[^\W\d_]", text)
 
 
 def _breaks(text: str) -> str:

@@ -95,6 +95,10 @@ def run_facts(config: Any, preset: str | None = None, parameters: Sequence[str] 
     'constant: tau 5 Pa, kappa 1 Pa·s^n, v 0.75 m/s; rho swept'
     >>> facts["Metrics window"]
     't ≥ 0.5 s (the start-up left out) of 100 s'
+    >>> run_facts(presets.reference_2022(), "reference-2022", ["rpm", "rho"])["Fluid"]
+    'constant: tau 5 Pa, kappa 1 Pa·s^n, v 0.75 m/s; rho swept'
+    >>> run_facts(presets.reference_2022(), "reference-2022", ["rpm"])["Fluid"][:52]
+    "noise inputs over time (the reference's, amplitudes "
     """
     from drillstring.sweeps.points import default_point, metrics_window
 
@@ -112,12 +116,18 @@ def run_facts(config: Any, preset: str | None = None, parameters: Sequence[str] 
     facts["Drag"] = "none" if m.drag_model is None else _model_name(m.drag_model)
     facts["Buoyancy"] = "on" if m.buoyancy else "off"
     f = config.fluid
-    if f.kind == "constant":
+    # sweeping a fluid input makes the fluid constant at the other inputs' values
+    # (drillstring.config.apply_overrides), whatever the preset's fluid is
+    if f.kind == "constant" or swept & set(FLUID_UNITS):
         fixed = [f"{name} {getattr(f, name):g} {pretty(unit)}"
                  for name, unit in FLUID_UNITS.items() if name not in swept]
         facts["Fluid"] = "constant: " + ", ".join(fixed) + (
             "; " + ", ".join(n for n in FLUID_UNITS if n in swept) + " swept"
             if swept & set(FLUID_UNITS) else "")
+    elif f.kind == "noise":
+        facts["Fluid"] = "noise inputs over time (the reference's, amplitudes " + ", ".join(
+            f"{name} {a:g} {pretty(unit)}" for (name, unit), a in
+            zip(FLUID_UNITS.items(), f.amplitudes, strict=True)) + ")"
     else:
         facts["Fluid"] = f"{f.kind} inputs over time"
     t_end = "swept" if "t_end" in swept else f"{config.t_end:g} s"

@@ -150,3 +150,17 @@ def test_print_shows_a_summary(short_run, tmp_path):
     bare = str(SimulationResult(np.zeros(1), pd.DataFrame({"hook_load": [3.0]})))
     assert "Steps:" in bare and "Steps:            ?" in bare and "Hook load" not in bare
     assert repr(short_run).startswith("SimulationResult(0–0.05 s, 11 samples")
+
+
+def test_progress_shows_the_bar_and_leaves_the_same_result(short_run, capsys):
+    # the bar (with its clock kept moving by a thread while a first run compiles the kernel)
+    # and the status lines change nothing in the result, and leave no thread behind
+    import threading
+
+    from drillstring import presets, simulate
+
+    res = simulate(presets.reference_2022(damping=10000.0, drag=None, buoyancy=False),
+                   t_end=0.05, output_rate=200, progress=True)
+    assert "simulate" in capsys.readouterr().err
+    np.testing.assert_array_equal(res.signals.to_numpy(), short_run.signals.to_numpy())
+    assert not [t for t in threading.enumerate() if t.name in ("status-line", "progress-tick")]
