@@ -36,7 +36,12 @@ the potential-flow C_m, and a coefficient model C_m(b/a, β) of the kernel's dim
 groups — runs interleaved, both methods, CPU time per run and per right-hand-side
 evaluation (the whole run's cost over its evaluations) and of the right-hand side alone,
 with the ratios to the run without added mass (the added mass changes the dynamics, so the
-step counts differ: compare the cost per evaluation).
+step counts differ: compare the cost per evaluation). It also counts the evaluations after
+the start-up (from 10 s on: the counts of a 10 s run subtracted from the whole run's, which
+are deterministic) and gives the CPU ratio they imply there, evaluations × cost per
+evaluation: the start-up's transient rings a lightly damped axial mode harder with the
+added mass, whose resolution costs the error-controlled method its extra steps
+(``drillstring/docs/benchmarks.md``).
 
 ``--cases DIR`` instead runs the four reference cases of the 20-sim files
 (DampingModel and FixedDamping, 30 s with constant fluid and 100 s with the
@@ -219,6 +224,19 @@ def added_mass_overhead(t_end: float, repeat: int) -> None:
                   f"{st['rhs_evaluations']} rhs; CPU / published "
                   f"{best / min(cpu['published', method]):.3f}, per rhs evaluation "
                   f"{per_rhs / ref:.3f}")
+    settled = {(k, m): simulate(cfg, t_end=10.0, method=m).stats for k, cfg in cfgs.items()
+               for m in methods}
+    for method in methods:
+        ref = min(cpu["published", method]) / stats["published", method]["rhs_evaluations"]
+        late_ref = (stats["published", method]["rhs_evaluations"]
+                    - settled["published", method]["rhs_evaluations"])
+        for name in cfgs:
+            st, early = stats[name, method], settled[name, method]
+            late = st["rhs_evaluations"] - early["rhs_evaluations"]
+            per_rhs = min(cpu[name, method]) / st["rhs_evaluations"] / ref
+            print(f"{method:10s} {name:9s} after 10 s: {st['steps'] - early['steps']} steps, "
+                  f"{late} rhs ({late / late_ref:.3f} of published); CPU / published there "
+                  f"{late / late_ref * per_rhs:.3f}")
     for name in cfgs:
         print(f"rhs alone {name:9s}: {min(rhs_us[name]):.3f} us/call (median "
               f"{statistics.median(rhs_us[name]):.3f}); / published "

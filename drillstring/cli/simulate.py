@@ -8,11 +8,14 @@ Examples
 'drillrsm simulate'
 >>> parse_fluid("tau=5,kappa=1,rho=1000,v=0.75")
 {'tau': 5.0, 'kappa': 1.0, 'rho': 1000.0, 'v': 0.75}
+>>> [(s.unit.name, s.count) for s in parse_string("5in-19.50-NC50:18,DC-6.5x2.25-NC46:4")]
+[('5in-19.50-NC50', 18), ('DC-6.5x2.25-NC46', 4)]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -42,6 +45,45 @@ def parse_fluid(text: str) -> dict[str, float]:
     return out
 
 
+def parse_string(text: str) -> tuple:
+    """``UNIT:COUNT[@HOLE],...`` → the string's sections, top to bottom.
+
+    UNIT a catalogue unit (:data:`drillstring.geometry.CATALOGUE`: drill pipe, heavy-weight
+    pipe, collars), COUNT its elements, HOLE (optional) a bit size in inches of
+    :data:`drillstring.geometry.HOLES` for that section's wellbore (else the string's).
+    """
+    from drillstring.geometry import CATALOGUE, HOLES, StringSection
+
+    sections = []
+    for part in text.split(","):
+        spec, _, hole = (x.strip() for x in part.partition("@"))
+        name, sep, count = (x.strip() for x in spec.partition(":"))
+        if not sep or not count.isdigit() or int(count) < 1:
+            raise argparse.ArgumentTypeError(
+                f"{part!r}: write UNIT:COUNT[@HOLE] (COUNT elements, at least 1), e.g. "
+                "5in-19.50-NC50:18,DC-6.5x2.25-NC46:4@8.5")
+        if name not in CATALOGUE:
+            raise argparse.ArgumentTypeError(
+                f"{part!r}: unit {name!r} is not in the catalogue; known: {sorted(CATALOGUE)}")
+        if hole and hole not in HOLES:
+            raise argparse.ArgumentTypeError(
+                f"{part!r}: hole {hole!r} is not a catalogue bit size; known (in): "
+                f"{sorted(HOLES, key=float)}")
+        sections.append(StringSection(CATALOGUE[name], int(count),
+                                      HOLES[hole] if hole else None))
+    return tuple(sections)
+
+
+def parse_hole(text: str):
+    """A catalogue bit size in inches (:data:`drillstring.geometry.HOLES`) → its wellbore."""
+    from drillstring.geometry import HOLES
+
+    if text not in HOLES:
+        raise argparse.ArgumentTypeError(
+            f"hole {text!r} is not a catalogue bit size; known (in): {sorted(HOLES, key=float)}")
+    return HOLES[text]
+
+
 def model_source(text: str) -> object:
     """``fixed:R``, ``zeta:PERCENT``, ``eq6``/``eq7``, ``none``, MODEL.json or ``py:MODULE.py``.
 
@@ -63,8 +105,9 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add the ``simulate`` parser to the ``drillrsm`` subcommands."""
     p = subparsers.add_parser(
         "simulate",
-        help="simulate the 22-element drill string (reference 20-sim model) to Parquet/CSV",
-        description="Run the 3D lumped-segment drill-string model (22 rigid elements, "
+        help="simulate a drill string (reference 20-sim model: 22 elements) to Parquet/CSV",
+        description="Run the 3D lumped-segment drill-string model (22 rigid elements, or "
+        "the units of --string, "
         "body-frame joints, penalty wellbore contact, PID top drive, pulse and unbalance) "
         "from rest and write every signal (t in s, forces in N, moments in N*m, lengths in "
         "m, speeds in rad/s) to a Parquet or CSV file by extension.",
@@ -77,7 +120,9 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "  drillrsm simulate --preset corrected --added-mass potential --damping zeta:5 \\\n"
         "      --zeta-convention unit -o wet.parquet\n"
         "  drillrsm simulate --preset corrected --added-mass c_m.json \\\n"
-        "      --damping coefficient:c_v.json -o cfd.parquet",
+        "      --damping coefficient:c_v.json -o cfd.parquet\n"
+        "  drillrsm simulate --preset corrected --hole 8.5 --added-mass potential \\\n"
+        "      --string 5in-19.50-NC50:14,5in-HWDP-NC50:4,DC-6.5x2.25-NC46:4 -o bha.parquet",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--preset", choices=PRESETS, default="reference-2022",
@@ -98,6 +143,14 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    "bore's fluid and the potential-flow C_m of the concentric annulus), "
                    "MODEL.json (of C_m, unit 1, or m_a' in kg/m) or py:MODULE.py. "
                    "Default: none")
+    p.add_argument("--string", type=parse_string, metavar="UNIT:COUNT[@HOLE],...",
+                   help="a string of catalogue units, top to bottom (drill pipe, heavy-weight "
+                   "pipe, collars; drillstring.geometry.CATALOGUE), each COUNT elements, in "
+                   "hole HOLE (bit size in inches, drillstring.geometry.HOLES) or --hole's. "
+                   "Default: the preset's 22 units of the reference file")
+    p.add_argument("--hole", type=parse_hole, metavar="IN",
+                   help="the string's wellbore as a catalogue bit size in inches (6 ... 12.25)."
+                   " Default: the preset's r_w = 0.1 m")
     p.add_argument("--drag", default="eq7", metavar="SPEC",
                    help="axial drag: none, eq7 (published model), MODEL.json or py:MODULE.py. "
                    "Default: eq7")
@@ -151,6 +204,12 @@ def run(args: argparse.Namespace) -> int:
     coefficient = args.damping.startswith("coefficient:")
     cfg = make(damping="fixed:0" if coefficient else model_source(args.damping),
                drag=model_source(args.drag), buoyancy=args.buoyancy, fluid=fluid)
+    if args.string is not None or args.hole is not None:
+        sections = () if args.string is None else args.string
+        total = sum(section.count for section in sections) or cfg.geometry.n_elements
+        cfg = dataclasses.replace(cfg, geometry=dataclasses.replace(
+            cfg.geometry, n_elements=total, sections=sections,
+            wellbore=args.hole or cfg.geometry.wellbore))
     overrides = dict(args.fluid or {})
     if coefficient:
         overrides["models.damping"] = "coefficient"

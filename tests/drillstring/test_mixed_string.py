@@ -9,6 +9,7 @@ C_m = (b² + a²)/(b² − a²) (Chen 1987, ch. 2), larger in the collar's small
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -18,7 +19,14 @@ from drillstring import SimulationError, presets, simulate
 from drillstring import layout as L
 from drillstring.build import build_model
 from drillstring.config import Geometry, apply_overrides
-from drillstring.geometry import INCH_M, REFERENCE_2022_UNIT, PipeUnit, StringSection, Tube
+from drillstring.geometry import (
+    INCH_M,
+    REFERENCE_2022_UNIT,
+    PipeUnit,
+    StringSection,
+    Tube,
+    pipe_unit,
+)
 
 #: 6¼ in × 2¼ in drill collar, 91 lb/ft (API RP 7G), one element long, no tool joint upset
 COLLAR = PipeUnit(name="collar-6.25x2.25", body=Tube.from_inches(6.25, 2.25),
@@ -79,3 +87,41 @@ def test_sections_must_hold_the_elements():
         Geometry(n_elements=20, sections=(StringSection(REFERENCE_2022_UNIT, 16),
                                           StringSection(big, 4)))
     assert np.isfinite(COLLAR.mass_kg)
+
+
+def test_drillrsm_simulate_runs_drill_pipe_heavy_weight_and_collars(tmp_path, capsys):
+    from drillstring import load_result
+    from rsm.cli.main import main
+
+    # 5 in drill pipe over 5 in heavy-weight pipe over 6½ in collars (the catalogue), 8½ in
+    # hole; the collars' smaller gap carries the larger potential-flow added mass
+    out = tmp_path / "bha.csv"
+    code = main(["simulate", "--preset", "corrected", "--hole", "8.5", "--added-mass",
+                 "potential", "--string", "5in-19.50-NC50:14,5in-HWDP-NC50:4,"
+                 "DC-6.5x2.25-NC46:4", "--t-end", "0.2", "--no-progress", "-o", str(out)])
+    assert code == 0, capsys.readouterr().err
+    res = load_result(out)
+    assert "added_mass_e22" in res.signals and "added_mass_e23" not in res.signals
+    # each element its own unit's M_a = ρ·(A_bore + πa²·C_m)·L, a its largest radius (the
+    # corrected preset's one clearance), b = 4.25 in
+    b, rho = 4.25 * INCH_M, float(res["rho"][0])
+    for e, name in ((1, "5in-19.50-NC50"), (15, "5in-HWDP-NC50"), (22, "DC-6.5x2.25-NC46")):
+        unit = pipe_unit(name)
+        a = unit.outer_radius_m
+        c_m = (b * b + a * a) / (b * b - a * a)
+        expected = rho * (unit.body.bore_area_m2 + math.pi * a * a * c_m) * unit.length_m
+        assert float(res[f"added_mass_e{e}"][0]) == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("5in-19.50-NC50", r"write UNIT:COUNT\[@HOLE\]"),
+    ("5in:3", r"unit '5in' is not in the catalogue; known: \["),
+    ("5in-19.50-NC50:3@9", r"hole '9' is not a catalogue bit size; known \(in\): \['6', "),
+])
+def test_a_bad_string_is_refused_with_the_fix(text, message, capsys):
+    from rsm.cli.main import main
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["simulate", "--string", text, "-o", "never.csv"])
+    assert exit_.value.code == 2
+    assert re.search(message, capsys.readouterr().err)

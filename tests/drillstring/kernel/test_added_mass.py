@@ -13,6 +13,7 @@ References:
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -22,7 +23,8 @@ from drillstring import layout as L
 from drillstring import presets, simulate
 from drillstring.build import build_model
 from drillstring.cfd.theory import predict_spring_mass
-from drillstring.config import FluidInputs, apply_overrides
+from drillstring.config import FluidInputs, Geometry, apply_overrides
+from drillstring.geometry import REFERENCE_2022_UNIT, StringSection, pipe_unit
 from drillstring.kernel.rhs import rhs
 from rsm.factors import Factor
 from rsm.model import ResponseModel
@@ -193,19 +195,30 @@ def _independent_frequencies(cfg, added: np.ndarray) -> np.ndarray:
     return np.sqrt(omega2) / (2 * math.pi)
 
 
+#: 14 reference units over 4 heavy-weight joints over 4 collars (drillstring.geometry's catalogue)
+MIXED = Geometry(n_elements=22, sections=(
+    StringSection(REFERENCE_2022_UNIT, 14), StringSection(pipe_unit("5in-HWDP-NC50"), 4),
+    StringSection(pipe_unit("DC-6.5x2.25-NC46"), 4)))
+
+
 @pytest.mark.parametrize("added_mass", [None, "potential"])
-def test_lateral_frequencies_with_added_mass_equal_the_mass_augmented_eigenproblem(added_mass):
+@pytest.mark.parametrize("geometry", [None, MIXED], ids=["uniform", "mixed"])
+def test_lateral_frequencies_with_added_mass_equal_the_mass_augmented_eigenproblem(
+        added_mass, geometry):
     fluid = FluidInputs(kind="constant", tau=0.0, kappa=0.1, rho=RHO, v=0.0)
     cfg = presets.reference_2022(damping=0.0, drag=None, buoyancy=False, fluid=fluid)
+    if geometry is not None:
+        cfg = replace(cfg, geometry=geometry)
     cfg = apply_overrides(cfg, {
         "geometry.gravity": 0.0, "top_drive.speed": 0.0, "pulse.element": 0,
         "unbalance.element": 0, "contact.wall_damping": 0.0, "supports.top_damping": 0.0,
         "supports.bottom_damping": 0.0, "compliance.joint_damping": 0.0,
         "models.added_mass": added_mass})
-    ep = build_model(cfg, 1.0).model.elem[0]
-    per_element = 0.0 if added_mass is None else RHO * (ep[L.EP_BORE] + ep[L.EP_POTENTIAL]) \
-        * LENGTH
-    independent = _independent_frequencies(cfg, np.full(22, per_element))
+    elem = build_model(cfg, 1.0).model.elem
+    # each element's own M_a = ρ·(A_bore + πa²·C_m)·L (0 without added mass)
+    per_element = np.zeros(22) if added_mass is None else \
+        RHO * (elem[:, L.EP_BORE] + elem[:, L.EP_POTENTIAL]) * LENGTH
+    independent = _independent_frequencies(cfg, per_element)
     simulator = _simulator_frequencies(cfg)
     lowest = independent[:6]
     matched = np.array([simulator[np.argmin(np.abs(simulator - f))] for f in lowest])
