@@ -30,9 +30,12 @@ def test_sweep_keys_are_unchanged():
     # config_key of the reference preset with Eq. 6/7: a resumed sweep store finds its
     # finished points by this key. Changed once on purpose (issue 19): the geometry became
     # drillstring.geometry's PipeUnit + Wellbore (was 28dfc8fc…4389f4a8 at main 000a8b7),
-    # so a store written before recomputes its points rather than mixing configs.
+    # so a store written before recomputes its points rather than mixing configs; and once
+    # more (issue 21): the fluid force's options (models.added_mass, zeta_convention,
+    # strip_rotation, coefficient_frequency; geometry.sections) joined the config (was
+    # 9fe9de49…b220224).
     cfg = presets.reference_2022(damping="eq6", drag="eq7")
-    assert config_key(cfg) == "9fe9de49ac3dcfbcf044f366df13cbfc59586af834f4201e0ed740778b220224"
+    assert config_key(cfg) == "5c8932b3818102af8b1eb62ae2253acddf3fa625f213a15c9282918bf663685d"
     assert canonical_json(cfg.to_dict()) == json.dumps(cfg.to_dict(), sort_keys=True,
                                                        separators=(",", ":"))
 
