@@ -75,6 +75,8 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     if method == "rosw-fixed":
         _warn_if_contact_rich(result, t_end)
     _warn_outside_data(result, km, data.ranges)
+    if config.models.damping in ("model", "coefficient"):
+        _warn_if_damper_negative(result)
     if config.models.damping == "model":
         _warn_if_outside_transform(result, km)
     if sol.message is not None:
@@ -124,6 +126,29 @@ def _warn_outside_data(result: SimulationResult, km, ranges: np.ndarray) -> None
                 f"{factor.unit}, first at element {int(element) + 1}, t = {t:.6g} s "
                 f"({int(count)} element samples); the model is extrapolated there"),
                 stacklevel=3)
+
+
+#: The lateral damper signals R (N·s/m) of every element and direction.
+_DAMPER = re.compile(r"damping_e\d+(_y)?")
+
+
+def _warn_if_damper_negative(result: SimulationResult) -> None:
+    """Warn where a damping model's R is negative or not finite: an energy source, so the
+    results are not physical (whatever the model's data say). A ζ above 100 % is not warned
+    of: an overdamped element is what a CFD campaign measures next to the wall, and a model
+    fed inputs outside its data is reported by the range check (:func:`_warn_outside_data`).
+    """
+    columns = [c for c in result.signals.columns if _DAMPER.fullmatch(c)]
+    r = result.signals[columns].to_numpy()
+    with np.errstate(invalid="ignore"):
+        bad = ~np.isfinite(r) | (r < 0.0)
+    if bad.any():
+        k, j = np.argwhere(bad)[0]
+        warnings.warn(ModelRangeWarning(
+            f"the damping model gives R = {r[k, j]:.4g} N·s/m in {columns[j]} at t = "
+            f"{result.t[k]:.6g} s ({int(bad.sum())} samples); a negative or non-finite damper "
+            "is an energy source, so these results are not physical (models.damping_floor "
+            "bounds R from below)"), stacklevel=3)
 
 
 def _warn_if_outside_transform(result: SimulationResult, km) -> None:

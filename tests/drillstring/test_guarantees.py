@@ -7,6 +7,7 @@ Each test is named after the guarantee it checks (docs/guarantees.md lists them)
 import json
 import math
 import os
+import re
 import socket
 import subprocess
 import sys
@@ -255,3 +256,30 @@ def test_a_sqrt_damping_model_with_negative_eta_is_warned_not_squared_silently()
         warnings.filterwarnings("error", message=".*range of its transform",
                                 category=ModelRangeWarning)
         simulate(in_range, t_end=0.02)
+
+
+def test_an_overdamped_element_inside_the_models_data_is_not_called_unphysical():
+    # ζ = 150 % at every input: over critical damping, but inside the model's factor box it is
+    # what its data say (the CFD measures overdamped units), not an extrapolation: simulated
+    # as it is (issue 21), and the only warnings are the range check's, where the string's
+    # signed d_min leaves 0-36.5 mm (Quirk 3) and the model is extrapolated
+    over = ResponseModel(factors=FACTORS, response="zeta", response_unit="%",
+                         terms=("Intercept",), coefficients_actual={"Intercept": 150.0})
+    cfg = presets.reference_2022(damping=over, drag=None, fluid="constant")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        simulate(cfg, t_end=0.02)
+    texts = [str(w.message) for w in caught if issubclass(w.category, ModelRangeWarning)]
+    assert not any("not physical" in t or "150" in t for t in texts)
+    assert all(re.search(r"is fed dmin = .* outside its data's range \[0, 36\.5\] mm, "
+                         r"first at element \d+, t = ", t) for t in texts)
+
+
+def test_a_negative_damper_is_called_an_energy_source():
+    # ζ = −5 %: R < 0 feeds energy into the lateral motion, whatever the model's data say
+    negative = ResponseModel(factors=FACTORS, response="zeta", response_unit="%",
+                             terms=("Intercept",), coefficients_actual={"Intercept": -5.0})
+    cfg = presets.reference_2022(damping=negative, drag=None, fluid="constant")
+    with pytest.warns(ModelRangeWarning, match=r"R = -2882 N·s/m in damping_e1 at t = 0 s "
+                      r"\(\d+ samples\); a negative or non-finite damper is an energy source"):
+        simulate(cfg, t_end=0.02)
