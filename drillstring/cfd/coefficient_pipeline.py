@@ -33,12 +33,14 @@ __all__ = ["responses", "fit_models", "run_all", "export", "RESPONSES_FILE"]
 RESPONSES_FILE = "sections.csv"
 #: Section gates (those of :func:`drillstring.cfd.quality.judge` that a single forced case
 #: can fail): flags of the force analysis that make a run suspect.
-SUSPECT_FLAGS = ("sideways", "not-periodic", "nonlinear")
+SUSPECT_FLAGS = ("sideways", "not-periodic")
 
 
 def _section_state(row) -> tuple[str, str]:
     from drillstring.cfd.quality import RESIDUAL_LIMIT
 
+    if row.state in ("pending", "running"):
+        return row.state, ""
     if row.state != "done" or not math.isfinite(row.c_v):
         return "failed", str(row.error or "no coefficients")
     reasons = [f for f in str(row.flags or "").split(";") if f.strip() in SUSPECT_FLAGS]
@@ -47,6 +49,45 @@ def _section_state(row) -> tuple[str, str]:
     if row.c_m < 0:
         reasons.append(f"negative-added-mass C_m = {row.c_m:.3g}")
     return ("suspect" if reasons else "done"), "; ".join(r.strip() for r in reasons)
+
+
+#: An extended run is accepted when the run half as long gave the same coefficients: damping
+#: and added mass each within 2 % (the pipe-unit rule, which measures the added mass against
+#: the whole moving mass, is looser).
+EXTENSION_RTOL = 0.02
+
+
+def _resolve_extensions(table: pd.DataFrame) -> pd.DataFrame:
+    """One trusted row per realisation: the longest run of a not-periodic run's extensions;
+    accepted when periodic, or when it equals the run half as long (:data:`EXTENSION_RTOL`).
+    The shorter runs of a chain become ``superseded``."""
+    from drillstring.cfd.geometry_campaign import hole_name
+
+    table = table.copy()
+    table["extension"] = table["extension"].fillna(0).astype(int) if "extension" in table \
+        else 0
+    key = ["unit", "hole", "part", "unit_dmin", "tau", "kappa", "rho", "v", "n"]
+    holes = table["hole"].map(hole_name)
+    for _, group in table.assign(hole=holes).groupby(key, sort=False):
+        if len(group) == 1:
+            continue
+        group = group.sort_values("extension")
+        finished = group[group["state"] == "done"]
+        if not len(finished):
+            continue
+        last, shorter = finished.index[-1], finished.index[:-1]
+        table.loc[group.index.difference([last]), "quality"] = "superseded"
+        if len(shorter) and "not-periodic" in table.loc[last, "reasons"]:
+            prev = shorter[-1]
+            same = all(abs(table.loc[last, c] - table.loc[prev, c])
+                       <= EXTENSION_RTOL * abs(table.loc[last, c])
+                       for c in ("damping", "added_mass"))
+            if same:
+                rest = [r for r in table.loc[last, "reasons"].split("; ")
+                        if r != "not-periodic"]
+                table.loc[last, "reasons"] = "; ".join(rest)
+                table.loc[last, "quality"] = "suspect" if rest else "done"
+    return table
 
 
 def responses(campaign: str | Path, *, write: bool = True) -> pd.DataFrame:
@@ -63,6 +104,7 @@ def responses(campaign: str | Path, *, write: bool = True) -> pd.DataFrame:
     states = [_section_state(r) for r in table.itertuples(index=False)]
     table["quality"] = [s for s, _ in states]
     table["reasons"] = [r for _, r in states]
+    table = _resolve_extensions(table)
     exact_cols = [exact(r.log_gap, r.eccentricity, r.log_stokes) if r.quality != "failed"
                   else (math.nan, math.nan) for r in table.itertuples(index=False)]
     table["c_m_newtonian"] = [c for c, _ in exact_cols]
@@ -121,6 +163,8 @@ def run_all(work: str | Path, *, jobs: int = 1, timeout_s: float | None = 3600.0
     work = Path(work)
     campaign = prepare(work / "campaign")
     summary = run_campaign(campaign, jobs=jobs, timeout_s=timeout_s, progress=progress)
+    while extend(campaign):          # not-periodic runs: twice, then four times the periods
+        summary = run_campaign(campaign, jobs=jobs, timeout_s=timeout_s, progress=progress)
     table = responses(campaign)
     default_table = Path(__file__).resolve().parents[2] / "datasets" / "coefficient_models" \
         / "newtonian_table.csv"
@@ -265,3 +309,13 @@ def readme(work: str | Path, fits: dict | None = None) -> str:
               "```", "(resumable: run it again after an interruption; it writes this folder.)",
               ""]
     return "\n".join(lines)
+
+
+def extend(campaign: str | Path) -> int:
+    """Append the extension runs the finished not-periodic runs need; returns how many."""
+    from drillstring.cfd.geometry_campaign import extensions, write_campaign
+
+    rows = extensions(responses(campaign, write=False))
+    if len(rows):
+        write_campaign(rows, campaign)
+    return len(rows)

@@ -219,6 +219,41 @@ def newtonian_checks(combos: tuple = TRAINING, viscosities: tuple = (0.02, 0.5))
     return pd.DataFrame(rows)
 
 
+def base_periods(row) -> float:
+    """Periods of a campaign run: 3, or 6 with a yield stress or an axial flow."""
+    return SLOW_START_PERIODS if row.tau > 0 or row.v > 0 else CAMPAIGN_NUMERICS.periods
+
+
+def run_periods(row) -> float:
+    """Periods of a run: its base periods times 2^extension (:func:`extensions`)."""
+    extension = getattr(row, "extension", 0)
+    extension = 0 if extension is None or not math.isfinite(extension) else int(extension)
+    return base_periods(row) * 2 ** extension
+
+
+def extensions(table: pd.DataFrame, *, max_extensions: int = 2) -> pd.DataFrame:
+    """New runs for the finished runs whose force is not periodic yet: the same section run
+    over twice the periods (the fit always takes the last two), at most ``max_extensions``
+    times — the pipe-unit runs' rule (:mod:`drillstring.cfd.resonance`). ``table`` is the
+    campaign's responses (:func:`drillstring.cfd.coefficient_pipeline.responses`); a run
+    whose extension exists already is skipped."""
+    key = ["unit", "hole", "part", "unit_dmin", "tau", "kappa", "rho", "v", "n"]
+    ext = table["extension"].fillna(0).astype(int) if "extension" in table else \
+        pd.Series(0, index=table.index)
+    have = {tuple(r) for r in table.assign(extension=ext)[key + ["extension"]].itertuples(
+        index=False)}
+    rows = []
+    for i, r in table.iterrows():
+        flags = str(r.get("flags") or "")
+        if r["state"] != "done" or "not-periodic" not in flags or ext[i] >= max_extensions:
+            continue
+        nxt = (*(r[k] for k in key), ext[i] + 1)
+        if nxt not in have:
+            rows.append({**{c: r[c] for c in EXTENSION_COLUMNS if c in r},
+                         "extension": ext[i] + 1})
+    return pd.DataFrame(rows)
+
+
 def _case(row, run_id: str):
     from drillstring.cfd.case import CaseSpec
     from drillstring.cfd.resonance import UnitSpec
@@ -226,10 +261,9 @@ def _case(row, run_id: str):
     unit = unit_model(row.unit, row.hole)
     spec = UnitSpec(run_id, row.unit_dmin, row.tau, row.kappa, row.rho, row.v, unit=unit,
                     numerics=CAMPAIGN_NUMERICS, n=row.n)
-    slow = row.tau > 0 or row.v > 0
     numerics = Numerics(**{**asdict(CAMPAIGN_NUMERICS), "frequency_hz": float(row.frequency),
                            "amplitude_m": float(row.amplitude), "min_gap_mm": 0.1,
-                           "periods": SLOW_START_PERIODS if slow else CAMPAIGN_NUMERICS.periods})
+                           "periods": run_periods(row)})
     return CaseSpec(run_id, spec.local_gap_m(row.part), row.tau, row.kappa, row.rho, row.v,
                     section=spec.section(row.part), method="forced", numerics=numerics, n=row.n)
 
@@ -246,7 +280,8 @@ def write_campaign(rows: pd.DataFrame, out: str | Path, *, force: bool = False) 
     from rsm.fileio import write_text_atomic
 
     out = Path(out)
-    key = ["unit", "hole", "part", "unit_dmin", "tau", "kappa", "rho", "v", "n", "role"]
+    key = ["unit", "hole", "part", "unit_dmin", "tau", "kappa", "rho", "v", "n", "role",
+           "extension"]
     old = pd.DataFrame()
     if (out / RUNS_FILE).is_file():
         old = RunSheet.read(out / RUNS_FILE).frame
@@ -255,7 +290,10 @@ def write_campaign(rows: pd.DataFrame, out: str | Path, *, force: bool = False) 
         raise SimulationError(f"{out} exists and is not a geometry campaign; choose another "
                               "folder or pass force")
     new = rows.copy()
+    new["hole"] = [hole_name(h) for h in new["hole"]]
+    new["extension"] = new["extension"].fillna(0).astype(int) if "extension" in new else 0
     if len(old):
+        old["extension"] = old["extension"].fillna(0).astype(int) if "extension" in old else 0
         merged = new.merge(old[key], on=key, how="left", indicator=True)
         new = new[(merged["_merge"] == "left_only").to_numpy()]
     start = len(old)
@@ -282,6 +320,11 @@ def write_campaign(rows: pd.DataFrame, out: str | Path, *, force: bool = False) 
     return out
 
 
+#: The columns of a run that its extension copies (the realisation and its groups).
+EXTENSION_COLUMNS = ("unit", "hole", "part", "dmin", "unit_dmin", "a", "b", "e", "frequency",
+                     "amplitude", "tau", "kappa", "rho", "v", "n", "radius_ratio",
+                     "eccentricity", "stokes", "plastic", "shear_rate", "viscosity",
+                     "log_gap", "log_stokes", "role")
 #: Files of a geometry campaign's folder written by :func:`prepare`.
 CANDIDATES_FILE = "candidates.csv"
 
