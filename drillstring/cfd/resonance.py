@@ -34,6 +34,11 @@ shape times that peak (∫φ³/∫φ² over the body), both at most :data:`AMPLI
 of their local gap. A linear fluid does not care; a yield-stress fluid and a narrow gap do
 (drillstring/docs/cfd.md, "Amplitude").
 
+A sub-case whose force is not yet periodic over the fitted window (the start-up transient
+of a yield-stress fluid or of an axial flow outlasting the first period) is run again over
+twice, then four times the periods (``it<i>-<part>-x2``, ``-x4``), the fit always over the
+last two periods; one still not periodic then is flagged (quality gate ``not-periodic``).
+
 Resuming. Each sub-case counts as done only by its status file; a rerun of
 :func:`run_unit` reuses every finished sub-case whose case.json still matches what the
 iteration asks for, so a killed run continues where it stopped.
@@ -65,6 +70,10 @@ RESONANCE_RTOL = 0.005
 #: The second iteration is at least this far (relative) from the first, for the slope.
 MIN_SLOPE_STEP = 0.01
 MAX_ITERATIONS = 4
+#: A sub-case whose force is not periodic yet is rerun over 2, then 4 times the periods.
+MAX_EXTENSIONS = 2
+#: ... and accepted when the longer run's damping and added mass agree within this fraction.
+EXTENSION_RTOL = 0.02
 #: Forced amplitude at most this fraction of the part's local wall gap (the mesh moves with it).
 AMPLITUDE_GAP_FRACTION = 0.4
 UNIT_FILE = "unit.json"
@@ -157,13 +166,36 @@ class UnitSpec:
                        mass_per_length_kg_m=mass, stiffness_per_length_n_m2=k,
                        bore_radius_m=p.inner_radius_m)
 
-    def case(self, part: str, iteration: int, frequency_hz: float, amplitude_m: float) -> CaseSpec:
-        """The forced case of ``part`` in ``iteration`` at ``frequency_hz``, ``amplitude_m``."""
+    def case(self, part: str, iteration: int, frequency_hz: float, amplitude_m: float,
+             extension: int = 0) -> CaseSpec:
+        """The forced case of ``part`` in ``iteration`` at ``frequency_hz``, ``amplitude_m``;
+        ``extension`` k > 0 runs 2^k times the periods (case ``it<i>-<part>-x<2^k>``)."""
+        factor = 2 ** extension
         numerics = replace(self.numerics, frequency_hz=float(frequency_hz),
-                           amplitude_m=float(amplitude_m), min_gap_mm=0.1)
-        return CaseSpec(f"it{iteration}-{part}", self.local_gap_m(part), self.tau_pa,
+                           amplitude_m=float(amplitude_m), min_gap_mm=0.1,
+                           periods=self.numerics.periods * factor)
+        name = f"it{iteration}-{part}" + (f"-x{factor}" if extension else "")
+        return CaseSpec(name, self.local_gap_m(part), self.tau_pa,
                         self.kappa_pa_sn, self.rho_kg_m3, self.v_m_s,
                         section=self.section(part), method="forced", numerics=numerics, n=self.n)
+
+    @classmethod
+    def from_record(cls, record: dict) -> UnitSpec:
+        """The spec a ``unit.json`` records (:meth:`record`)."""
+        from drillstring.cfd.unit import Part
+
+        try:
+            f, u = record["factors"], record["unit"]
+            unit = PipeUnitModel(body=Part(**u["body"]), joint=Part(**u["joint"]),
+                                 mass_kg=u["mass_kg"], youngs_modulus_pa=u["youngs_modulus_pa"],
+                                 wellbore_radius_m=u["wellbore_radius_m"])
+            return cls(record["run_id"], f["d_min_mm"], f["tau_pa"], f["kappa_pa_sn"],
+                       f["rho_kg_m3"], f["v_m_s"], unit=unit,
+                       numerics=Numerics(**record["numerics"]), n=f["n"],
+                       amplitude_scale=record.get("amplitude_scale", 1.0))
+        except (KeyError, TypeError) as exc:
+            raise SimulationError(f"unit record of run {record.get('run_id', '?')}: {exc!r} "
+                                  "missing or invalid; rewrite it (drillrsm cfd cases)") from None
 
     def record(self) -> dict:
         return {"run_id": self.run_id,
@@ -200,9 +232,27 @@ def amplitudes(spec: UnitSpec, harmonic: UnitHarmonic) -> dict[str, float]:
                    AMPLITUDE_GAP_FRACTION * spec.local_gap_m(p)) for p in PARTS}
 
 
+#: Numbers of a finished sub-case's record that agree within this relative tolerance are the
+#: same setting (the iteration recomputes frequencies and amplitudes from measured values; a
+#: rebuilt interpreter, a BLAS, a solver tolerance or a constant rounded differently moves them
+#: in the 6th to 8th digit).
+RECORD_RTOL = 1e-5
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, float | int) and isinstance(b, float | int) and not isinstance(a, bool):
+        return math.isclose(a, b, rel_tol=RECORD_RTOL, abs_tol=1e-12)
+    return a == b
+
+
 def _matches(folder: Path, case: CaseSpec) -> bool:
+    """Whether the finished sub-case in ``folder`` ran what ``case`` asks for."""
     try:
-        return read_record(folder) == json.loads(json.dumps(case.record()))
+        return _same(read_record(folder), json.loads(json.dumps(case.record())))
     except SimulationError:
         return False
 
@@ -244,50 +294,103 @@ def _measure(spec: UnitSpec, done: list[dict]):
     return fluid, spec.unit.harmonic(fluid, spec.rho_kg_m3)
 
 
-def _analyse(folder: Path, iteration: int, frequency: float, amp: dict[str, float]) -> dict:
+def _same_coefficients(a, b, section: Section, rho: float) -> bool:
+    """Two runs' coefficients agree within 2 % (damping of the damping, added mass of the
+    section's whole moving mass: an added mass small beside the structure moves f_n little)."""
+    moving = section.moving_mass_per_length(rho) + abs(b.added_mass)
+    return (abs(a.damping - b.damping) <= EXTENSION_RTOL * abs(b.damping)
+            and abs(a.added_mass - b.added_mass) <= EXTENSION_RTOL * moving)
+
+
+def _run_part(folder: Path, spec: UnitSpec, part: str, iteration: int, frequency: float,
+              amplitude: float, run_case: Callable, timeout_s: float | None) -> dict:
+    """Run (or reuse) the part's case of this iteration and analyse its last two periods.
+
+    A force that is not yet periodic (the start-up transient of a yield-stress fluid, or of
+    an axial flow, outlasts the first period) is run again over twice, then four times the
+    periods (:data:`MAX_EXTENSIONS`); the fit always takes the last two. It is accepted when
+    its two halves agree (``forced``'s periodicity test) or when the run twice as long gives
+    the same coefficients (:func:`_same_coefficients`).
+    """
     from drillstring.cfd.forced import analyze_forced_case
     from drillstring.cfd.runner import read_status
 
-    out = {"iteration": iteration, "frequency_hz": frequency, "parts": {}, "wall_s": 0.0}
-    for p in PARTS:
-        case = folder / f"it{iteration}-{p}"
-        status = read_status(case) or {}
-        out["wall_s"] += float(status.get("wall_time_s") or 0.0)
+    wall, previous = 0.0, None
+    for extension in range(MAX_EXTENSIONS + 1):
+        case = spec.case(part, iteration, frequency, amplitude, extension)
+        sub = folder / case.run_id
+        status = read_status(sub) if sub.exists() else None
+        if not (status and status.get("state") == "done" and _matches(sub, case)):
+            write_case(case, sub, force=True)
+            run_case(sub, timeout_s=timeout_s)
+            status = read_status(sub) or {}
+        wall += float(status.get("wall_time_s") or 0.0)
         if status.get("state") != "done":
-            raise SimulationError(f"{case.name}: {status.get('reason') or 'not run'}")
-        res = analyze_forced_case(case)
-        out["parts"][p] = {"amplitude_m": amp[p], "added_mass": res.added_mass,
-                           "damping": res.damping, "c_m": res.c_m, "c_v": res.c_v,
-                           "residual": res.residual,
-                           "lift_ratio": res.lift_ratio,
-                           "flags": [f for f in res.flags if f != "off-resonance"]}
-    return out
+            raise SimulationError(f"{case.run_id}: {status.get('reason') or 'not run'}")
+        res = analyze_forced_case(sub, transient_periods=case.numerics.periods - 2.0)
+        if "not-periodic" not in res.flags:
+            break
+        if previous is not None and _same_coefficients(previous, res, case.section,
+                                                       spec.rho_kg_m3):
+            res.flags.remove("not-periodic")   # twice as long, the same answer: converged
+            break
+        previous = res
+    return {"case": case.run_id, "amplitude_m": amplitude, "added_mass": res.added_mass,
+            "damping": res.damping, "c_m": res.c_m, "c_v": res.c_v, "residual": res.residual,
+            "lift_ratio": res.lift_ratio, "wall_s": wall,
+            "flags": [f for f in res.flags if f != "off-resonance"]}
 
 
-def run_unit(folder: str | os.PathLike, spec: UnitSpec, *,
+def write_unit(spec: UnitSpec, folder: str | os.PathLike, *, force: bool = False) -> Path:
+    """Write the unit run's folder with its ``unit.json`` (the spec; no result yet)."""
+    from rsm.fileio import write_text_atomic
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(folder / UNIT_FILE, json.dumps(spec.record(), indent=2) + "\n",
+                      force=force)
+    return folder
+
+
+def run_unit(folder: str | os.PathLike, spec: UnitSpec | None = None, *,
              run_case: Callable | None = None, timeout_s: float | None = None) -> UnitResult:
-    """Run (or resume) the unit's iteration in ``folder``; write and return its result."""
-    from drillstring.cfd.runner import read_status
+    """Run (or resume) the unit's iteration in ``folder``; write and return its result.
+
+    ``spec`` defaults to the one the folder's ``unit.json`` records (:func:`write_unit`).
+    The result goes to ``unit.json`` and the outcome to ``drillrsm-status.json`` (done or
+    failed, the reason, the solver time of all sub-cases), as for a single case, so a
+    campaign tracks unit runs like cases.
+    """
+    from datetime import UTC, datetime
+
+    from drillstring.cfd.runner import STATUS_FILE, read_status
     from drillstring.cfd.runner import run_case as default_run
+    from drillstring.locking import this_process
     from rsm.fileio import write_text_atomic
 
     run_case = run_case or default_run
     folder = Path(folder)
+    if spec is None:
+        record = read_unit(folder)
+        if not record:
+            raise SimulationError(f"{folder / UNIT_FILE}: missing; write the unit run first "
+                                  "(drillstring.cfd.resonance.write_unit)")
+        spec = UnitSpec.from_record(record)
     folder.mkdir(parents=True, exist_ok=True)
+    started = datetime.now(UTC).isoformat(timespec="seconds")
+    write_text_atomic(folder / STATUS_FILE, json.dumps(
+        {"state": "running", "started_utc": started, "process": this_process()}, indent=2)
+        + "\n", force=True)
     result = UnitResult(state="failed")
     done: list[dict] = []
     start = potential_flow(spec)
     frequency, amp = start.f_n, amplitudes(spec, start)
     try:
         for iteration in range(1, MAX_ITERATIONS + 1):
-            for p in PARTS:
-                case = spec.case(p, iteration, frequency, amp[p])
-                sub = folder / case.run_id
-                status = read_status(sub) if sub.exists() else None
-                if not (status and status.get("state") == "done" and _matches(sub, case)):
-                    write_case(case, sub, force=True)
-                    run_case(sub, timeout_s=timeout_s)
-            done.append(_analyse(folder, iteration, frequency, amp))
+            parts = {p: _run_part(folder, spec, p, iteration, frequency, amp[p], run_case,
+                                  timeout_s) for p in PARTS}
+            done.append({"iteration": iteration, "frequency_hz": frequency, "parts": parts,
+                         "wall_s": sum(x["wall_s"] for x in parts.values())})
             result.wall_s = sum(it["wall_s"] for it in done)
             _, harmonic = _measure(spec, done[-2:])
             new_amp = amplitudes(spec, harmonic)
@@ -301,20 +404,53 @@ def run_unit(folder: str | os.PathLike, spec: UnitSpec, *,
             frequency, amp = frequency * (1 + step), new_amp
         else:
             result.flags.append("not-at-resonance")
+        if _slope_partner(done, done[-1]) is None:
+            # the resonance point's amplitude differs from every other point's (an amplitude-
+            # dependent fluid): one more at the same amplitude, 1 % lower, for the slope in ω
+            iteration = len(done) + 1
+            frequency = done[-1]["frequency_hz"] * (1 - MIN_SLOPE_STEP)
+            last_amp = {p: done[-1]["parts"][p]["amplitude_m"] for p in PARTS}
+            parts = {p: _run_part(folder, spec, p, iteration, frequency, last_amp[p], run_case,
+                                  timeout_s) for p in PARTS}
+            done.append({"iteration": iteration, "frequency_hz": frequency, "parts": parts,
+                         "wall_s": sum(x["wall_s"] for x in parts.values()), "slope": True})
+            result.wall_s = sum(it["wall_s"] for it in done)
         result = _finish(spec, done, result)
     except (SimulationError, RsmError) as exc:   # one bad run: its record says why
         result.state, result.error = "failed", str(exc)
         result.iterations = done
+    except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+        result.state, result.error = "failed", f"analysis failed: {type(exc).__name__}: {exc}"
+        result.iterations = done
     record = {**spec.record(), "result": result.as_dict()}
     write_text_atomic(folder / UNIT_FILE, json.dumps(record, indent=2, default=float) + "\n",
                       force=True)
+    versions = sorted({str((read_status(sub) or {}).get("openfoam_version"))
+                       for sub in folder.glob("it*-*") if (sub / STATUS_FILE).is_file()})
+    outcome = {"state": result.state, "reason": result.error or None,
+               "wall_time_s": round(result.wall_s, 3),
+               "openfoam_version": ", ".join(v for v in versions if v != "None") or "unknown",
+               "n_cells": None, "end_time_s": None, "log_tail": "", "started_utc": started,
+               "sub_cases": sorted(sub.name for sub in folder.glob("it*-*"))}
+    write_text_atomic(folder / STATUS_FILE, json.dumps(outcome, indent=2) + "\n", force=True)
     return result
 
 
+def _slope_partner(done: list[dict], point: dict) -> dict | None:
+    """The other iteration nearest in frequency whose amplitudes are those of ``point``
+    (within 2 %): the pair whose difference is the fluid's frequency dependence alone."""
+    same = [it for it in done if it is not point and all(
+        abs(it["parts"][p]["amplitude_m"] / point["parts"][p]["amplitude_m"] - 1) <= 0.02
+        for p in PARTS)]
+    return min(same, key=lambda it: abs(it["frequency_hz"] - point["frequency_hz"]),
+               default=None)
+
+
 def _finish(spec: UnitSpec, done: list[dict], result: UnitResult) -> UnitResult:
-    """The unit's readings from the two iterations nearest its f_n."""
-    _, harmonic = _measure(spec, done)
-    nearest = sorted(done, key=lambda it: abs(it["frequency_hz"] / harmonic.f_n - 1))[:2]
+    """The unit's readings from the iteration at its f_n and its same-amplitude partner."""
+    resonant = [it for it in done if not it.get("slope")][-1]
+    partner = _slope_partner(done, resonant)
+    nearest = [resonant] + ([partner] if partner is not None else [])
     fluid, harmonic = _measure(spec, nearest)
     root = spec.unit.decay_root(fluid, spec.rho_kg_m3)
     last = nearest[0]
@@ -348,3 +484,43 @@ def read_unit(folder: str | os.PathLike) -> dict:
         return json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return {}
+
+
+def reanalyse(folder: str | os.PathLike) -> dict:
+    """A finished unit run's result recomputed from its sub-cases' force histories.
+
+    Every iteration's parts are analysed again (:func:`drillstring.cfd.forced.analyze_forced_case`,
+    the last two periods) and the unit's readings formed as :func:`run_unit` forms them, so
+    the responses follow the current analysis, not the one the run happened to use. Returns
+    the ``unit.json`` result as a dict (``{}`` when the run has not ended; a failed run's
+    record as it is).
+    """
+    from drillstring.cfd.forced import analyze_forced_case
+
+    folder = Path(folder)
+    record = read_unit(folder)
+    result = record.get("result")
+    if not result or result.get("state") != "done":
+        return result or {}
+    spec = UnitSpec.from_record(record)
+    done = []
+    try:
+        for it in result["iterations"]:
+            parts = {}
+            for p, old in it["parts"].items():
+                case = folder / old["case"]
+                periods = read_record(case)["numerics"]["periods"]
+                res = analyze_forced_case(case, transient_periods=periods - 2.0)
+                flags = [f for f in res.flags if f != "off-resonance"]
+                if "not-periodic" in flags and "not-periodic" not in old["flags"]:
+                    flags.remove("not-periodic")   # accepted: the longer run agreed (_run_part)
+                parts[p] = {**old, "added_mass": res.added_mass, "damping": res.damping,
+                            "c_m": res.c_m, "c_v": res.c_v, "residual": res.residual,
+                            "lift_ratio": res.lift_ratio, "flags": flags}
+            done.append({**it, "parts": parts})
+        fresh = UnitResult(state="failed", wall_s=float(result.get("wall_s") or 0.0),
+                           flags=[f for f in result.get("flags", ()) if f == "not-at-resonance"])
+        return _finish(spec, done, fresh).as_dict()
+    except (SimulationError, RsmError, ArithmeticError, ValueError,
+            np.linalg.LinAlgError) as exc:
+        return {**result, "state": "failed", "error": f"re-analysis failed: {exc}"}

@@ -39,6 +39,8 @@ from rsm.optimization.result import OptimizationResult
 
 #: Two solutions whose coded settings differ by less than this (max-norm) are the same.
 DISTINCT = 0.02
+#: Coded distance below which a solution is put on the bound it stopped next to.
+SNAP = 1e-9
 #: Largest number of starts accepted (each is a few hundred model evaluations).
 MAX_STARTS = 1000
 #: Random points screened per start; the local searches start from the best distinct ones.
@@ -251,7 +253,8 @@ def optimize(
     starts, seed:
         Number of local searches and the seed of the random screen they start from
         (``SCREEN × starts`` points; the best distinct ones, with the centre, are the
-        starts). The same seed gives the same solutions.
+        starts). The same seed gives the same solutions; None draws one, which the result
+        records (``result.seed``) and prints.
     n_solutions:
         Largest number of distinct solutions returned, best first.
     """
@@ -307,6 +310,8 @@ def optimize(
         raise RsmError(f"the held factor values lie outside the sphere of radius {r:g}")
     if not isinstance(starts, int) or not 1 <= starts <= MAX_STARTS:
         raise RsmError(f"starts must be a whole number 1 … {MAX_STARTS}, not {starts!r}")
+    if seed is None:  # drawn, then stored and printed, so the solutions can be repeated
+        seed = int(np.random.SeedSequence().entropy % (2**32))
     rng = np.random.default_rng(seed)
     bounds = None if r is not None else list(zip(low[problem.free], high[problem.free],
                                                  strict=True))
@@ -329,6 +334,9 @@ def _local(problem: Problem, z0: np.ndarray, bounds) -> np.ndarray:
 def _ranked(problem: Problem, found: np.ndarray, n_solutions: int, region, seed,
             starts: int) -> OptimizationResult:
     coded = problem.full(found)
+    # a search stopping 1e-12 inside a bound means the bound (v = 1.004e-12 m/s is v = 0)
+    for bound in (problem.low, problem.high):
+        coded = np.where(np.abs(coded - bound) < SNAP, bound, coded)
     preds, d, D = problem.evaluate(coded)
     order = np.lexsort((np.arange(len(D)), -np.round(D, 12)))
     keep: list[int] = []

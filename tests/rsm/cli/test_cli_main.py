@@ -28,7 +28,8 @@ def test_no_command_prints_help_and_fails(capsys):
     assert "COMMAND" in capsys.readouterr().out
 
 
-HEAVY = ("pandas", "scipy", "numba", "matplotlib", "sympy", "dask", "distributed", "pyarrow")
+HEAVY = ("numpy", "pandas", "scipy", "numba", "matplotlib", "sympy", "dask", "distributed",
+         "pyarrow")
 
 
 @pytest.mark.parametrize("argv", [["--version"], ["--help"], ["fit", "--help"],
@@ -43,6 +44,14 @@ def test_version_and_help_do_not_import_the_heavy_stack(argv):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip().splitlines()[-1] == "[]"
+
+
+def test_version_loads_no_plugin_and_no_numpy():
+    code = ("import sys\nfrom rsm.cli.main import main\nmain(['--version'])\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('numpy', 'drillstring')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.splitlines()
+    assert out[0].startswith("drillrsm ") and out[-1] == "[]"
 
 
 def test_lazy_rsm_keeps_fit_the_function_after_its_subpackage_is_imported():
