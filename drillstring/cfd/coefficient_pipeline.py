@@ -158,7 +158,11 @@ def run_all(work: str | Path, *, jobs: int = 1, timeout_s: float | None = 3600.0
     from drillstring.cfd.coefficients import CoefficientModel
     from drillstring.cfd.execute import run_campaign
     from drillstring.cfd.geometry_campaign import prepare
-    from drillstring.cfd.modifying_factor import modifying_factor, modifying_factor_figure
+    from drillstring.cfd.modifying_factor import (
+        model_uncertainty,
+        modifying_factor,
+        modifying_factor_figure,
+    )
 
     work = Path(work)
     campaign = prepare(work / "campaign")
@@ -177,7 +181,8 @@ def run_all(work: str | Path, *, jobs: int = 1, timeout_s: float | None = 3600.0
         out["heldout"] = held.compare(work / "heldout", model)
     factor = modifying_factor(model)
     factor.to_csv(work / "modifying-factor.csv", index=False)
-    modifying_factor_figure(factor, work / "modifying-factor.png")
+    error = model_uncertainty(out["heldout"]) if heldout else math.nan
+    modifying_factor_figure(factor, work / "modifying-factor.png", model_error=error)
     out["modifying_factor"] = factor
     return out
 

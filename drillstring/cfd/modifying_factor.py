@@ -27,7 +27,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["SIZES", "fluid_sample", "modifying_factor", "modifying_factor_figure"]
+__all__ = ["SIZES", "fluid_sample", "model_uncertainty", "modifying_factor",
+           "modifying_factor_figure"]
 
 #: (label, catalogue unit, hole) per pipe size, the 3½ in first (the paper's, the reference).
 SIZES = (("3½", "3.5in-13.30-NC38", "7.875"), ("2⅞", "2.875in-10.40-NC31", "6"),
@@ -44,6 +45,17 @@ def fluid_sample(n: int = 24, seed: int = 6) -> pd.DataFrame:
     return pd.DataFrame({"tau": 10 * u[:, 0], "kappa": np.exp(np.log(0.01) + u[:, 1]
                                                               * np.log(200.0)),
                          "rho": 800 + 700 * u[:, 2], "v": 1.5 * u[:, 3], "position": u[:, 4]})
+
+
+def model_uncertainty(comparison: pd.DataFrame) -> float:
+    """The factor's relative uncertainty from the held-out comparison
+    (:func:`drillstring.cfd.heldout.compare`): a factor is the ratio of two predicted ζ, each
+    off by the held-out ζ error, so √2 times the rms of ``err_zeta`` over the judged runs
+    (done or suspect); NaN when no held-out unit has been judged."""
+    judged = comparison.loc[comparison["state"].isin(["done", "suspect"]), "err_zeta"]
+    e = judged.to_numpy(dtype=float)
+    e = e[np.isfinite(e)]
+    return math.sqrt(2.0 * float(np.mean(e ** 2))) if len(e) else math.nan
 
 
 def modifying_factor(model, sample: pd.DataFrame | None = None, *,

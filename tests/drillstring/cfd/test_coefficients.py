@@ -132,3 +132,15 @@ def test_a_collar_unit_is_uniform():
     u = unit_model("DC-6.5x2.25-NC46", "8.5")
     assert u.joint.outer_radius_m == u.body.outer_radius_m == pytest.approx(0.08255)
     assert np.isclose(u.mass_kg, 1378.6, atol=0.1)
+
+
+def test_the_factor_uncertainty_is_root_two_times_the_held_out_rms_error():
+    import pandas as pd
+
+    from drillstring.cfd.modifying_factor import model_uncertainty
+
+    comp = pd.DataFrame({"state": ["done", "suspect", "failed", "pending", "done"],
+                         "err_zeta": [0.03, -0.04, 0.9, np.nan, np.nan]})
+    # rms of 3 % and -4 % is sqrt(12.5) % ; the failed and unjudged runs do not count
+    assert model_uncertainty(comp) == pytest.approx(np.sqrt(2 * 12.5e-4))
+    assert np.isnan(model_uncertainty(comp.iloc[2:4]))
