@@ -27,6 +27,7 @@ from drillstring.kernel.rosw import signals_at
 from drillstring.layout import CONTACT_TOTAL_NAMES, R_COUNT
 from drillstring.result import SimulationResult
 from rsm.limits import check_size
+from rsm.progress import status_line
 
 #: Wall-contact onsets per simulated second (after the first second) above which a run of the
 #: fast scheme warns (:class:`~drillstring.errors.AccuracyWarning`). Over 30 s, metrics
@@ -56,7 +57,11 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     """
     t_end = float(config.t_end if t_end is None else t_end)
     rate = float(config.output_rate if output_rate is None else output_rate)
-    km = build_model(config, t_end)
+    # a first run after installing compiles the kernel (numba, cached beside the sources):
+    # a minute or more in which only these status lines move
+    with status_line("simulate: building the model (a first run compiles the kernel)",
+                     on=progress):
+        km = build_model(config, t_end)
     _check_output_size(km, t_end, rate)
     sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
                     progress=progress, y0=y0, h=h)
@@ -76,7 +81,9 @@ def result_of(config, km, sol, t_end: float, rtol: float, method: str) -> Simula
     # else from the samples
     sampled = sol.contacts is None
     data = km.data(n_out=sol.t.size if sampled else 0, signals=True)
-    signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
+    with status_line("simulate: computing the signals (a first run compiles them)",
+                     on=progress):
+        signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
     signals = pd.DataFrame(sig, columns=list(km.signal_names), copy=False)
     signals[list(CONTACT_TOTAL_NAMES)] = data.contacts if sampled else sol.contacts
     result = SimulationResult(
@@ -86,6 +93,8 @@ def result_of(config, km, sol, t_end: float, rtol: float, method: str) -> Simula
     if method == "rosw-fixed":
         _warn_if_contact_rich(result, t_end)
     _warn_outside_data(result, km, data.ranges)
+    if config.models.damping in ("model", "coefficient"):
+        _warn_if_damper_negative(result)
     if config.models.damping == "model":
         _warn_if_outside_transform(result, km)
     if sol.message is not None:
@@ -135,6 +144,29 @@ def _warn_outside_data(result: SimulationResult, km, ranges: np.ndarray) -> None
                 f"{factor.unit}, first at element {int(element) + 1}, t = {t:.6g} s "
                 f"({int(count)} element samples); the model is extrapolated there"),
                 stacklevel=4)
+
+
+#: The lateral damper signals R (N·s/m) of every element and direction.
+_DAMPER = re.compile(r"damping_e\d+(_y)?")
+
+
+def _warn_if_damper_negative(result: SimulationResult) -> None:
+    """Warn where a damping model's R is negative or not finite: an energy source, so the
+    results are not physical (whatever the model's data say). A ζ above 100 % is not warned
+    of: an overdamped element is what a CFD campaign measures next to the wall, and a model
+    fed inputs outside its data is reported by the range check (:func:`_warn_outside_data`).
+    """
+    columns = [c for c in result.signals.columns if _DAMPER.fullmatch(c)]
+    r = result.signals[columns].to_numpy()
+    with np.errstate(invalid="ignore"):
+        bad = ~np.isfinite(r) | (r < 0.0)
+    if bad.any():
+        k, j = np.argwhere(bad)[0]
+        warnings.warn(ModelRangeWarning(
+            f"the damping model gives R = {r[k, j]:.4g} N·s/m in {columns[j]} at t = "
+            f"{result.t[k]:.6g} s ({int(bad.sum())} samples); a negative or non-finite damper "
+            "is an energy source, so these results are not physical (models.damping_floor "
+            "bounds R from below)"), stacklevel=3)
 
 
 def _warn_if_outside_transform(result: SimulationResult, km) -> None:
