@@ -65,16 +65,18 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     _check_output_size(km, t_end, rate)
     sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
                     progress=progress, y0=y0, h=h)
-    return result_of(config, km, sol, t_end, rtol, method)
+    return result_of(config, km, sol, t_end, rtol, method, progress)
 
 
-def result_of(config, km, sol, t_end: float, rtol: float, method: str) -> SimulationResult:
+def result_of(config, km, sol, t_end: float, rtol: float, method: str,
+              progress: bool = False) -> SimulationResult:
     """The :class:`SimulationResult` of an integrator's :class:`~drillstring.integrate.Solution`.
 
     Signals from the states, the contact totals (the integrator's, else from the samples),
     the range and accuracy warnings, and a :class:`SimulationError` with the partial result
     if the run stopped early. :func:`simulate` ends with it; a peer integrator outside the
-    package (``bench/cvode_peer.py``) builds its result the same way.
+    package (``bench/cvode_peer.py``) builds its result the same way. ``progress`` shows a
+    status line while the signals are computed.
     """
     sig = np.zeros((sol.t.size, len(km.signal_names)))
     # contact totals per output interval: from the integrator's steps where it kept them,
@@ -166,7 +168,7 @@ def _warn_if_damper_negative(result: SimulationResult) -> None:
             f"the damping model gives R = {r[k, j]:.4g} N·s/m in {columns[j]} at t = "
             f"{result.t[k]:.6g} s ({int(bad.sum())} samples); a negative or non-finite damper "
             "is an energy source, so these results are not physical (models.damping_floor "
-            "bounds R from below)"), stacklevel=3)
+            "bounds R from below)"), stacklevel=4)
 
 
 def _warn_if_outside_transform(result: SimulationResult, km) -> None:
