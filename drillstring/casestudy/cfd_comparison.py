@@ -161,7 +161,9 @@ def findings(points: pd.DataFrame, regions: pd.DataFrame, effects: pd.DataFrame)
     ranked = effects.reindex(effects["difference_pp"].abs().sort_values(ascending=False).index)
     for row in ranked.itertuples(index=False):
         same = np.sign(row.cfd_effect_pp) == np.sign(row.eq6_effect_pp)
-        out.append(f"{LABELS[row.factor]} over {row.range}: Eq. 6 changes ζ by "
+        # the label carries the unit ("κ [Pa·sⁿ] over 0–2"); the table's range spells it in ASCII
+        span = row.range.rsplit(" ", 1)[0]
+        out.append(f"{LABELS[row.factor]} over {span}: Eq. 6 changes ζ by "
                    f"{row.eq6_effect_pp:+.2f} pp, the CFD model by {row.cfd_effect_pp:+.2f} pp "
                    f"({'same direction' if same else 'OPPOSITE direction'}; difference "
                    f"{row.difference_pp:+.2f} pp).")

@@ -68,7 +68,7 @@ def test_a_kappa_term_is_found_as_the_factor_that_differs():
     sentences = cc.findings(cc.point_table(design_responses(), model), cc.region_table(model),
                             cc.effect_table(model))
     kappa = next(x for x in sentences if x.startswith("κ [Pa·sⁿ]"))
-    assert kappa.startswith("κ [Pa·sⁿ] over 0–2 Pa*s^n: Eq. 6 changes ζ by")
+    assert kappa.startswith("κ [Pa·sⁿ] over 0–2: Eq. 6 changes ζ by")
     assert "difference +6.00 pp" in kappa
 
 
