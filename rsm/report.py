@@ -312,8 +312,11 @@ def html(result: FitResult, path: str | os.PathLike, title: str | None = None, f
         if optimization is not None else "",
     ]
     if len(result.steps):
+        # p-value selection leaves the criterion (AIC/BIC) empty, criterion selection the p
+        headers = {k: v for k, v in STEP_HEADERS.items()
+                   if k in ("action", "term") or result.steps[k].notna().any()}
         parts.append(section("Selection steps", table_html(
-            display_table(result.steps, STEP_HEADERS).rename_axis("Step"))))
+            display_table(result.steps, headers).rename_axis("Step"))))
     if result.aliased:
         aliased = pd.DataFrame({"Aliased with": {t: ", ".join(f"{c:+.4g} {k}" for k, c in combo)
                                                  for t, combo in result.aliased.items()}})

@@ -72,7 +72,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="replace an existing output file, discard its journal and redraw "
                    "existing plots (without it, all three are kept)")
     p.add_argument("-j", "--jobs", type=int, default=1,
-                   help="worker processes (default 1; 2 on a 2-core machine is fastest)")
+                   help="worker processes (default 1; each is a fresh interpreter, ~1 s of "
+                   "CPU to start, so more pay off for long traces only: for the 78 bundled "
+                   "traces -j 1 is the fastest)")
     add_progress(p)
     p.set_defaults(func=run)
 
