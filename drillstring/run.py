@@ -65,6 +65,19 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     _check_output_size(km, t_end, rate)
     sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
                     progress=progress, y0=y0, h=h)
+    return result_of(config, km, sol, t_end, rtol, method, progress)
+
+
+def result_of(config, km, sol, t_end: float, rtol: float, method: str,
+              progress: bool = False) -> SimulationResult:
+    """The :class:`SimulationResult` of an integrator's :class:`~drillstring.integrate.Solution`.
+
+    Signals from the states, the contact totals (the integrator's, else from the samples),
+    the range and accuracy warnings, and a :class:`SimulationError` with the partial result
+    if the run stopped early. :func:`simulate` ends with it; a peer integrator outside the
+    package (``bench/cvode_peer.py``) builds its result the same way. ``progress`` shows a
+    status line while the signals are computed.
+    """
     sig = np.zeros((sol.t.size, len(km.signal_names)))
     # contact totals per output interval: from the integrator's steps where it kept them,
     # else from the samples
@@ -132,7 +145,7 @@ def _warn_outside_data(result: SimulationResult, km, ranges: np.ndarray) -> None
                 f"{factor.unit}, outside its data's range [{factor.low:g}, {factor.high:g}] "
                 f"{factor.unit}, first at element {int(element) + 1}, t = {t:.6g} s "
                 f"({int(count)} element samples); the model is extrapolated there"),
-                stacklevel=3)
+                stacklevel=4)
 
 
 #: The lateral damper signals R (N·s/m) of every element and direction.
@@ -155,7 +168,7 @@ def _warn_if_damper_negative(result: SimulationResult) -> None:
             f"the damping model gives R = {r[k, j]:.4g} N·s/m in {columns[j]} at t = "
             f"{result.t[k]:.6g} s ({int(bad.sum())} samples); a negative or non-finite damper "
             "is an energy source, so these results are not physical (models.damping_floor "
-            "bounds R from below)"), stacklevel=3)
+            "bounds R from below)"), stacklevel=4)
 
 
 def _warn_if_outside_transform(result: SimulationResult, km) -> None:
@@ -192,7 +205,7 @@ def _warn_if_outside_transform(result: SimulationResult, km) -> None:
                 f"the damping model's polynomial leaves the range of its transform "
                 f"{model.transform.label(model.response)} ({need}) for the gap {column} at "
                 f"t = {result.t[k]:.6g} s ({count} samples); the back-transform turns that "
-                "into a ζ no data support"), stacklevel=3)
+                "into a ζ no data support"), stacklevel=4)
             return
 
 
@@ -207,4 +220,4 @@ def _warn_if_contact_rich(result: SimulationResult, t_end: float) -> None:
             f"simulated second after 1 s; it is validated within 2 % of the error-controlled "
             f"reference only for runs with few contacts (up to {FAST_CONTACT_RATE:g}/s; 10-21 % "
             "off at 4-11/s). Use method='rosw' (the default) for contact-rich runs, or a "
-            "smaller h."), stacklevel=3)
+            "smaller h."), stacklevel=4)
