@@ -76,6 +76,13 @@ class ClampedUnit:
         added = self.added_mass_coefficient * rho * math.pi * body.outer_radius_m**2
         return self.unit.mass_per_length_kg_m + inner + added
 
+    @property
+    def stiffness_per_length(self) -> float:
+        """Modal stiffness per length k' = (β₁L)⁴·EI/L⁴ of the first mode, N/m²: the
+        section spring of the uniform string with the unit's frequency, k' = μ_eff·ω²
+        (:mod:`drillstring.zeta_convention`'s uniform equivalent, joint left out)."""
+        return BETA1_L ** 4 * self.unit.bending_stiffness_n_m2 / self.unit.length_m ** 4
+
     def natural_frequency(self, rho: float, v: float) -> float:
         """First bending natural frequency in Hz at density ``rho`` (kg/m³), flow ``v`` (m/s)."""
         if rho < 0 or v < 0:

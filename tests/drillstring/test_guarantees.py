@@ -7,6 +7,7 @@ Each test is named after the guarantee it checks (docs/guarantees.md lists them)
 import json
 import math
 import os
+import re
 import socket
 import subprocess
 import sys
@@ -217,16 +218,21 @@ def test_a_huge_output_rate_is_refused_before_integrating(tmp_path, capsys):
     assert "memory limit" in capsys.readouterr().err
 
 
-def test_a_damping_model_output_beyond_the_fixed_zeta_range_is_warned_with_element_and_time():
-    # ζ = 1e4 % everywhere: a fixed zeta:1e4 is refused (0-100 %), so the model's must not pass
+def test_an_overdamped_model_runs_and_leaving_the_data_is_warned_with_element_time_factor():
+    # ζ = 1e4 % everywhere inside the model's box: an overdamped section, simulated as it is
+    # (issue 21: the CFD finds overdamped sections next to the wall), so no warning
     wild = ResponseModel(factors=FACTORS, response="zeta", response_unit="%",
                          terms=("Intercept",), coefficients_actual={"Intercept": 1e4})
-    with pytest.raises(SimulationError, match="0 <= value <= 100 %"):
-        presets.reference_2022(damping="zeta:1e4")
+    assert presets.reference_2022(damping="zeta:1e4").models.damping_value == 1e4
     cfg = presets.reference_2022(damping=wild, drag=None, fluid="constant")
-    with pytest.warns(ModelRangeWarning, match=r"ζ = 1e\+04 % of critical\) in damping_e1 at "
-                      r"t = 0 s"):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ModelRangeWarning)
         simulate(cfg, t_end=0.02)
+    # ρ = 1600 kg/m³ is outside the data (800-1500): the warning names element, time, factor
+    dense = apply_overrides(cfg, {"rho": 1600.0})
+    with pytest.warns(ModelRangeWarning, match=r"fed rho = 1600 kg/m\^3, outside its data's "
+                      r"range \[800, 1500\] kg/m\^3, first at element 1, t = 0 s"):
+        simulate(dense, t_end=0.02)
 
 
 def test_an_in_range_damping_model_gives_no_range_warning():
@@ -271,15 +277,19 @@ def test_a_sqrt_damping_model_with_negative_eta_is_warned_not_squared_silently()
     with pytest.warns(ModelRangeWarning, match=r"range of its transform sqrt\(zeta\) "
                       r"\(η >= 0\) for the gap dmin_e1 at t = 0 s"):
         simulate(cfg, t_end=0.02)
-    in_range = apply_overrides(cfg, {"tau": 5.0})  # η = 1: ζ = 1 %, no warning
+    in_range = apply_overrides(cfg, {"tau": 5.0})  # η = 1: ζ = 1 %, no transform warning
     with warnings.catch_warnings():
-        warnings.simplefilter("error", ModelRangeWarning)
+        # (the signed gap passes 36.5 mm, the box's top: that is the range check's warning)
+        warnings.filterwarnings("error", message=".*range of its transform",
+                                category=ModelRangeWarning)
         simulate(in_range, t_end=0.02)
 
 
 def test_an_overdamped_element_inside_the_models_data_is_not_called_unphysical():
     # ζ = 150 % at every input: over critical damping, but inside the model's factor box it is
-    # what its data say (the CFD measures overdamped units), not an extrapolation
+    # what its data say (the CFD measures overdamped units), not an extrapolation: simulated
+    # as it is (issue 21), and the only warnings are the range check's, where the string's
+    # signed d_min leaves 0-36.5 mm (Quirk 3) and the model is extrapolated
     over = ResponseModel(factors=FACTORS, response="zeta", response_unit="%",
                          terms=("Intercept",), coefficients_actual={"Intercept": 150.0})
     cfg = presets.reference_2022(damping=over, drag=None, fluid="constant")
@@ -287,8 +297,16 @@ def test_an_overdamped_element_inside_the_models_data_is_not_called_unphysical()
         warnings.simplefilter("always")
         simulate(cfg, t_end=0.02)
     texts = [str(w.message) for w in caught if issubclass(w.category, ModelRangeWarning)]
-    inside = [t for t in texts if "inside its factors' ranges" in t]
-    assert len(inside) == 1 and "ζ = 150 % of critical) in damping_e1 at t = 0 s" in inside[0]
-    assert "not physical" not in inside[0]
-    # where the string's signed d_min leaves 0-36.5 mm (Quirk 3) the model is extrapolated
-    assert all("an input outside its factors' ranges" in t for t in texts if t not in inside)
+    assert not any("not physical" in t or "150" in t for t in texts)
+    assert all(re.search(r"is fed dmin = .* outside its data's range \[0, 36\.5\] mm, "
+                         r"first at element \d+, t = ", t) for t in texts)
+
+
+def test_a_negative_damper_is_called_an_energy_source():
+    # ζ = −5 %: R < 0 feeds energy into the lateral motion, whatever the model's data say
+    negative = ResponseModel(factors=FACTORS, response="zeta", response_unit="%",
+                             terms=("Intercept",), coefficients_actual={"Intercept": -5.0})
+    cfg = presets.reference_2022(damping=negative, drag=None, fluid="constant")
+    with pytest.warns(ModelRangeWarning, match=r"R = -2882 N·s/m in damping_e1 at t = 0 s "
+                      r"\(\d+ samples\); a negative or non-finite damper is an energy source"):
+        simulate(cfg, t_end=0.02)
