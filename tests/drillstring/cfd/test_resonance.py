@@ -235,9 +235,8 @@ def test_a_unit_record_that_is_not_one_fails_its_run_with_the_reason_and_runs_no
     assert calls == [] and not list(run.glob("it*-*"))
 
 
-@pytest.mark.parametrize("name", ["../../victim", "/etc", "it1-body/../../run002", 7])
 def test_a_sub_case_a_unit_record_names_outside_its_folder_is_refused_by_collect_and_export(
-        tmp_path, name):
+        tmp_path):
     # issue 24: every path a campaign names stays inside it — a unit.json's result names its
     # sub-cases, which collect re-analyses and export ships
     import pandas as pd
@@ -251,14 +250,15 @@ def test_a_sub_case_a_unit_record_names_outside_its_folder_is_refused_by_collect
     out = cases.write_cases(sheet, tmp_path / "camp", method="unit", units=units)
     run = out / "cases" / "run001"
     run_unit(run, run_case=_theory_runner([]))
-    record = read_unit(run)
-    for it in record["result"]["iterations"]:
-        for part in it["parts"].values():
-            part["case"] = name
-    (run / "unit.json").write_text(json.dumps(record))
-    row = collect.collect(out, write=False).iloc[0]
-    assert row["state"] == "failed" and "sub-case" in str(row["error"])
-    with pytest.raises(SimulationError, match="sub-case"):
-        export.export(out, tmp_path / "shipped")
-    assert not (tmp_path / "shipped").exists()
-    assert [p.name for p in tmp_path.iterdir()] == ["camp"]
+    finished = read_unit(run)
+    for name in ["../../victim", "/etc", "it1-body/../../run002", 7]:
+        record = json.loads(json.dumps(finished))
+        for it in record["result"]["iterations"]:
+            for part in it["parts"].values():
+                part["case"] = name
+        (run / "unit.json").write_text(json.dumps(record))
+        row = collect.collect(out, write=False).iloc[0]
+        assert row["state"] == "failed" and "sub-case" in str(row["error"]), name
+        with pytest.raises(SimulationError, match="sub-case"):
+            export.export(out, tmp_path / "shipped")
+        assert [p.name for p in tmp_path.iterdir()] == ["camp"], name
