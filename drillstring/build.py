@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -119,7 +120,10 @@ def _fluid_model(source, units: str, role: str) -> tuple[tuple, object, object]:
     else is resolved once (:func:`drillstring.fluid.resolve_model`) into the arrays."""
     if isinstance(source, FluidLaw):
         exps, coefs, _ = fluid.no_model()
-        return (exps, coefs, source.parameters(role)), source.compiled(), None
+        # a law with a data box is range-checked like a model: its factors for the warning
+        boxed = SimpleNamespace(factors=source.factors(), response=source.response
+                                or source.name, law=True) if source.box else None
+        return (exps, coefs, source.parameters(role)), source.compiled(), boxed
     model = fluid.resolve_model(source)
     return fluid.model_arrays(model, units, role), None, model
 
@@ -272,6 +276,7 @@ def build_model(config: StringConfig, t_end: float) -> KernelModel:
     par[L.P_ZETA_CONVENTION] = choice_code("models", "zeta_convention", mo.zeta_convention)
     par[L.P_STRIP] = 1.0 if mo.strip_rotation else 0.0
     par[L.P_FLOW_INDEX] = config.fluid.flow_index
+    par[L.P_AMPLITUDE] = mo.coefficient_amplitude
     no_law = (fluid.no_model(), None, None)
     if mo.damping in ("model", "coefficient"):
         if mo.damping_model is None:

@@ -330,7 +330,10 @@ class FluidModels:
     damper per length then also damps the lateral rotation by R·L²/12, the strip
     integral over the element). ``coefficient_frequency``: the frequency (Hz) at which a
     coefficient model's C_v and Stokes number are taken; None: each element's unit wet
-    first-mode frequency (:mod:`drillstring.kernel.element`).
+    first-mode frequency (:mod:`drillstring.kernel.fluid_force`). ``coefficient_amplitude``:
+    the lateral oscillation amplitude (m) whose squeeze-flow shear rate sets the apparent
+    viscosity of the CFD coefficient models' groups (``log_stokes``, ``plastic``,
+    :mod:`drillstring.cfd.groups`; 0.5 mm, the paper's section study).
     ``drag_model``: None or a model (or law) of F_a (N per element).
     ``model_units``: ``"declared"`` converts every input to the unit the model declares;
     ``"metres"`` does too, except that the published Eq. 6 and Eq. 7 get d_min in m (the
@@ -366,6 +369,7 @@ class FluidModels:
     zeta_convention: str = "critical-shear"
     strip_rotation: bool = True
     coefficient_frequency: float | None = None
+    coefficient_amplitude: float = 5.0e-4
 
     def __post_init__(self) -> None:
         for name in ("damping", "dmin", "model_units", "zeta_convention"):
@@ -379,6 +383,8 @@ class FluidModels:
         if self.coefficient_frequency is not None:
             _check("models", self, "coefficient_frequency", "Hz", positive=True,
                    why="None for each element's unit wet frequency")
+        _check("models", self, "coefficient_amplitude", "m", positive=True,
+               why="the lateral amplitude of the coefficient models' shear rate")
         if self.drag_guard is not None:
             _check("models", self, "drag_guard", "N", positive=True,
                    why="cap on |F_a|; None for no guard")
@@ -386,7 +392,8 @@ class FluidModels:
             _check("models", self, "damping_floor", "N·s/m",
                    why="lower bound on the lateral damper R; None for no floor")
         # one canonical form: an override of 500 and a preset's 500.0 hash alike (sweep keys)
-        for name in ("drag_guard", "damping_floor", "coefficient_frequency"):
+        for name in ("drag_guard", "damping_floor", "coefficient_frequency",
+                     "coefficient_amplitude"):
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, float(getattr(self, name)))
 

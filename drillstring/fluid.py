@@ -105,6 +105,9 @@ FACTOR_ALIASES = {
     "frequency": ("frequency", "f", "f_n"),
     "viscosity": ("viscosity", "nu", "nu_eff"),
     "stokes": ("stokes", "beta", "stokes_number"),
+    "log_gap": ("log_gap",),
+    "log_stokes": ("log_stokes",),
+    "plastic": ("plastic", "plastic_share"),
 }
 _ZETA = {"%": OUT_PERCENT, "percent": OUT_PERCENT, "1": OUT_FRACTION, "-": OUT_FRACTION}
 _DAMPER = {"n*s/m": OUT_COEFFICIENT, "n·s/m": OUT_COEFFICIENT, "ns/m": OUT_COEFFICIENT}
@@ -263,7 +266,8 @@ UNIT_EXAMPLES = {"dmin": "m, mm, in", "tau": "Pa, kPa, lbf/100ft^2",
                  "kappa": "Pa*s^n, mPa*s^n, Pa*s, cP", "rho": "kg/m^3, g/cm^3", "v": "m/s, ft/s",
                  "radius": "m, mm, in", "wellbore": "m, mm, in", "radius_ratio": "1",
                  "gap_ratio": "1", "eccentricity": "1", "frequency": "Hz, 1/s",
-                 "viscosity": "m^2/s, mm^2/s", "stokes": "1"}
+                 "viscosity": "m^2/s, mm^2/s", "stokes": "1", "log_gap": "1",
+                 "log_stokes": "1", "plastic": "1"}
 
 
 def slots(quantities: tuple[str, ...], where: str, reorder: bool = True

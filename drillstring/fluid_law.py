@@ -52,6 +52,10 @@ class FluidLaw:
     τ, κ, ρ, v by default, or e.g. ``("radius_ratio", "gap_ratio", "stokes")``).
     ``units``: the unit each input is given in, by quantity; omitted ones are SI
     (:data:`drillstring.layout.INPUT_UNITS`).
+    ``box``: the law's data range, (low, high) per input in its declared unit (all inputs or
+    none): the simulator warns where it feeds the law an input outside it, naming the
+    element, time and input (as for a fitted model's factors); ``response`` names the
+    output in that warning.
     The preset's ``model_units`` (the reference file's d_min slip) applies to fitted
     models only: a law gets exactly the units it declares.
     """
@@ -60,6 +64,8 @@ class FluidLaw:
     unit: str
     units: Mapping[str, str] = field(default_factory=dict)
     inputs: tuple[str, ...] = L.MODEL_INPUTS
+    box: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    response: str = ""
 
     def __post_init__(self) -> None:
         known = tuple(L.INPUT_UNITS)
@@ -70,6 +76,11 @@ class FluidLaw:
         object.__setattr__(self, "inputs", tuple(self.inputs))
         slots(self.inputs, f"FluidLaw {self.name}", reorder=False)
         object.__setattr__(self, "units", {**L.INPUT_UNITS, **self.units})
+        if self.box and set(self.box) != set(self.inputs):
+            raise SimulationError(f"FluidLaw {self.name}: box gives {sorted(self.box)}; give "
+                                  f"(low, high) for every input {list(self.inputs)} or none")
+        box = {q: (float(lo), float(hi)) for q, (lo, hi) in dict(self.box).items()}
+        object.__setattr__(self, "box", box)
 
     @property
     def name(self) -> str:
@@ -79,20 +90,32 @@ class FluidLaw:
 
     def to_dict(self) -> dict[str, Any]:
         """The config's JSON form (a law is code: named, not serialised)."""
-        return {"law": self.name, "unit": self.unit, "units": dict(self.units),
-                "inputs": list(self.inputs)}
+        out = {"law": self.name, "unit": self.unit, "units": dict(self.units),
+               "inputs": list(self.inputs)}
+        if self.box:
+            out["box"] = {q: list(b) for q, b in self.box.items()}
+        return out
 
     def parameters(self, role: str) -> np.ndarray:
-        """The kernel's model block ``mpar``: no transform, output kind, slots, scales (a law
-        declares no box: its inputs are not range-checked)."""
+        """The kernel's model block ``mpar``: no transform, output kind, slots, scales and the
+        box (none: its inputs are not range-checked)."""
         kind = response_kind(self.unit, role,
                              f"{role.replace('_', ' ')} law {self.name}: output unit")
         reduced, index = slots(self.inputs, f"FluidLaw {self.name}", reorder=False)
         order = L.MODEL_INPUTS if reduced else self.inputs
         scales = [unit_scale(q, self.units[q], f"{self.name} input {q!r}") for q in order]
         scales += [1.0] * (L.MODEL_SLOTS - len(scales))
-        none = [np.inf] * L.MODEL_SLOTS
-        return model_block(kind, reduced, index, scales, none, [-np.inf] * L.MODEL_SLOTS)
+        low, high = [np.inf] * L.MODEL_SLOTS, [-np.inf] * L.MODEL_SLOTS
+        for k, q in enumerate(order):
+            if q in self.box:
+                low[k], high[k] = self.box[q]
+        return model_block(kind, reduced, index, scales, low, high)
+
+    def factors(self) -> tuple:
+        """The box as ``rsm`` factors (name, low, high, unit), for the range warning."""
+        from rsm.factors import Factor
+
+        return tuple(Factor(q, *self.box[q], self.units[q]) for q in self.inputs if q in self.box)
 
     def compiled(self):
         """The law as a C callback of :data:`~drillstring.layout.LAW_SIGNATURE`."""

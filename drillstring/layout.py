@@ -111,14 +111,14 @@ PARAMETERS = _scalars("""
     dmin_mode code | buoyancy flag | damping_mode code | damping_value N·s/m|%
     drag_mode code | drag_guard N | gravity_on flag | wall_damping_always flag
     damping_floor N·s/m | added_mass_mode code | zeta_convention code | strip_rotation flag
-    flow_index 1
+    flow_index 1 | coefficient_amplitude m
 """)
 (P_N, P_L, P_G, P_RWB, P_KW, P_CONTACT_LAW, P_KTOP, P_RTOP, P_KBOT, P_RBOT, P_BOTTOM_FRAME,
  P_KP, P_TD, P_BETA, P_TI, P_WSET, P_RAMP, P_PULSE_ELEM, P_PULSE_T0, P_PULSE_T1, P_PULSE_FX,
  P_PULSE_FY, P_PULSE_FZ, P_UNB_ELEM, P_MU, P_KU, P_RU, P_RCX, P_RCY, P_RCZ, P_DMIN_MODE,
  P_BUOYANCY, P_DAMP_MODE, P_DAMP_VALUE, P_DRAG_MODE, P_DRAG_GUARD, P_GRAVITY_ON,
  P_RWB_ALWAYS, P_DAMP_FLOOR, P_ADDED_MASS_MODE, P_ZETA_CONVENTION, P_STRIP,
- P_FLOW_INDEX) = starts(PARAMETERS)
+ P_FLOW_INDEX, P_AMPLITUDE) = starts(PARAMETERS)
 N_PAR = width(PARAMETERS)
 
 #: Contact laws: the file's component-wise sign vector with its axial part, or radial.
@@ -166,15 +166,27 @@ N_JPAR = width(JOINT_PARAMETERS)
 #: dimensionless groups of a coefficient model — the radius a the fluid sees, the wellbore
 #: radius b, b/a, the gap ratio d_min/a, the eccentricity ratio e/(b − a) = 1 − d_min/(b − a),
 #: the coefficient frequency f (Hz), the apparent kinematic viscosity ν_eff and the Stokes
-#: number β = 2πf·a²/ν_eff (:func:`drillstring.kernel.fluid.apparent_viscosity`).
+#: number β = 2πf·a²/ν_eff (:func:`drillstring.kernel.fluid.apparent_viscosity`); and the
+#: groups of the CFD's coefficient models (:mod:`drillstring.cfd.groups`): ln((b − a)/a),
+#: log10 of the Stokes number ρωa²/μ_app at the characteristic shear rate of the lateral
+#: oscillation (amplitude ``models.coefficient_amplitude``) and the axial flow, and the
+#: yield stress's share τ_y/(τ_y + κ·γ̇ⁿ) of the stress there
+#: (:func:`drillstring.kernel.fluid_force.section_quantities`).
 QUANTITIES = (Field("dmin", 1, "m"), Field("tau", 1, "Pa"), Field("kappa", 1, "Pa*s^n"),
               Field("rho", 1, "kg/m^3"), Field("v", 1, "m/s"), Field("radius", 1, "m"),
               Field("wellbore", 1, "m"), Field("radius_ratio", 1, "1"),
               Field("gap_ratio", 1, "1"), Field("eccentricity", 1, "1"),
               Field("frequency", 1, "Hz"), Field("viscosity", 1, "m^2/s"),
-              Field("stokes", 1, "1"))
+              Field("stokes", 1, "1"), Field("log_gap", 1, "1"), Field("log_stokes", 1, "1"),
+              Field("plastic", 1, "1"))
 (Q_DMIN, Q_TAU, Q_KAPPA, Q_RHO, Q_V, Q_RADIUS, Q_WELLBORE, Q_RATIO, Q_GAP_RATIO,
- Q_ECCENTRICITY, Q_FREQUENCY, Q_VISCOSITY, Q_STOKES) = starts(QUANTITIES)
+ Q_ECCENTRICITY, Q_FREQUENCY, Q_VISCOSITY, Q_STOKES, Q_LOG_GAP, Q_LOG_STOKES,
+ Q_PLASTIC) = starts(QUANTITIES)
+#: The CFD's regularisation of a yield-stress fluid, which its coefficient models' groups
+#: follow: Newtonian below this shear rate (1/s), and the floor on the apparent viscosity
+#: (Pa·s) (:mod:`drillstring.cfd.rheology`, :mod:`drillstring.cfd.groups`).
+CAP_SHEAR_RATE_S = 1.0
+MU_FLOOR_PA_S = 1.0e-3
 N_QUANTITIES = width(QUANTITIES)
 #: The SI unit of every quantity, as the kernel computes it (read by :mod:`rsm.units`;
 #: :func:`rsm.units.pretty` prints ``kg/m^3`` as ``kg/m³``).

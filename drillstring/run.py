@@ -116,8 +116,10 @@ def _warn_outside_data(result: SimulationResult, km, ranges: np.ndarray) -> None
             count, t, element, value = hits[slot]
             if count == 0:
                 continue
-            # the kernel feeds SI values: shown in the factor's own unit
-            value *= unit_scale(quantity(factor.name), factor.unit, factor.name)
+            # the kernel feeds a model SI values (shown in the factor's own unit), a law
+            # its declared units
+            if not getattr(model, "law", False):
+                value *= unit_scale(quantity(factor.name), factor.unit, factor.name)
             field = "damping_model" if role == "damping" else \
                 "drag_model" if role == "drag" else role
             warnings.warn(ModelRangeWarning(

@@ -49,7 +49,9 @@ def section_quantities(elem, e: int, tau: float, kappa: float, rho: float, v: fl
     The coefficient frequency is the configured one or the unit's wet first-mode frequency
     √(k'/(m' + ρ·(A_bore + π·a²·C_m,pot)))/2π with the potential-flow added mass (the
     frequency the CFD stage drives a unit at); ν_eff and β from
-    :func:`~drillstring.kernel.fluid.apparent_viscosity` at the shear rate ω.
+    :func:`~drillstring.kernel.fluid.apparent_viscosity` at the shear rate ω; the CFD
+    coefficient models' groups (:func:`drillstring.cfd.groups.section_groups`, the same
+    formulas) at the amplitude ``par[P_AMPLITUDE]``.
     """
     a, b = elem[e, L.EP_RADIUS], elem[e, L.EP_WELL]
     q[L.Q_TAU], q[L.Q_KAPPA], q[L.Q_RHO], q[L.Q_V] = tau, kappa, rho, v
@@ -61,9 +63,21 @@ def section_quantities(elem, e: int, tau: float, kappa: float, rho: float, v: fl
         f = math.sqrt(elem[e, L.EP_KUNIT] / moving) / (2.0 * math.pi)
     q[L.Q_FREQUENCY] = f
     omega = 2.0 * math.pi * f
-    nu = apparent_viscosity(tau, kappa, par[L.P_FLOW_INDEX], omega) / rho
+    n = par[L.P_FLOW_INDEX]
+    nu = apparent_viscosity(tau, kappa, n, omega) / rho
     q[L.Q_VISCOSITY] = nu
     q[L.Q_STOKES] = omega * a * a / nu
+    # the CFD coefficient models' groups (drillstring.cfd.groups): the squeeze flow's wall
+    # shear rate 6ωA·a/(b − a)² and the axial flow's 6v/(b − a), capped below as the CFD's
+    # regularisation, the apparent viscosity floored as the CFD floors it
+    gap = b - a
+    q[L.Q_LOG_GAP] = math.log(gap / a)
+    rate = math.hypot(6.0 * omega * par[L.P_AMPLITUDE] * a / (gap * gap), 6.0 * v / gap)
+    rate = max(rate, L.CAP_SHEAR_RATE_S)
+    viscous = kappa * rate ** n
+    mu = max(L.MU_FLOOR_PA_S, (tau + viscous) / rate)
+    q[L.Q_PLASTIC] = tau / (tau + viscous) if tau + viscous > 0.0 else 0.0
+    q[L.Q_LOG_STOKES] = math.log10(rho * omega * a * a / mu)
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -147,3 +147,33 @@ def test_bad_coefficient_inputs_are_refused_with_the_fix():
     with pytest.raises(SimulationError, match="models.damping = 'coefficient' needs "
                                               "models.damping_model"):
         build_model(_config(damping="coefficient"), 0.5)
+
+
+def test_the_kernel_feeds_the_cfd_coefficient_models_groups():
+    # log_gap, log_stokes and plastic as drillstring.cfd.groups defines them (the squeeze
+    # flow's shear rate at the configured amplitude and the axial flow's, the CFD's cap and
+    # viscosity floor), at every element's section
+    from drillstring.cfd import groups
+    from drillstring.kernel.fluid_force import update_sections
+
+    assert (L.CAP_SHEAR_RATE_S, L.MU_FLOOR_PA_S) == (groups.CAP_SHEAR_RATE_S,
+                                                      groups.MU_FLOOR_PA_S)
+    for fluid in (FLUID, FluidInputs(kind="constant", tau=0.0, kappa=1e-4, rho=1000.0, v=0.0,
+                                     flow_index=1.0)):
+        cfg = apply_overrides(_config(), {"models.coefficient_frequency": 3.3,
+                                          "models.coefficient_amplitude": 2.5e-4})
+        cfg = apply_overrides(cfg, {"tau": fluid.tau, "kappa": fluid.kappa, "rho": fluid.rho,
+                                    "v": fluid.v, "fluid.flow_index": fluid.flow_index})
+        km = build_model(cfg, 0.5)
+        data = km.data()
+        update_sections(fluid.tau, fluid.kappa, fluid.rho, fluid.v, km.model, data)
+        elem = km.model.elem
+        for i in (0, 21):
+            g = groups.section_groups(a=elem[i, L.EP_RADIUS], b=elem[i, L.EP_WELL], e=0.0,
+                                      amplitude=2.5e-4, frequency=3.3, rho=fluid.rho,
+                                      tau=fluid.tau, kappa=fluid.kappa, n=fluid.flow_index,
+                                      v=fluid.v)
+            q = data.quantities[i]
+            assert q[L.Q_LOG_GAP] == pytest.approx(g.log_gap, rel=1e-12)
+            assert q[L.Q_LOG_STOKES] == pytest.approx(g.log_stokes, rel=1e-12)
+            assert q[L.Q_PLASTIC] == pytest.approx(g.plastic, rel=1e-12, abs=1e-15)

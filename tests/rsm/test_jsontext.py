@@ -32,10 +32,10 @@ def test_sweep_keys_are_unchanged():
     # drillstring.geometry's PipeUnit + Wellbore (was 28dfc8fc…4389f4a8 at main 000a8b7),
     # so a store written before recomputes its points rather than mixing configs; and once
     # more (issue 21): the fluid force's options (models.added_mass, zeta_convention,
-    # strip_rotation, coefficient_frequency; geometry.sections) joined the config (was
-    # 9fe9de49…b220224).
+    # strip_rotation, coefficient_frequency, coefficient_amplitude; geometry.sections) joined
+    # the config (was 9fe9de49…b220224).
     cfg = presets.reference_2022(damping="eq6", drag="eq7")
-    assert config_key(cfg) == "5c8932b3818102af8b1eb62ae2253acddf3fa625f213a15c9282918bf663685d"
+    assert config_key(cfg) == "e36cdbabe2f479b22449984362897a6a82131b14d4387fb61ffd5daf9ade372a"
     assert canonical_json(cfg.to_dict()) == json.dumps(cfg.to_dict(), sort_keys=True,
                                                        separators=(",", ":"))
 

@@ -17,10 +17,10 @@ from drillstring.kernel.rhs import rhs
 
 
 def test_tables_generate_contiguous_offsets():
-    for table, offsets in ((L.PARAMETERS, (L.P_N, L.P_FLOW_INDEX)),
+    for table, offsets in ((L.PARAMETERS, (L.P_N, L.P_AMPLITUDE)),
                            (L.ELEMENT_PARAMETERS, (L.EP_M, L.EP_FREQUENCY)),
                            (L.JOINT_PARAMETERS, (L.JP_KS, L.JP_RT)),
-                           (L.QUANTITIES, (L.Q_DMIN, L.Q_STOKES)),
+                           (L.QUANTITIES, (L.Q_DMIN, L.Q_PLASTIC)),
                            (L.MODEL_PARAMETERS, (L.M_TRANSFORM, L.M_HIGH)),
                            (L.SLOTS, (L.W_A, L.W_INERTIA)),
                            (L.COUNTERS, (L.ST_T, L.ST_EVENTS))):
