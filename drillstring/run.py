@@ -27,6 +27,7 @@ from drillstring.kernel.rosw import signals_at
 from drillstring.layout import CONTACT_TOTAL_NAMES, R_COUNT
 from drillstring.result import SimulationResult
 from rsm.limits import check_size
+from rsm.progress import status_line
 
 #: Wall-contact onsets per simulated second (after the first second) above which a run of the
 #: fast scheme warns (:class:`~drillstring.errors.AccuracyWarning`). Over 30 s, metrics
@@ -56,16 +57,35 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     """
     t_end = float(config.t_end if t_end is None else t_end)
     rate = float(config.output_rate if output_rate is None else output_rate)
-    km = build_model(config, t_end)
+    # a first run after installing compiles the kernel (numba, cached beside the sources):
+    # a minute or more in which only these status lines move
+    with status_line("simulate: building the model (a first run compiles the kernel)",
+                     on=progress):
+        km = build_model(config, t_end)
     _check_output_size(km, t_end, rate)
     sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
                     progress=progress, y0=y0, h=h)
+    return result_of(config, km, sol, t_end, rtol, method, progress)
+
+
+def result_of(config, km, sol, t_end: float, rtol: float, method: str,
+              progress: bool = False) -> SimulationResult:
+    """The :class:`SimulationResult` of an integrator's :class:`~drillstring.integrate.Solution`.
+
+    Signals from the states, the contact totals (the integrator's, else from the samples),
+    the range and accuracy warnings, and a :class:`SimulationError` with the partial result
+    if the run stopped early. :func:`simulate` ends with it; a peer integrator outside the
+    package (``bench/cvode_peer.py``) builds its result the same way. ``progress`` shows a
+    status line while the signals are computed.
+    """
     sig = np.zeros((sol.t.size, len(km.signal_names)))
     # contact totals per output interval: from the integrator's steps where it kept them,
     # else from the samples
     sampled = sol.contacts is None
     data = km.data(n_out=sol.t.size if sampled else 0, signals=True)
-    signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
+    with status_line("simulate: computing the signals (a first run compiles them)",
+                     on=progress):
+        signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
     signals = pd.DataFrame(sig, columns=list(km.signal_names), copy=False)
     signals[list(CONTACT_TOTAL_NAMES)] = data.contacts if sampled else sol.contacts
     result = SimulationResult(
@@ -127,7 +147,7 @@ def _warn_outside_data(result: SimulationResult, km, ranges: np.ndarray) -> None
                 f"{factor.unit}, outside its data's range [{factor.low:g}, {factor.high:g}] "
                 f"{factor.unit}, first at element {int(element) + 1}, t = {t:.6g} s "
                 f"({int(count)} element samples); the model is extrapolated there"),
-                stacklevel=3)
+                stacklevel=4)
 
 
 #: The lateral damper signals R (N·s/m) of every element and direction.
@@ -150,7 +170,7 @@ def _warn_if_damper_negative(result: SimulationResult) -> None:
             f"the damping model gives R = {r[k, j]:.4g} N·s/m in {columns[j]} at t = "
             f"{result.t[k]:.6g} s ({int(bad.sum())} samples); a negative or non-finite damper "
             "is an energy source, so these results are not physical (models.damping_floor "
-            "bounds R from below)"), stacklevel=3)
+            "bounds R from below)"), stacklevel=4)
 
 
 def _warn_if_outside_transform(result: SimulationResult, km) -> None:
@@ -187,7 +207,7 @@ def _warn_if_outside_transform(result: SimulationResult, km) -> None:
                 f"the damping model's polynomial leaves the range of its transform "
                 f"{model.transform.label(model.response)} ({need}) for the gap {column} at "
                 f"t = {result.t[k]:.6g} s ({count} samples); the back-transform turns that "
-                "into a ζ no data support"), stacklevel=3)
+                "into a ζ no data support"), stacklevel=4)
             return
 
 
@@ -202,4 +222,4 @@ def _warn_if_contact_rich(result: SimulationResult, t_end: float) -> None:
             f"simulated second after 1 s; it is validated within 2 % of the error-controlled "
             f"reference only for runs with few contacts (up to {FAST_CONTACT_RATE:g}/s; 10-21 % "
             "off at 4-11/s). Use method='rosw' (the default) for contact-rich runs, or a "
-            "smaller h."), stacklevel=3)
+            "smaller h."), stacklevel=4)
