@@ -183,9 +183,9 @@ def fitted_model(folder: Path) -> Path:
     return damper if damper.is_file() else folder / "zeta_model.json"
 
 
-def cases(model: Path | None, only: str) -> dict:
+def cases(model: Path | None, only: str, folder: Path) -> dict:
     """name → (config, t_end): the reference case (without and with added mass) and the case
-    study's 120 rpm model case."""
+    study's 120 rpm model case (its model fitted into ``folder`` unless ``model`` is given)."""
     from drillstring import presets
     from drillstring.casestudy.simulations import case_config
     from drillstring.config import apply_overrides
@@ -198,7 +198,7 @@ def cases(model: Path | None, only: str) -> dict:
             apply_overrides(ref, {"models.added_mass": "potential"}), 30.0)
     if only in ("all", "120rpm"):
         if model is None:
-            model = fitted_model(Path(tempfile.mkdtemp(prefix="cvode-peer-")))
+            model = fitted_model(folder)
         out["120rpm"] = (case_config("model", model, 120.0, 20.0), 20.0)
     return out
 
@@ -315,7 +315,9 @@ def main(argv=None) -> None:
     if unknown:
         raise SystemExit(f"--variants {unknown}: use some of {list(VARIANTS)}")
     steps = tuple(float(x) for x in args.steps.split(",") if x)
-    compare(cases(args.model, args.case), max(1, args.repeat), steps, variants)
+    with tempfile.TemporaryDirectory(prefix="cvode-peer-") as folder:
+        compare(cases(args.model, args.case, Path(folder)), max(1, args.repeat), steps,
+                variants)
 
 
 if __name__ == "__main__":
