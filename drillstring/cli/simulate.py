@@ -122,7 +122,8 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "  drillrsm simulate --preset corrected --added-mass c_m.json \\\n"
         "      --damping coefficient:c_v.json -o cfd.parquet\n"
         "  drillrsm simulate --preset corrected --hole 8.5 --added-mass potential \\\n"
-        "      --string 5in-19.50-NC50:14,5in-HWDP-NC50:4,DC-6.5x2.25-NC46:4 -o bha.parquet",
+        "      --string 5in-19.50-NC50:14,5in-HWDP-NC50:4,DC-6.5x2.25-NC46:4 -o bha.parquet\n"
+        "  drillrsm simulate --preset corrected --coefficients cfd-models/models -o cfd.parquet",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--preset", choices=PRESETS, default="reference-2022",
@@ -151,6 +152,11 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--hole", type=parse_hole, metavar="IN",
                    help="the string's wellbore as a catalogue bit size in inches (6 ... 12.25)."
                    " Default: the preset's r_w = 0.1 m")
+    p.add_argument("--coefficients", type=Path, metavar="DIR",
+                   help="the CFD's coefficient models (a model folder of drillrsm cfd "
+                   "coefficients: newtonian_table.csv, ratio_c_m.json, ratio_c_v.json) as each "
+                   "element's added mass C_m and damping C_v, instead of --added-mass and "
+                   "--damping (drillstring.cfd.coefficient_laws)")
     p.add_argument("--drag", default="eq7", metavar="SPEC",
                    help="axial drag: none, eq7 (published model), MODEL.json or py:MODULE.py. "
                    "Default: eq7")
@@ -201,8 +207,12 @@ def run(args: argparse.Namespace) -> int:
         raise SimulationError(f"{png} exists; pass --force to overwrite it, or another --plot DIR")
     make = presets.reference_2022 if args.preset == "reference-2022" else presets.corrected
     fluid = "noise" if args.fluid is None else "constant"
+    if args.coefficients is not None and (args.added_mass != "none" or args.damping != "eq6"):
+        raise SimulationError("--coefficients gives both the added mass and the damping; drop "
+                              "--added-mass and --damping")
     coefficient = args.damping.startswith("coefficient:")
-    cfg = make(damping="fixed:0" if coefficient else model_source(args.damping),
+    cfg = make(damping="fixed:0" if coefficient or args.coefficients is not None
+               else model_source(args.damping),
                drag=model_source(args.drag), buoyancy=args.buoyancy, fluid=fluid)
     if args.string is not None or args.hole is not None:
         sections = () if args.string is None else args.string
@@ -217,6 +227,12 @@ def run(args: argparse.Namespace) -> int:
     if args.added_mass != "none":
         overrides["models.added_mass"] = "potential" if args.added_mass == "potential" \
             else model_source(args.added_mass)
+    if args.coefficients is not None:
+        from drillstring.cfd.coefficient_laws import coefficient_laws
+
+        laws = coefficient_laws(args.coefficients)
+        overrides.update({"models.added_mass": laws["c_m"], "models.damping": "coefficient",
+                          "models.damping_model": laws["c_v"]})
     if args.zeta_convention is not None:
         overrides["models.zeta_convention"] = args.zeta_convention
     # t_end and the output rate go through the config so its range checks apply

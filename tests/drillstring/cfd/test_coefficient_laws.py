@@ -106,3 +106,27 @@ def test_leaving_the_laws_data_is_warned_with_element_time_and_group(folder):
                                                r"0\.9\d+ 1, outside its data's range "
                                                r"\[0, 0\.95\] 1, first at element 1, t = 0 s"):
         simulate(cfg)
+
+
+def test_drillrsm_simulate_takes_a_model_folder(folder, tmp_path, capsys):
+    from drillstring import load_result
+    from rsm.cli.main import main
+
+    out = tmp_path / "cfd.csv"
+    assert main(["simulate", "--preset", "corrected", "--coefficients", str(folder),
+                 "--fluid", "tau=2,kappa=0.3,rho=1200,v=0.5", "--t-end", "0.05",
+                 "--no-progress", "-o", str(out)]) == 0, capsys.readouterr().err
+    laws = coefficient_laws(folder)
+    cfg = presets.corrected(damping="fixed:0", drag="eq7", fluid="constant")
+    cfg = apply_overrides(cfg, {"tau": 2.0, "kappa": 0.3, "rho": 1200.0, "v": 0.5,
+                                "models.added_mass": laws["c_m"],
+                                "models.damping": "coefficient",
+                                "models.damping_model": laws["c_v"]})
+    ref = simulate(cfg, t_end=0.05)
+    cli = load_result(out)
+    for name in ("added_mass_e3", "damping_e3"):
+        np.testing.assert_allclose(cli[name], ref[name], rtol=1e-12)
+    assert main(["simulate", "--coefficients", str(folder), "--added-mass", "potential",
+                 "-o", str(tmp_path / "x.csv")]) == 2
+    assert "--coefficients gives both the added mass and the damping" in \
+        capsys.readouterr().err
