@@ -36,7 +36,7 @@ def test_simulate_with_t_end_1e9_is_one_error_line(tmp_path, capsys):
 def test_a_worker_count_above_the_cores_is_refused_before_the_store_exists(tmp_path, capsys):
     # issue 24: sweep --workers 100000 grew to 11 GB in 46 minutes without starting a worker
     store = tmp_path / "s"
-    code = main(["sweep", "--grid", "rpm=30", "--t-end", "0.01", "--workers", "100000",
+    code = main(["sweep", "--grid", "rpm=30", "--t-end", "1", "--workers", "100000",
                  "-o", str(store), "--no-progress"])
     err = capsys.readouterr().err
     assert code == 2 and "workers limit" in err and "DRILLRSM_MAX_WORKERS" in err
