@@ -82,6 +82,7 @@ class KernelModel:
             contact_start=np.zeros((2, 2 * n_elem)),
             fluid=np.zeros((n_elem, L.N_FLUID_SIGNALS)),
             quantities=np.zeros((n_elem, L.N_QUANTITIES)),
+            section_models=np.zeros((n_elem, len(L.ROLES))),
             contacts=np.zeros((n_out, L.N_CONTACT_TOTALS)),
             ranges=np.zeros((len(L.ROLES), L.MODEL_SLOTS, L.N_RANGE)), st=np.zeros(L.N_ST),
             buf=np.zeros((L.N_BUF, n)), jb=np.zeros((n, kl + ku + 1)),

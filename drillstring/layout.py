@@ -458,9 +458,10 @@ class Data(NamedTuple):
     the last evaluation (empty: derivatives only); ``contact_start`` the penetration and
     magnitude of every end point at the step start (rows 0 and 1, index 2·element +
     end); ``fluid`` each element's :data:`FLUID_SIGNALS` (the fluid stage's, a row per
-    element); ``quantities`` each element's :data:`QUANTITIES` (a row per element: what a model
-    not reduced in d_min reads); ``contacts`` the :data:`CONTACT_TOTALS` of every output
-    interval; ``ranges``
+    element); ``quantities`` each element's :data:`QUANTITIES` (a row per element: what a
+    model not reduced in d_min reads); ``section_models`` each role's model value at each
+    element for a model of the section's quantities only (kept while they are unchanged);
+    ``contacts`` the :data:`CONTACT_TOTALS` of every output interval; ``ranges``
     (:data:`ROLES` × :data:`MODEL_SLOTS` × :data:`RANGE_FIELDS`) the inputs of each model
     outside its factor box at the evaluations with signals; ``st`` (:data:`COUNTERS`),
     ``buf`` (:data:`BUFFERS`), ``jb`` (band Jacobian) and ``lu`` (its factors) the
@@ -475,6 +476,7 @@ class Data(NamedTuple):
     contact_start: np.ndarray
     fluid: np.ndarray
     quantities: np.ndarray
+    section_models: np.ndarray
     contacts: np.ndarray
     ranges: np.ndarray
     st: np.ndarray

@@ -90,32 +90,56 @@ def gap_quantities(d: float, elem, e: int, q) -> None:
 
 
 @njit(cache=True, error_model="numpy")
-def update_sections(tau: float, kappa: float, rho: float, v: float, model, data) -> None:
+def update_sections(tau: float, kappa: float, rho: float, v: float, model, data) -> bool:
     """The elements' section quantities at the fluid inputs into ``data.quantities``,
-    recomputed only when the inputs changed since the last call."""
+    recomputed only when the inputs changed since the last call (then True)."""
     key = data.scratch[L.X_QUANTITIES_KEY]
     if (key[L.K_VALID] == 1.0 and key[L.K_TAU] == tau and key[L.K_KAPPA] == kappa
             and key[L.K_RHO] == rho and key[L.K_V] == v):
-        return
+        return False
     for i in range(model.elem.shape[0]):
         section_quantities(model.elem, i, tau, kappa, rho, v, model.par, data.quantities[i])
     key[L.K_TAU], key[L.K_KAPPA], key[L.K_RHO], key[L.K_V] = tau, kappa, rho, v
     key[L.K_VALID] = 1.0
+    return True
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def reads_gap(mpar) -> bool:
+    """Whether a model reads the gap (d_min, d_min/a or the eccentricity): a model reduced in
+    d_min does; any other only if one of its inputs is one of them."""
+    if mpar[L.M_REDUCED] != 0.0:
+        return True
+    for k in range(L.MODEL_SLOTS):
+        index = int(mpar[L.M_INPUTS + k])
+        if index == L.Q_DMIN or index == L.Q_GAP_RATIO or index == L.Q_ECCENTRICITY:
+            return True
+    return False
 
 
 @njit(cache=True, error_model="numpy")
 def model_column(src: int, dst: int, tau: float, kappa: float, rho: float, v: float, red, exps,
-                 coefs, mpar, law, t: float, check: bool, ranges, model, data) -> None:
+                 coefs, mpar, law, t: float, check: bool, ranges, role: int, fresh: bool,
+                 model, data) -> None:
     """A model's value on its transformed scale at every element's gap ``fluid[:, src]``
     into ``fluid[:, dst]``; with ``check``, its inputs outside the factor box are counted
-    into ``ranges`` (:func:`~drillstring.kernel.fluid.check_range`)."""
-    fl, elem, quantities = data.fluid, model.elem, data.quantities
+    into ``ranges`` (:func:`~drillstring.kernel.fluid.check_range`).
+
+    A model that reads no gap (:func:`reads_gap`: of the section's quantities only) keeps
+    its values in ``data.section_models[:, role]`` and evaluates again only when the section
+    quantities were recomputed (``fresh``): for constant fluid inputs, once per run.
+    """
+    fl, elem, quantities, cache = data.fluid, model.elem, data.quantities, data.section_models
     reduced = mpar[L.M_REDUCED] != 0.0
+    sectional = not reads_gap(mpar)
     for i in range(fl.shape[0]):
         d = fl[i, src]
-        if not reduced:
+        if sectional and not fresh:
+            w = cache[i, role]
+        elif not reduced:
             gap_quantities(d, elem, i, quantities[i])
             w = model_at_quantities(exps, coefs, mpar, law, quantities[i])
+            cache[i, role] = w
         elif law != 0:
             w = law_at(law, d, tau, kappa, rho, v, mpar)
         else:
@@ -176,7 +200,9 @@ def fluid_stage(t: float, y, tau: float, kappa: float, rho: float, v: float, mod
             or (damp >= L.DAMP_MODEL and (dm_p[L.M_REDUCED] == 0.0 or (
                 damp == L.DAMP_COEFFICIENT and int(dm_p[L.M_OUT]) == L.OUT_DIMENSIONLESS)))
             or (drag == L.DRAG_MODEL and dr_p[L.M_REDUCED] == 0.0)):
-        update_sections(tau, kappa, rho, v, model, data)
+        fresh = update_sections(tau, kappa, rho, v, model, data)
+    else:
+        fresh = False
     radial = int(par[L.P_DMIN_MODE]) == L.DMIN_RADIAL
     for i in range(n):
         eo = lay[L.LAY_EO + i]
@@ -194,7 +220,7 @@ def fluid_stage(t: float, y, tau: float, kappa: float, rho: float, v: float, mod
         model_column(L.D_ADDED_MASS, L.D_ADDED_MASS, tau, kappa, rho, v, am_red,
                      model.added_mass_exps, model.added_mass_coefs, am_p,
                      model.laws[L.LAW_ADDED_MASS], t, check, data.ranges[L.LAW_ADDED_MASS],
-                     model, data)
+                     L.LAW_ADDED_MASS, fresh, model, data)
         dimensionless = int(am_p[L.M_OUT]) == L.OUT_DIMENSIONLESS
         for i in range(n):
             out = back_transform(fl[i, L.D_ADDED_MASS], am_p)
@@ -210,7 +236,7 @@ def fluid_stage(t: float, y, tau: float, kappa: float, rho: float, v: float, mod
         for col in (L.D_DMIN_X, L.D_DMIN_Y):
             model_column(col, col + L.D_DAMPING_X - L.D_DMIN_X, tau, kappa, rho, v, dm_red,
                          model.damping_exps, model.damping_coefs, dm_p, law, t, check,
-                         data.ranges[L.LAW_DAMPING], model, data)
+                         data.ranges[L.LAW_DAMPING], L.LAW_DAMPING, fresh, model, data)
     convention, kind = int(par[L.P_ZETA_CONVENTION]), int(dm_p[L.M_OUT])
     value, floor = par[L.P_DAMP_VALUE], par[L.P_DAMP_FLOOR]
     for i in range(n):
@@ -238,7 +264,7 @@ def fluid_stage(t: float, y, tau: float, kappa: float, rho: float, v: float, mod
     if drag == L.DRAG_MODEL:
         model_column(L.D_DMIN_X, L.D_DRAG, tau, kappa, rho, v, dr_red, model.drag_exps,
                      model.drag_coefs, dr_p, model.laws[L.LAW_DRAG], t, check,
-                     data.ranges[L.LAW_DRAG], model, data)
+                     data.ranges[L.LAW_DRAG], L.LAW_DRAG, fresh, model, data)
         guard = par[L.P_DRAG_GUARD]
         for i in range(n):
             w = fl[i, L.D_DRAG]

@@ -177,3 +177,19 @@ def test_the_kernel_feeds_the_cfd_coefficient_models_groups():
             assert q[L.Q_LOG_GAP] == pytest.approx(g.log_gap, rel=1e-12)
             assert q[L.Q_LOG_STOKES] == pytest.approx(g.log_stokes, rel=1e-12)
             assert q[L.Q_PLASTIC] == pytest.approx(g.plastic, rel=1e-12, abs=1e-15)
+
+
+def test_a_model_of_the_section_only_is_kept_while_the_fluid_inputs_stay():
+    # C_m(b/a, β) reads no gap: evaluated when the fluid inputs change (here the seeded
+    # random inputs, every step), not at every right-hand side; the same model with a zero
+    # eccentricity term (read at every evaluation) gives the same run bit for bit
+    gap = ResponseModel(
+        factors=(*C_M.factors, Factor("eccentricity", 0.0, 1.0, "1")), response="C_m",
+        response_unit="1", terms=("Intercept", "radius_ratio", "beta", "eccentricity"),
+        coefficients_actual={**C_M.coefficients_actual, "eccentricity": 0.0})
+    runs = []
+    for model in (C_M, gap):
+        cfg = presets.corrected(damping=10000.0, drag=None, fluid="noise", t_end=0.3)
+        runs.append(simulate(apply_overrides(cfg, {"models.added_mass": model})))
+    assert np.array_equal(runs[0].states, runs[1].states)
+    assert np.ptp(runs[0]["added_mass_e4"]) > 0  # the inputs did change
