@@ -233,8 +233,15 @@ def fluid_stage(t: float, y, tau: float, kappa: float, rho: float, v: float, mod
                                            + elem[i, L.EP_POTENTIAL]) * length
     if damp >= L.DAMP_MODEL:
         law = model.laws[L.LAW_DAMPING]
-        for col in (L.D_DMIN_X, L.D_DMIN_Y):
-            model_column(col, col + L.D_DAMPING_X - L.D_DMIN_X, tau, kappa, rho, v, dm_red,
+        model_column(L.D_DMIN_X, L.D_DAMPING_X, tau, kappa, rho, v, dm_red,
+                     model.damping_exps, model.damping_coefs, dm_p, law, t, check,
+                     data.ranges[L.LAW_DAMPING], L.LAW_DAMPING, fresh, model, data)
+        if radial:
+            # one radial gap for both directions: the same model value (counted once)
+            for i in range(n):
+                fl[i, L.D_DAMPING_Y] = fl[i, L.D_DAMPING_X]
+        else:
+            model_column(L.D_DMIN_Y, L.D_DAMPING_Y, tau, kappa, rho, v, dm_red,
                          model.damping_exps, model.damping_coefs, dm_p, law, t, check,
                          data.ranges[L.LAW_DAMPING], L.LAW_DAMPING, fresh, model, data)
     convention, kind = int(par[L.P_ZETA_CONVENTION]), int(dm_p[L.M_OUT])
