@@ -216,6 +216,15 @@ def run(args: argparse.Namespace) -> int:
                drag=model_source(args.drag), buoyancy=args.buoyancy, fluid=fluid)
     if args.string is not None or args.hole is not None:
         sections = () if args.string is None else args.string
+        hole = args.hole or cfg.geometry.wellbore
+        for section in sections:
+            well = section.wellbore or hole
+            if not section.unit.outer_radius_m < well.radius_m:
+                raise SimulationError(
+                    f"--string: {section.unit.name} (outer radius "
+                    f"{section.unit.outer_radius_m * 1000:.1f} mm) does not fit in a hole of "
+                    f"radius {well.radius_m * 1000:.1f} mm; give a larger --hole or "
+                    f"{section.unit.name}:{section.count}@HOLE")
         total = sum(section.count for section in sections) or cfg.geometry.n_elements
         cfg = dataclasses.replace(cfg, geometry=dataclasses.replace(
             cfg.geometry, n_elements=total, sections=sections,

@@ -125,3 +125,12 @@ def test_a_bad_string_is_refused_with_the_fix(text, message, capsys):
         main(["simulate", "--string", text, "-o", "never.csv"])
     assert exit_.value.code == 2
     assert re.search(message, capsys.readouterr().err)
+
+
+def test_a_string_that_does_not_fit_its_hole_names_the_fix(capsys):
+    from rsm.cli.main import main
+
+    assert main(["simulate", "--string", "DC-8x2.8125-NC56:4", "-o", "never.csv"]) == 2
+    assert ("DC-8x2.8125-NC56 (outer radius 101.6 mm) does not fit in a hole of radius "
+            "100.0 mm; give a larger --hole or DC-8x2.8125-NC56:4@HOLE") in \
+        capsys.readouterr().err
