@@ -312,7 +312,11 @@ def _plotter(wanted: bool):
 
     with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
         pool.submit(_warm_up)  # forks now; matplotlib loads there meanwhile
-        yield pool
+        try:
+            yield pool
+        except BaseException:  # interrupted or failed: the queued plots are not drawn
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
 
 
 def _analyse_while_plotting(todo, task, pool):
