@@ -28,7 +28,8 @@ import pandas as pd
 
 from drillstring.errors import SimulationError
 
-__all__ = ["responses", "fit_models", "run_all", "export", "RESPONSES_FILE"]
+__all__ = ["responses", "fit_models", "run_all", "export", "shipped_folders",
+           "RESPONSES_FILE"]
 
 RESPONSES_FILE = "sections.csv"
 #: Section gates (those of :func:`drillstring.cfd.quality.judge` that a single forced case
@@ -187,45 +188,78 @@ def run_all(work: str | Path, *, jobs: int = 1, timeout_s: float | None = 3600.0
     return out
 
 
-def export(work: str | Path, target: str | Path) -> Path:
-    """Copy what ships into ``target`` (replacing what an earlier export wrote there): the
-    campaign (records and force histories, :func:`drillstring.cfd.export.export`), its
-    ``sections.csv``, the models folder, the held-out runs (``runs.csv``,
-    ``comparison.csv``, every ``unit.json`` and each sub-case's ``case.json``, status and
-    force history) and the modifying factor (CSV, PNG)."""
+def shipped_folders(target: str | Path) -> dict[str, Path]:
+    """Where :func:`export` writes: ``models`` (``target`` itself: the model folder
+    :meth:`CoefficientModel.read` takes, the modifying factor, the README), ``campaign`` and
+    ``heldout`` (siblings ``<target>_campaign``, ``<target>_heldout``: each a trace set of
+    :mod:`rsm.datasets`, its ``runs.csv`` naming every run's record)."""
+    target = Path(target)
+    return {"models": target, "campaign": target.with_name(f"{target.name}_campaign"),
+            "heldout": target.with_name(f"{target.name}_heldout")}
+
+
+def export(work: str | Path, target: str | Path) -> dict[str, Path]:
+    """Copy what ships (:func:`shipped_folders`; an earlier export's files are replaced):
+    the model files and the modifying factor (CSV, PNG) with a README; the campaign
+    (records and force histories, :func:`drillstring.cfd.export.export`) with its
+    ``sections.csv``; the held-out runs (``runs.csv`` with each unit's ``unit.json`` as its
+    trace and the factors' units, ``comparison.csv``, per unit its record and the sub-cases
+    its readings come from, as a unit campaign exports them)."""
     import shutil
 
+    from drillstring.cfd.coefficients import RATIO_FILES
     from drillstring.cfd.export import export as export_campaign
-
-    work, target = Path(work), Path(target)
-    target.mkdir(parents=True, exist_ok=True)
-    export_campaign(work / "campaign", target / "campaign", force=True)
-    shutil.copyfile(work / "campaign" / RESPONSES_FILE, target / "campaign" / RESPONSES_FILE)
-    shutil.copytree(work / "models", target / "models", dirs_exist_ok=True,
-                    ignore=shutil.ignore_patterns("__pycache__"))
-    held = work / "heldout"
-    if held.is_dir():
-        for path in sorted(held.rglob("*")):
-            rel = path.relative_to(held)
-            keep = path.name in ("runs.csv", "comparison.csv", "unit.json", "case.json",
-                                 "drillrsm-status.json") or path.name == "force.dat"
-            if path.is_file() and keep:
-                (target / "heldout" / rel).parent.mkdir(parents=True, exist_ok=True)
-                shutil.copyfile(path, target / "heldout" / rel)
-    for name in ("modifying-factor.csv", "modifying-factor.png"):
-        if (work / name).is_file():
-            shutil.copyfile(work / name, target / name)
+    from drillstring.cfd.newtonian_table import TABLE_FILE
     from rsm.fileio import write_text_atomic
 
+    work = Path(work)
+    out = shipped_folders(target)
+    out["models"].mkdir(parents=True, exist_ok=True)
+    export_campaign(work / "campaign", out["campaign"], force=True)
+    shutil.copyfile(work / "campaign" / RESPONSES_FILE, out["campaign"] / RESPONSES_FILE)
+    names = [TABLE_FILE, *RATIO_FILES.values(), *(f"ratio_{c}.py" for c in RATIO_FILES)]
+    for name in names:
+        if (work / "models" / name).is_file():
+            shutil.copyfile(work / "models" / name, out["models"] / name)
+    for name in ("modifying-factor.csv", "modifying-factor.png"):
+        if (work / name).is_file():
+            shutil.copyfile(work / name, out["models"] / name)
+    if (work / "heldout" / "runs.csv").is_file():
+        _export_heldout(work / "heldout", out["heldout"])
     fits = None
-    from drillstring.cfd.coefficients import RATIO_FILES
-
     if all((work / "models" / f).is_file() for f in RATIO_FILES.values()):
         from rsm.fit import load_model
 
         fits = {c: load_model(work / "models" / f) for c, f in RATIO_FILES.items()}
-    write_text_atomic(target / "README.md", readme(work, fits), force=True)
-    return target
+    write_text_atomic(out["models"] / "README.md", readme(work, fits, name=out["models"].name),
+                      force=True)
+    return out
+
+
+def _export_heldout(folder: Path, target: Path) -> None:
+    import shutil
+
+    from drillstring.cfd.export import _export_unit
+    from drillstring.cfd.geometry_campaign import SHEET_UNITS
+    from drillstring.cfd.heldout import COMPARISON_FILE, RUNS_FILE
+    from drillstring.cfd.resonance import UNIT_FILE
+    from rsm.design.runsheet import RunSheet
+
+    stage = target.with_name(f".{target.name}.export")
+    shutil.rmtree(stage, ignore_errors=True)
+    stage.mkdir(parents=True)
+    runs = pd.read_csv(folder / RUNS_FILE)
+    runs["trace"] = [f"cases/{c}/{UNIT_FILE}" for c in runs["case"]]
+    RunSheet.from_frame(runs, units=SHEET_UNITS, run_column="run").write(stage / RUNS_FILE)
+    if (folder / COMPARISON_FILE).is_file():
+        shutil.copyfile(folder / COMPARISON_FILE, stage / COMPARISON_FILE)
+    for case in runs["case"]:
+        if (folder / "cases" / case / UNIT_FILE).is_file():
+            _export_unit(folder / "cases" / case, stage / "cases" / case,
+                         dictionaries=False)
+    if target.exists():
+        shutil.rmtree(target)
+    stage.rename(target)
 
 
 def _percentiles(x) -> str:
@@ -240,8 +274,9 @@ def _percentiles(x) -> str:
             f"{np.percentile(100 * np.abs(x), 90):.2f} %, range {q[0]:+.2f} … {q[3]:+.2f} %")
 
 
-def readme(work: str | Path, fits: dict | None = None) -> str:
-    """The shipped folder's README from the work folder's records (numbers measured there)."""
+def readme(work: str | Path, fits: dict | None = None, *, name: str = "coefficient_models") -> str:
+    """The shipped folder's README from the work folder's records (numbers measured there);
+    ``name`` the shipped folder's name (:func:`shipped_folders`)."""
     import json
 
     import numpy as np
@@ -255,12 +290,29 @@ def readme(work: str | Path, fits: dict | None = None) -> str:
     table = pd.read_csv(camp.path / RESPONSES_FILE)
     counts = table["quality"].value_counts().to_dict()
     wall = table["wall_s"].dropna()
-    lines = [
-        "# Coefficient models over pipe and hole sizes — REAL CFD RUNS (issue 21)", "",
+    comp_path = work / "heldout" / "comparison.csv"
+    comp = pd.read_csv(comp_path) if comp_path.is_file() else None
+    not_ended = int(table["quality"].isin(["pending", "running"]).sum())
+    held_open = 0 if comp is None else int(comp["state"].isin(["pending", "running"]).sum())
+    partial = not_ended or held_open or comp is None
+    title = "# Coefficient models over pipe and hole sizes — REAL CFD RUNS (issue 21)"
+    if partial:
+        title += (f" — PARTIAL ({len(table) - not_ended} of {len(table)} campaign runs ended"
+                  + ("" if comp is None else
+                     f", {len(comp) - held_open} of {len(comp)} held-out units") + ")")
+    lines = [title, ""]
+    if partial:
+        lines += [f"PARTIAL: exported before every run ended ({not_ended} campaign runs and "
+                  f"{'all' if comp is None else held_open} held-out units not run to their "
+                  "end — not failures). The models are fitted to the trusted runs that had "
+                  "ended and carry their factor ranges; `drillrsm cfd coefficients --work "
+                  "<work folder>` resumes the runs and refits (the full cases live in the "
+                  "work folder, which an export does not keep).", ""]
+    lines += [
         "C_m and C_v of drill-pipe bodies, tool joints and drill collars in API holes from the "
         "2-D forced OpenFOAM section (`drillstring.cfd`), and the models fitted to them "
         "(`drillstring.cfd.coefficients`: exact Newtonian coefficient × the CFD's ratio).", "",
-        "## Campaign (`campaign/`)",
+        f"## Campaign (`{name}_campaign/`)",
         f"* combinations: {', '.join(f'{u} in {h} in' for u, h in TRAINING)}; held out: "
         f"{HELD_OUT[0]} in {HELD_OUT[1]} in.",
         f"* {len(table)} runs ({(table['role'] == 'design').sum()} of the I-optimal design over "
@@ -292,7 +344,7 @@ def readme(work: str | Path, fits: dict | None = None) -> str:
                   f"* C_v / C_v^N: {_percentiles(newt['ratio_c_v'] - 1)} "
                   f"({len(newt)} runs over {newt['unit'].nunique()} geometries).", ""]
     if fits:
-        lines += ["## Ratio models (`models/`)"]
+        lines += ["## Ratio models (this folder: `ratio_c_m.json`, `ratio_c_v.json`, their code)"]
         for coef, res in fits.items():
             s = res.stats
             lines.append(f"* ln({coef}/{coef}^N): {len(res.terms)} terms "
@@ -300,15 +352,52 @@ def readme(work: str | Path, fits: dict | None = None) -> str:
                          f"{s['pred_r2']:.3f}, residual sd {s['std_dev']:.3f} "
                          f"(×{np.exp(s['std_dev']):.3f}).")
         lines.append("")
-    comp = work / "heldout" / "comparison.csv"
-    if comp.is_file():
-        c = pd.read_csv(comp)
+    if comp is not None:
+        c = comp
         ok = c[c["state"].isin(["done", "suspect"])]
-        lines += ["## Validation by prediction (`heldout/`)",
+        lines += [f"## Validation by prediction (`{name}_heldout/`)",
                   f"* {len(c)} unit runs of {HELD_OUT[0]} in {HELD_OUT[1]} in: "
                   + ", ".join(f"{k} {v}" for k, v in c["state"].value_counts().items()) + ".",
                   f"* unit ζ error (model vs CFD): {_percentiles(ok['err_zeta'])}.",
-                  f"* unit f_n error: {_percentiles(ok['err_f_n'])}.", ""]
+                  f"* unit f_n error: {_percentiles(ok['err_f_n'])}.",
+                  "* harmonic readings (C/(2ω_n M) at resonance, every unit has one): ζ "
+                  f"{_percentiles(ok['err_zeta_harmonic'])}; f_n "
+                  f"{_percentiles(ok['err_f_n_harmonic'])}.",
+                  "* the issue's bar: ζ within 10 %, f_n within 1 % — "
+                  f"{int((ok['err_zeta'].abs() <= 0.10).sum())} of {len(ok)} units meet the ζ "
+                  f"bar, {int((ok['err_f_n'].abs() <= 0.01).sum())} of {len(ok)} the f_n bar.",
+                  ""]
+        if len(ok):
+            lines += ["| run | d_min mm | τ₀ Pa | κ Pa·sⁿ | ρ kg/m³ | v m/s | reading | "
+                      "f_n CFD Hz | f_n model | error | ζ CFD | ζ model | error |",
+                      "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            for r in ok.itertuples(index=False):
+                key = "" if r.reading == "free decay" else "_harmonic"
+                lines.append(
+                    f"| {r.run} | {r.dmin:.3g} | {r.tau:.3g} | {r.kappa:.3g} | {r.rho:.0f} | "
+                    f"{r.v:.3g} | {r.reading} | {getattr(r, 'f_n' + key):.4g} | "
+                    f"{getattr(r, 'f_n' + key + '_pred'):.4g} | {100 * r.err_f_n:+.2f} % | "
+                    f"{getattr(r, 'zeta' + key):.4g} | {getattr(r, 'zeta' + key + '_pred'):.4g}"
+                    f" | {100 * r.err_zeta:+.1f} % |")
+            lines.append("")
+    factor_path = work / "modifying-factor.csv"
+    if factor_path.is_file():
+        from drillstring.cfd.modifying_factor import SIZES, model_uncertainty
+
+        f = pd.read_csv(factor_path, dtype={"size": str})
+        err = model_uncertainty(comp) if comp is not None else math.nan
+        lines += ["## Modifying factor (`modifying-factor.png`, `.csv`)",
+                  "ζ_size / ζ_3½ (harmonic unit ζ, both from the models) for the same fluid and "
+                  "relative joint position, each size in its usual hole, over "
+                  f"{f['tau'].nunique()} points of the fluid box; model uncertainty of a "
+                  f"factor ±{100 * err:.0f} % (√2 × rms held-out ζ error).", "",
+                  "| size | hole in | median | 10 % | 90 % |", "|---|---|---|---|---|"]
+        for label, _, hole in SIZES:
+            x = f.loc[f["size"] == label, "factor"].dropna()
+            if len(x):
+                lo, med, hi = np.percentile(x, [10, 50, 90])
+                lines.append(f"| {label} in | {hole} | {med:.3g} | {lo:.3g} | {hi:.3g} |")
+        lines.append("")
     lines += ["## Regenerate (needs OpenFOAM v1912)", "```bash",
               "drillrsm cfd coefficients --work coefficients-work --jobs 1",
               "```", "(resumable: run it again after an interruption; it writes this folder.)",

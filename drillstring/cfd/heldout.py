@@ -88,10 +88,9 @@ def run(folder: str | Path, *, timeout_s: float | None = 3600.0, progress: bool 
     return folder
 
 
-def _judge(record: dict, unit) -> tuple[str, str]:
+def _judge(record: dict, result: dict, unit) -> tuple[str, str]:
     from drillstring.cfd.quality import judge
 
-    result = record.get("result") or {}
     if not result:
         return "pending", ""
     state, reasons = judge(result, unit.frequency_without_annulus_hz(record["factors"]
@@ -102,14 +101,19 @@ def _judge(record: dict, unit) -> tuple[str, str]:
 def compare(folder: str | Path, model, *, write: bool = True) -> pd.DataFrame:
     """Measured (CFD) against predicted (model) f_n and ζ of every held-out run.
 
+    The CFD's readings are those of the current analysis of each unit's force histories
+    (:func:`drillstring.cfd.resonance.reanalyse`), not the ones recorded when it ran.
     Columns: the run and its factors, ``state`` and ``reasons`` (quality gates), the CFD's
     ``f_n``, ``zeta`` (free-decay root; NaN when overdamped), ``f_n_harmonic``,
     ``zeta_harmonic``, the same predicted (``*_pred``) and the relative errors
     ``err_f_n``, ``err_zeta`` (free-decay readings where both have one, else the harmonic
-    readings: an overdamped unit has no log decrement), ``reading``.
+    readings: an overdamped unit has no log decrement), ``reading``, and the harmonic
+    readings' errors ``err_f_n_harmonic``, ``err_zeta_harmonic`` of every judged run (the
+    reading every unit has: a heavily damped unit's free-decay root rests on the slope of
+    H(ω), which the CFD takes between its last two iterations' frequencies).
     """
     from drillstring.cfd.coefficients import errors, predict_unit
-    from drillstring.cfd.resonance import read_unit
+    from drillstring.cfd.resonance import read_unit, reanalyse
 
     folder = Path(folder)
     if not (folder / RUNS_FILE).is_file():
@@ -119,8 +123,8 @@ def compare(folder: str | Path, model, *, write: bool = True) -> pd.DataFrame:
     rows = []
     for row in pd.read_csv(folder / RUNS_FILE).itertuples(index=False):
         record = read_unit(folder / "cases" / row.case)
-        state, reasons = _judge(record, unit)
-        res = record.get("result") or {}
+        res = reanalyse(folder / "cases" / row.case)   # the current analysis of its forces
+        state, reasons = _judge(record, res, unit)
         out = {"run": row.run, "case": row.case, **{k: getattr(row, k) for k in
                                                      ("dmin", "tau", "kappa", "rho", "v")},
                "state": state, "reasons": reasons,
@@ -138,6 +142,8 @@ def compare(folder: str | Path, model, *, write: bool = True) -> pd.DataFrame:
                                           out[f"f_n{key}"]))
             out["err_zeta"] = float(errors(p.zeta if decay else p.zeta_harmonic,
                                            out[f"zeta{key}"]))
+            out["err_f_n_harmonic"] = float(errors(p.f_n_harmonic, out["f_n_harmonic"]))
+            out["err_zeta_harmonic"] = float(errors(p.zeta_harmonic, out["zeta_harmonic"]))
         rows.append(out)
     table = pd.DataFrame(rows)
     if write:

@@ -83,31 +83,50 @@ def modifying_factor(model, sample: pd.DataFrame | None = None, *,
 def modifying_factor_figure(table: pd.DataFrame, path: str | Path, *,
                             model_error: float = math.nan) -> Path:
     """The chart: the factor per pipe size (median, 10–90 % of the fluid box, and the
-    model's uncertainty ``model_error``, relative, as an error bar on the median)."""
+    model's uncertainty ``model_error``, relative, as a multiplicative whisker ×÷ (1 + error)
+    on the median; none on the reference size, which is 1 by definition)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FormatStrFormatter, NullFormatter
 
     order = [s[0] for s in SIZES if s[0] in set(table["size"])]
     inches = {"2⅞": 2.875, "3½": 3.5, "4": 4.0, "4½": 4.5, "5": 5.0, "5½": 5.5, "6⅝": 6.625}
     fig, ax = plt.subplots(figsize=(7.5, 4.8), dpi=130)
+    known = math.isfinite(model_error)
     for label in order:
         f = table.loc[table["size"] == label, "factor"].dropna()
         x = inches[label]
         lo, med, hi = np.percentile(f, [10, 50, 90])
-        ax.vlines(x, lo, hi, color="tab:blue", lw=6, alpha=0.35)
-        err = med * model_error if math.isfinite(model_error) else 0.0
-        ax.errorbar(x, med, yerr=err, fmt="o", color="tab:blue", capsize=5, ms=6)
+        ax.vlines(x, lo, hi, color="tab:blue", lw=8, alpha=0.3,
+                  label="10–90 % over the fluid box" if label == order[-1] else None)
+        if known and label != SIZES[0][0]:   # the reference is 1 by definition
+            # a relative error on a ratio: multiplicative, so the whisker stays positive
+            ax.errorbar(x, med, yerr=[[med - med / (1 + model_error)],
+                                      [med * model_error]], fmt="none", ecolor="black",
+                        capsize=5, lw=1.2,
+                        label=f"model uncertainty ×÷ {1 + model_error:.2f}"
+                        if label == order[-1] else None)
+        ax.plot(x, med, "o", color="tab:blue", ms=7,
+                label="median" if label == order[-1] else None)
+        ax.annotate(f"{med:.2f}", (x, med), xytext=(7, 0), textcoords="offset points",
+                    va="center", fontsize=8)
     ax.axhline(1.0, color="0.5", lw=0.8, ls="--")
+    ax.set_xlim(min(inches[s] for s in order) - 0.3, max(inches[s] for s in order) + 0.4)
     ax.set_xticks([inches[s] for s in order], [f"{s} in" for s in order])
     ax.set_xlabel("drill pipe size (body OD), each in its usual hole")
     ax.set_ylabel("modifying factor ζ_size / ζ_3½ (1)")
-    ax.set_title("Factor on the 3½-in damping model per pipe size\n"
-                 "dot: median over the fluid box; bar: 10–90 %; whisker: model uncertainty",
+    ax.set_title("Factor on the 3½-in damping model per pipe size (coefficient models)"
+                 + ("" if known else "\nno held-out comparison: model uncertainty unknown"),
                  fontsize=10)
     ax.set_yscale("log")
+    ax.yaxis.set_major_formatter(FormatStrFormatter("%g"))
+    ax.yaxis.set_minor_formatter(NullFormatter())
+    ax.set_yticks([t for t in (0.1, 0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3, 5, 10)
+                   if ax.get_ylim()[0] <= t <= ax.get_ylim()[1]])
     ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path)

@@ -179,8 +179,9 @@ def register(subparsers) -> argparse.ArgumentParser:
     k2.add_argument("--work", type=Path, default=Path("coefficients-work"), metavar="DIR",
                     help="work folder with the full cases (default ./coefficients-work)")
     k2.add_argument("-o", "--output", type=Path, default=data / "coefficient_models",
-                    metavar="DIR", help="shipped results (default: the source tree's "
-                    "datasets/coefficient_models)")
+                    metavar="DIR", help="shipped models (default: the source tree's "
+                    "datasets/coefficient_models; the campaign and the held-out runs go "
+                    "beside it, DIR_campaign and DIR_heldout)")
     k2.add_argument("-j", "--jobs", type=int, default=1, metavar="N",
                     help="local workers for the campaign (default 1)")
     k2.add_argument("--timeout", type=float, default=3600.0, metavar="S",
@@ -321,8 +322,9 @@ def run_coefficients(args: argparse.Namespace) -> int:
     out = run_all(args.work, jobs=args.jobs, timeout_s=args.timeout,
                   progress=show_progress(args), heldout=not args.no_heldout)
     print(f"drillrsm cfd: {args.work / 'campaign'}: {out['summary']}", flush=True)
-    export(args.work, args.output)
-    print(f"drillrsm cfd: coefficient models and their data in {args.output}")
+    shipped = export(args.work, args.output)
+    print("drillrsm cfd: coefficient models in {models}; their campaign in {campaign}, the "
+          "held-out runs in {heldout}".format(**shipped))
     return 0
 
 
