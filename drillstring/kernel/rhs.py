@@ -17,7 +17,8 @@ from numba import njit
 from drillstring import layout as L
 from drillstring.kernel.contact import contact_effort
 from drillstring.kernel.element import field_forces, kinematics, point_load
-from drillstring.kernel.fluid import fluid_input, reduce_in_d
+from drillstring.kernel.fluid import fluid_input
+from drillstring.kernel.fluid_force import fluid_stage
 from drillstring.kernel.joints import joint
 from drillstring.kernel.kinematics import cross_add
 from drillstring.kernel.topdrive import top_drive
@@ -25,10 +26,14 @@ from drillstring.kernel.topdrive import top_drive
 
 @njit(cache=True, error_model="numpy")
 def rhs(t: float, y, dy, model, data) -> None:
-    """Write ẏ into ``dy`` (and the signals into ``data.sig`` when it is not empty)."""
+    """Write ẏ into ``dy`` (and the signals into ``data.sig`` when it is not empty).
+
+    The fluid stage (:func:`drillstring.kernel.fluid_force.fluid_stage`) first fills every
+    element's gaps, dampers, drag and added mass into ``data.fluid``; with signals, it also
+    counts the inputs of every fluid model outside its factor box into ``data.ranges``.
+    """
     par, lay, wk, aux, sig = model.par, model.lay, data.wk, data.scratch, data.sig
-    dm_p, dr_p = model.damping_mpar, model.drag_mpar
-    dm_law, dr_law = model.laws[L.LAW_DAMPING], model.laws[L.LAW_DRAG]
+    elem, fl = model.elem, data.fluid
     n, pid, unb = lay[L.LAY_N], lay[L.LAY_PID], lay[L.LAY_UNB]
     bot, ue = lay[L.LAY_BOT], lay[L.LAY_UE]
     want = sig.shape[0] > 0
@@ -37,32 +42,30 @@ def rhs(t: float, y, dy, model, data) -> None:
     kappa = fluid_input(t, fl_t, fl_v, fl_n, fl_abs, 1)
     rho = fluid_input(t, fl_t, fl_v, fl_n, fl_abs, 2)
     v = fluid_input(t, fl_t, fl_v, fl_n, fl_abs, 3)
-    # the fluid models reduced once to polynomials in d_min (same inputs for every element)
-    dm_red, dr_red = aux[L.X_DAMPING_POLY], aux[L.X_DRAG_POLY]
-    reduce_in_d(model.damping_exps, model.damping_coefs, dm_p, tau, kappa, rho, v, dm_red)
-    reduce_in_d(model.drag_exps, model.drag_coefs, dr_p, tau, kappa, rho, v, dr_red)
+    fluid_stage(t, y, tau, kappa, rho, v, model, data, want)
     omega_top, omega_top_dot = aux[L.X_TOP_OMEGA], aux[L.X_TOP_OMEGA_DOT]
     top_drive(t, y, dy, pid, par, omega_top, omega_top_dot)
-    kw, cw, law, rwb = par[L.P_KW], par[L.P_CW], int(par[L.P_CONTACT_LAW]), par[L.P_RWB]
+    kw, law, rwb = par[L.P_KW], int(par[L.P_CONTACT_LAW]), par[L.P_RWB]
     rwb_always = par[L.P_RWB_ALWAYS] != 0.0
     pulse_on = par[L.P_PULSE_T0] <= t < par[L.P_PULSE_T1]
-    diag = aux[L.X_FLUID]
     signature = 0.0
     ebase = L.N_FIXED_SIGNALS + L.PER_JOINT * (n - 1)
     for i in range(n):
         eo, ho = lay[L.LAY_EO + i], lay[L.LAY_EO + n + i]
-        kinematics(i, y, dy, eo, ho, par, omega_top, wk)
         force, moment = wk[i, L.W_F], wk[i, L.W_M]
         for c in range(3):
             force[c] = 0.0
             moment[c] = 0.0
-        field_forces(y, eo, tau, kappa, rho, v, par, dm_red, dm_p, dm_law, dr_red, dr_p,
-                     dr_law, force, diag)
+        added = fl[i, L.D_ADDED_MASS]
+        kinematics(i, y, dy, eo, ho, elem, par, added, omega_top, wk)
+        field_forces(i, y, eo, rho, fl[i, L.D_DAMPING_X], fl[i, L.D_DAMPING_Y],
+                     fl[i, L.D_DRAG], added, elem, par, wk, force, moment)
         if pulse_on and i == int(par[L.P_PULSE_ELEM]):
             force[0] += par[L.P_PULSE_FX]
             force[1] += par[L.P_PULSE_FY]
             force[2] += par[L.P_PULSE_FZ]
         so = ebase + L.PER_ELEMENT * i
+        cw = elem[i, L.EP_CW]
         for end in range(2):
             s = wk[i, L.W_SB] if end == 1 else wk[i, L.W_SA]
             vp = wk[i, L.W_VB] if end == 1 else wk[i, L.W_VA]
@@ -84,14 +87,15 @@ def rhs(t: float, y, dy, model, data) -> None:
                     sig[o + L.SC_COMPONENTS + c] = fc[c]
         if want:
             for k in range(L.N_FLUID_SIGNALS):
-                sig[so + L.SE_FLUID + k] = diag[k]
+                sig[so + L.SE_FLUID + k] = fl[i, k]
             for c in range(3):
                 sig[so + L.SE_POSITION + c] = y[eo + L.E_DISPLACEMENT + c]
                 sig[so + L.SE_ANGLE + c] = y[eo + L.E_ANGLE + c]
             sig[so + L.SE_POSITION + 2] += (i + 0.5) * par[L.P_L]
     aux[L.X_CONTACTS, 0] = signature
+    joints = model.joints
     for j in range(n - 1):
-        joint(j, y, dy, lay[L.LAY_EO + 2 * n + j], par, wk, sig,
+        joint(j, y, dy, lay[L.LAY_EO + 2 * n + j], par, joints, wk, sig,
               L.N_FIXED_SIGNALS + L.PER_JOINT * j if want else -1)
     _supports(y, dy, n, bot, par, wk, sig, want)
     if ue >= 0:
@@ -186,7 +190,7 @@ def _top_signals(y, t, tau, kappa, rho, v, pulse_on, par, lay, wk, aux, sig) -> 
     sig[L.S_TOP_SPEED] = w[2]
     sig[L.S_TOP_ANGLE] = y[lay[L.LAY_EO] + L.E_ANGLE + 2]
     # torque the drive must supply: I·ω̇ + ω × I·ω − (every other moment on element 1)
-    ixx, izz = par[L.P_IXX], par[L.P_IZZ]
+    ixx, izz = wk[0, L.W_INERTIA, 1], wk[0, L.W_INERTIA, 2]
     m = wk[0, L.W_M]
     h0, h1, h2 = ixx * w[0], ixx * w[1], izz * w[2]
     sig[L.S_TOP_TORQUE_X] = ixx * wd[0] + (w[1] * h2 - w[2] * h1) - m[0]
