@@ -200,7 +200,8 @@ def shipped_folders(target: str | Path) -> dict[str, Path]:
 
 def export(work: str | Path, target: str | Path) -> dict[str, Path]:
     """Copy what ships (:func:`shipped_folders`; an earlier export's files are replaced):
-    the model files and the modifying factor (CSV, PNG) with a README; the campaign
+    the model files (table and ratio JSONs) and the modifying factor (CSV, PNG) with a
+    README; the campaign
     (records and force histories, :func:`drillstring.cfd.export.export`) with its
     ``sections.csv``; the held-out runs (``runs.csv`` with each unit's ``unit.json`` as its
     trace and the factors' units, ``comparison.csv``, per unit its record and the sub-cases
@@ -217,7 +218,7 @@ def export(work: str | Path, target: str | Path) -> dict[str, Path]:
     out["models"].mkdir(parents=True, exist_ok=True)
     export_campaign(work / "campaign", out["campaign"], force=True)
     shutil.copyfile(work / "campaign" / RESPONSES_FILE, out["campaign"] / RESPONSES_FILE)
-    names = [TABLE_FILE, *RATIO_FILES.values(), *(f"ratio_{c}.py" for c in RATIO_FILES)]
+    names = [TABLE_FILE, *RATIO_FILES.values()]   # the generated code stays in the work folder
     for name in names:
         if (work / "models" / name).is_file():
             shutil.copyfile(work / "models" / name, out["models"] / name)
@@ -321,13 +322,13 @@ def readme(work: str | Path, fits: dict | None = None, *, name: str = "coefficie
         f"{counts.get('failed', 0)} failed**.",
         f"* solver wall time per finished run: median {wall.median():.0f} s, "
         f"{wall.min():.0f}–{wall.max():.0f} s, {wall.sum() / 3600:.2f} h in all, one solver "
-        "process at a time on the shared 2-core machine (`nice -n 10`).",
+        "process at a time for the campaign on a shared 2-core machine.",
         "* numerics: " + ", ".join(f"{k} = {v}" for k, v in record["numerics"].items()
                                    if k not in ("frequency_hz", "amplitude_m", "dt_s")) +
         f"; {record['slow_start_periods']:g} periods for a yield stress or an axial flow; "
         "forcing frequency and amplitude per run (`runs.csv`: the unit's potential-flow wet "
         "frequency, the paper's impulse amplitude of that part).", ""]
-    bad = table[table["quality"] != "done"]
+    bad = table[table["quality"].isin(["suspect", "failed"])]
     if len(bad):
         lines += ["| run | unit | hole | part | d_min mm | τ₀ Pa | κ Pa·sⁿ | ρ kg/m³ | v m/s | "
                   "state | reason |", "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -344,7 +345,8 @@ def readme(work: str | Path, fits: dict | None = None, *, name: str = "coefficie
                   f"* C_v / C_v^N: {_percentiles(newt['ratio_c_v'] - 1)} "
                   f"({len(newt)} runs over {newt['unit'].nunique()} geometries).", ""]
     if fits:
-        lines += ["## Ratio models (this folder: `ratio_c_m.json`, `ratio_c_v.json`, their code)"]
+        lines += ["## Ratio models (this folder: `ratio_c_m.json`, `ratio_c_v.json`; their "
+                  "generated code in the work folder's `models/`, or `rsm codegen` of the JSON)"]
         for coef, res in fits.items():
             s = res.stats
             lines.append(f"* ln({coef}/{coef}^N): {len(res.terms)} terms "
@@ -358,6 +360,9 @@ def readme(work: str | Path, fits: dict | None = None, *, name: str = "coefficie
         lines += [f"## Validation by prediction (`{name}_heldout/`)",
                   f"* {len(c)} unit runs of {HELD_OUT[0]} in {HELD_OUT[1]} in: "
                   + ", ".join(f"{k} {v}" for k, v in c["state"].value_counts().items()) + ".",
+                  "* readings compared: the free-decay root (the paper's log decrement) "
+                  "where the CFD unit has its frequency slope from two forcings at one "
+                  "amplitude, else the harmonic one (column `reading`).",
                   f"* unit ζ error (model vs CFD): {_percentiles(ok['err_zeta'])}.",
                   f"* unit f_n error: {_percentiles(ok['err_f_n'])}.",
                   "* harmonic readings (C/(2ω_n M) at resonance, every unit has one): ζ "

@@ -106,14 +106,15 @@ def compare(folder: str | Path, model, *, write: bool = True) -> pd.DataFrame:
     Columns: the run and its factors, ``state`` and ``reasons`` (quality gates), the CFD's
     ``f_n``, ``zeta`` (free-decay root; NaN when overdamped), ``f_n_harmonic``,
     ``zeta_harmonic``, the same predicted (``*_pred``) and the relative errors
-    ``err_f_n``, ``err_zeta`` (free-decay readings where both have one, else the harmonic
+    ``err_f_n``, ``err_zeta`` (free-decay readings where both have one and the CFD's has its
+    frequency slope from two forcings at one amplitude, ``slope_partner``; else the harmonic
     readings: an overdamped unit has no log decrement), ``reading``, and the harmonic
     readings' errors ``err_f_n_harmonic``, ``err_zeta_harmonic`` of every judged run (the
     reading every unit has: a heavily damped unit's free-decay root rests on the slope of
     H(ω), which the CFD takes between its last two iterations' frequencies).
     """
     from drillstring.cfd.coefficients import errors, predict_unit
-    from drillstring.cfd.resonance import read_unit, reanalyse
+    from drillstring.cfd.resonance import read_unit, reanalyse, used_iterations
 
     folder = Path(folder)
     if not (folder / RUNS_FILE).is_file():
@@ -135,7 +136,12 @@ def compare(folder: str | Path, model, *, write: bool = True) -> pd.DataFrame:
                              kappa=float(row.kappa), rho=float(row.rho), v=float(row.v))
             out.update(f_n_pred=p.f_n, zeta_pred=p.zeta, f_n_harmonic_pred=p.f_n_harmonic,
                        zeta_harmonic_pred=p.zeta_harmonic)
-            decay = all(math.isfinite(x) for x in (out["zeta"], p.zeta))
+            # the CFD's free-decay root needs the frequency slope of two forcings at one
+            # amplitude; without that pair it takes the coefficients as frequency-independent
+            # while the model's root takes its own slope: then the harmonic readings compare
+            out["slope_partner"] = len(used_iterations(res["iterations"])) > 1
+            decay = out["slope_partner"] and all(math.isfinite(x) for x in (out["zeta"],
+                                                                             p.zeta))
             key = "" if decay else "_harmonic"
             out["reading"] = "free decay" if decay else "harmonic"
             out["err_f_n"] = float(errors(p.f_n if decay else p.f_n_harmonic,
