@@ -36,7 +36,7 @@ examples:
   drillrsm cfd campaign --jobs 2
   drillrsm cfd coefficients --work coefficients-work --jobs 1
   drillrsm cfd validate --workdir cfd-validation --only mesh-heavy-L1
-  nice -n 10 drillrsm cfd segment-study --workdir cfd3d-cases --out cfd3d-results \\
+  drillrsm cfd segment-study --workdir cfd3d-cases --out cfd3d-results \\
       --cases gap2-newtonian --meshes 0:0 1:0
 """
 
