@@ -252,10 +252,12 @@ class Wellbore:
 
 @dataclass(frozen=True)
 class StringSection:
-    """``count`` consecutive elements of one unit (drill pipe, heavy-weight pipe, collars)."""
+    """``count`` consecutive elements of one unit (drill pipe, heavy-weight pipe, collars),
+    in its own ``wellbore`` (None: the string's)."""
 
     unit: PipeUnit
     count: int
+    wellbore: Wellbore | None = None
 
     def __post_init__(self) -> None:
         check_field("section", self, "count", "", 1, integer=True)

@@ -20,22 +20,20 @@ import warnings
 import numpy as np
 import pandas as pd
 
-from drillstring.build import build_model, critical_damping
-from drillstring.config import ZETA_MAX
+from drillstring.build import build_model
 from drillstring.errors import AccuracyWarning, ModelRangeWarning, SimulationError
 from drillstring.integrate import integrate
 from drillstring.kernel.rosw import signals_at
-from drillstring.layout import CONTACT_TOTAL_NAMES
+from drillstring.layout import CONTACT_TOTAL_NAMES, R_COUNT
 from drillstring.result import SimulationResult
 from rsm.limits import check_size
+from rsm.progress import status_line
 
 #: Wall-contact onsets per simulated second (after the first second) above which a run of the
 #: fast scheme warns (:class:`~drillstring.errors.AccuracyWarning`). Over 30 s, metrics
 #: after 5 s: within 2 % of the reference at 0.14 onsets/s (DM, random inputs), 10.6 % and
 #: 20.7 % off at 4/s and 11/s (FD and DM at 120 rpm; 2.7 % at h = 2 ms).
 FAST_CONTACT_RATE = 0.5
-#: The lateral damper signals (N·s/m) of every element, both directions.
-_DAMPER = re.compile(r"damping_e\d+(_y)?")
 #: The fluid-model gaps d_min (m) the damping model saw, element by element.
 _GAP = re.compile(r"dmin_e\d+(_y)?")
 
@@ -52,22 +50,42 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
     ``y0`` an initial state (default: the file's all-zero state). A blow-up
     raises :class:`SimulationError` naming time, element and quantity, with
     the result up to that point in ``exc.partial``. An output larger than the
-    memory limit (:mod:`rsm.limits`) is refused before integrating; a damping
-    model whose R leaves the fixed-ζ range or whose polynomial leaves its
-    transform's range is reported as a :class:`~drillstring.errors.ModelRangeWarning`.
+    memory limit (:mod:`rsm.limits`) is refused before integrating; a fluid model fed
+    an input outside its factor box (naming the element, time and factor) and a damping
+    model whose polynomial leaves its transform's range are reported as a
+    :class:`~drillstring.errors.ModelRangeWarning`.
     """
     t_end = float(config.t_end if t_end is None else t_end)
     rate = float(config.output_rate if output_rate is None else output_rate)
-    km = build_model(config, t_end)
+    # a first run after installing compiles the kernel (numba, cached beside the sources):
+    # a minute or more in which only these status lines move
+    with status_line("simulate: building the model (a first run compiles the kernel)",
+                     on=progress):
+        km = build_model(config, t_end)
     _check_output_size(km, t_end, rate)
     sol = integrate(km, t_end, method=method, rtol=rtol, atol=atol, output_rate=rate,
                     progress=progress, y0=y0, h=h)
+    return result_of(config, km, sol, t_end, rtol, method, progress)
+
+
+def result_of(config, km, sol, t_end: float, rtol: float, method: str,
+              progress: bool = False) -> SimulationResult:
+    """The :class:`SimulationResult` of an integrator's :class:`~drillstring.integrate.Solution`.
+
+    Signals from the states, the contact totals (the integrator's, else from the samples),
+    the range and accuracy warnings, and a :class:`SimulationError` with the partial result
+    if the run stopped early. :func:`simulate` ends with it; a peer integrator outside the
+    package (``bench/cvode_peer.py``) builds its result the same way. ``progress`` shows a
+    status line while the signals are computed.
+    """
     sig = np.zeros((sol.t.size, len(km.signal_names)))
     # contact totals per output interval: from the integrator's steps where it kept them,
     # else from the samples
     sampled = sol.contacts is None
     data = km.data(n_out=sol.t.size if sampled else 0, signals=True)
-    signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
+    with status_line("simulate: computing the signals (a first run compiles them)",
+                     on=progress):
+        signals_at(sol.t, np.ascontiguousarray(sol.y), km.model, data, sig)
     signals = pd.DataFrame(sig, columns=list(km.signal_names), copy=False)
     signals[list(CONTACT_TOTAL_NAMES)] = data.contacts if sampled else sol.contacts
     result = SimulationResult(
@@ -76,9 +94,10 @@ def simulate(config, t_end: float | None = None, method: str = "auto", rtol: flo
         config=config.to_dict())
     if method == "rosw-fixed":
         _warn_if_contact_rich(result, t_end)
+    _warn_outside_data(result, km, data.ranges)
+    if config.models.damping in ("model", "coefficient"):
+        _warn_if_damper_negative(result)
     if config.models.damping == "model":
-        _warn_if_damping_unphysical(result, critical_damping(config), km,
-                                    config.models.model_units)
         _warn_if_outside_transform(result, km)
     if sol.message is not None:
         raise SimulationError(f"simulation stopped: {sol.message}; the result up to "
@@ -99,66 +118,59 @@ def _check_output_size(km, t_end: float, rate: float) -> None:
                f"({samples:.3g} samples)", samples * per_sample, error=SimulationError)
 
 
-def _warn_if_damping_unphysical(result: SimulationResult, c_crit: float, km,
-                                units: str) -> None:
-    """Warn when the damping model's R leaves the range a fixed ζ is allowed (0-100 %).
+def _warn_outside_data(result: SimulationResult, km, ranges: np.ndarray) -> None:
+    """Warn, per model and factor, where the saved samples fed a model an input outside its
+    factor box (the data it was fitted to), naming the element, the first time and value.
 
-    A negative or non-finite R is not physical (an energy source), and neither is a ζ above
-    100 % where the model is extrapolated (an input beyond its factors' ranges,
-    :func:`drillstring.fluid.factor_box`). Above 100 % with every input inside the model's
-    data the element is overdamped, as the model's own data say: warned as such, not as
-    unphysical. One warning per kind, at its first sample.
+    An overdamped section (ζ above 100 %) inside a model's box is physics and is simulated
+    as it is; only extrapolation is reported.
+    """
+    from drillstring.fluid import factor_slots, quantity, unit_scale
+    from drillstring.layout import ROLES
+
+    for role, model, hits in zip(ROLES, km.fluid_models, ranges):
+        if model is None or not hits[:, R_COUNT].any():
+            continue
+        _, _, columns = factor_slots(model, role)
+        for factor, slot in zip(model.factors, columns):
+            count, t, element, value = hits[slot]
+            if count == 0:
+                continue
+            # the kernel feeds a model SI values (shown in the factor's own unit), a law
+            # its declared units
+            if not getattr(model, "law", False):
+                value *= unit_scale(quantity(factor.name), factor.unit, factor.name)
+            field = "damping_model" if role == "damping" else \
+                "drag_model" if role == "drag" else role
+            warnings.warn(ModelRangeWarning(
+                f"models.{field} ({model.response}) is fed {factor.name} = {value:.6g} "
+                f"{factor.unit}, outside its data's range [{factor.low:g}, {factor.high:g}] "
+                f"{factor.unit}, first at element {int(element) + 1}, t = {t:.6g} s "
+                f"({int(count)} element samples); the model is extrapolated there"),
+                stacklevel=4)
+
+
+#: The lateral damper signals R (N·s/m) of every element and direction.
+_DAMPER = re.compile(r"damping_e\d+(_y)?")
+
+
+def _warn_if_damper_negative(result: SimulationResult) -> None:
+    """Warn where a damping model's R is negative or not finite: an energy source, so the
+    results are not physical (whatever the model's data say). A ζ above 100 % is not warned
+    of: an overdamped element is what a CFD campaign measures next to the wall, and a model
+    fed inputs outside its data is reported by the range check (:func:`_warn_outside_data`).
     """
     columns = [c for c in result.signals.columns if _DAMPER.fullmatch(c)]
-    if not columns:
-        return
     r = result.signals[columns].to_numpy()
-    zeta = 100.0 * r / c_crit
     with np.errstate(invalid="ignore"):
-        over = np.isfinite(zeta) & (zeta > ZETA_MAX)
-        wrong = ~np.isfinite(zeta) | (zeta < 0.0)
-    if not (over.any() or wrong.any()):
-        return
-    outside = _outside_box(result, km, units, columns) if over.any() else None
-    extrapolated = over & outside if outside is not None else over
-    kinds = [
-        (wrong, "a negative or non-finite damper is an energy source, so these results are "
-                "not physical"),
-        (extrapolated, f"a fixed ζ must lie in 0-{ZETA_MAX:g} % — "
-         + ("the model is extrapolated beyond its data (an input outside its factors' "
-            "ranges), so these results are not physical" if outside is not None else
-            "a fluid law has no data range to check this against")),
-        (over & ~outside if outside is not None else np.zeros_like(over),
-         "every model input inside its factors' ranges: the model's data give more than "
-         "critical damping here (an overdamped element), which a fixed ζ (0-"
-         f"{ZETA_MAX:g} %) cannot express; not an extrapolation"),
-    ]
-    for bad, why in kinds:
-        if bad.any():
-            k, j = np.argwhere(bad)[0]
-            warnings.warn(ModelRangeWarning(
-                f"the damping model gives R = {r[k, j]:.4g} N·s/m (ζ = {zeta[k, j]:.4g} % of "
-                f"critical) in {columns[j]} at t = {result.t[k]:.6g} s ({int(bad.sum())} "
-                f"samples); {why}"), stacklevel=3)
-
-
-def _outside_box(result: SimulationResult, km, units: str, columns: list[str]) -> np.ndarray | None:
-    """Per sample and damper column: whether an input of the damping model (that element's
-    d_min in that direction, τ, κ, ρ, v) lies outside the model's factor ranges; None for a
-    fluid law (no ranges)."""
-    from drillstring.fluid import factor_box
-
-    if km.damping_model is None:
-        return None
-    box = factor_box(km.damping_model, units)
-    sig = result.signals
-    out = np.zeros((len(result.t), len(columns)), dtype=bool)
-    for j, column in enumerate(columns):
-        for q, (low, high) in box.items():
-            x = sig[column.replace("damping_", "dmin_")] if q == "dmin" else sig[q]
-            tol = 1e-9 * max(abs(low), abs(high), 1.0)
-            out[:, j] |= (x.to_numpy() < low - tol) | (x.to_numpy() > high + tol)
-    return out
+        bad = ~np.isfinite(r) | (r < 0.0)
+    if bad.any():
+        k, j = np.argwhere(bad)[0]
+        warnings.warn(ModelRangeWarning(
+            f"the damping model gives R = {r[k, j]:.4g} N·s/m in {columns[j]} at t = "
+            f"{result.t[k]:.6g} s ({int(bad.sum())} samples); a negative or non-finite damper "
+            "is an energy source, so these results are not physical (models.damping_floor "
+            "bounds R from below)"), stacklevel=4)
 
 
 def _warn_if_outside_transform(result: SimulationResult, km) -> None:
@@ -169,7 +181,7 @@ def _warn_if_outside_transform(result: SimulationResult, km) -> None:
     element's d_min in both directions), with the kernel's own model arrays (the model as
     the builder resolved it, once).
     """
-    from drillstring.layout import M_SCALE, MODEL_INPUTS
+    from drillstring.layout import M_REDUCED, M_SCALE, MODEL_INPUTS
     from rsm.model import first_outside_transform, outside_transform
     from rsm.terms import model_matrix
 
@@ -180,6 +192,8 @@ def _warn_if_outside_transform(result: SimulationResult, km) -> None:
         return  # a transform without a restricted range (none, ln, log10)
     m = km.model
     exps, coefs, mpar = m.damping_exps, m.damping_coefs, m.damping_mpar
+    if mpar[M_REDUCED] == 0.0:
+        return  # its inputs are not all saved signals (the range check covers its factors)
     sig = result.signals
     fluid = [sig[q].to_numpy() * mpar[M_SCALE + MODEL_INPUTS.index(q)]
              for q in MODEL_INPUTS[1:]]
@@ -193,7 +207,7 @@ def _warn_if_outside_transform(result: SimulationResult, km) -> None:
                 f"the damping model's polynomial leaves the range of its transform "
                 f"{model.transform.label(model.response)} ({need}) for the gap {column} at "
                 f"t = {result.t[k]:.6g} s ({count} samples); the back-transform turns that "
-                "into a ζ no data support"), stacklevel=3)
+                "into a ζ no data support"), stacklevel=4)
             return
 
 
@@ -208,4 +222,4 @@ def _warn_if_contact_rich(result: SimulationResult, t_end: float) -> None:
             f"simulated second after 1 s; it is validated within 2 % of the error-controlled "
             f"reference only for runs with few contacts (up to {FAST_CONTACT_RATE:g}/s; 10-21 % "
             "off at 4-11/s). Use method='rosw' (the default) for contact-rich runs, or a "
-            "smaller h."), stacklevel=3)
+            "smaller h."), stacklevel=4)
