@@ -55,3 +55,28 @@ def test_the_design_takes_distinct_candidates_and_a_campaign_grows(pool, tmp_pat
     assert runs.iloc[:4]["unit_dmin"].tolist() == pytest.approx(
         chosen.iloc[:4]["unit_dmin"].tolist())
     assert isinstance(runs, pd.DataFrame) and Campaign.open(folder).sheet.unit("dmin") == "mm"
+
+
+def test_the_held_out_runs_ship_as_a_trace_set_of_their_unit_records(tmp_path):
+    import json
+
+    import pandas as pd
+
+    from drillstring.cfd.coefficient_pipeline import _export_heldout, shipped_folders
+    from drillstring.cfd.heldout import design
+    from rsm.design.runsheet import RunSheet
+
+    out = shipped_folders(tmp_path / "coefficient_models")
+    assert out["campaign"].name == "coefficient_models_campaign"
+    assert out["heldout"].name == "coefficient_models_heldout"
+    work = tmp_path / "heldout"
+    (work / "cases" / "run001").mkdir(parents=True)
+    design().to_csv(work / "runs.csv", index=False)
+    record = {"result": {"state": "failed", "error": "no wet frequency"}}
+    (work / "cases" / "run001" / "unit.json").write_text(json.dumps(record))
+    _export_heldout(work, out["heldout"])
+    sheet = RunSheet.read(out["heldout"] / "runs.csv")
+    assert sheet.units["dmin"] == "mm" and sheet.units["kappa"] == "Pa*s^n"
+    assert sheet.frame["trace"].iloc[0] == "cases/run001/unit.json"
+    assert len(sheet.frame) == len(pd.read_csv(work / "runs.csv")) == 9
+    assert json.loads((out["heldout"] / "cases/run001/unit.json").read_text()) == record
