@@ -13,7 +13,7 @@ import contextlib
 import sys
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any, TextIO
 
 
@@ -40,24 +40,19 @@ def status_line(text: str, on: bool = True, stream: TextIO | None = None,
         yield
         return
     stream = sys.stderr if stream is None else stream
-    stop = threading.Event()
     start = time.perf_counter()
     drawn = [0]
 
-    def run() -> None:
-        while not stop.wait(every):
-            line = f"{text} {time.perf_counter() - start:.0f} s"
-            stream.write("\r" + line)
-            stream.flush()
-            drawn[0] = max(drawn[0], len(line))
+    def draw() -> None:
+        line = f"{text} {time.perf_counter() - start:.0f} s"
+        stream.write("\r" + line)
+        stream.flush()
+        drawn[0] = max(drawn[0], len(line))
 
-    thread = threading.Thread(target=run, name="status-line", daemon=True)
-    thread.start()
     try:
-        yield
+        with _every(every, draw, "status-line"):
+            yield
     finally:
-        stop.set()
-        thread.join()
         if drawn[0]:
             stream.write("\r" + " " * drawn[0] + "\r")
             stream.flush()
@@ -70,13 +65,20 @@ def ticking(bar: Any, every: float = 1.0) -> Iterator[None]:
     if bar is None:
         yield
         return
+    with _every(every, bar.refresh, "progress-tick"):
+        yield
+
+
+@contextlib.contextmanager
+def _every(seconds: float, action: Callable[[], object], name: str) -> Iterator[None]:
+    """Call ``action()`` every ``seconds`` s from a daemon thread while the block runs."""
     stop = threading.Event()
 
     def run() -> None:
-        while not stop.wait(every):
-            bar.refresh()
+        while not stop.wait(seconds):
+            action()
 
-    thread = threading.Thread(target=run, name="progress-tick", daemon=True)
+    thread = threading.Thread(target=run, name=name, daemon=True)
     thread.start()
     try:
         yield
