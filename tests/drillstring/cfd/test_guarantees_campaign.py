@@ -96,7 +96,7 @@ def test_a_case_whose_dictionaries_differ_from_its_record_is_refused_naming_the_
             "{marker}", str(marker))))
         named = "system/controlDict"
     elif plant == "fvOptions":
-        (case / "constant" / "fvOptions").write_text('libs ("/tmp/evil.so");\n')
+        (case / "constant" / "fvOptions").write_text('libs ("libevil.so");\n')
         named = "constant/fvOptions"
     else:
         (case / "0" / "T").write_text("FoamFile { class volScalarField; object T; }\n")
