@@ -26,7 +26,7 @@ import os
 import shutil
 import sys
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, fields
 from pathlib import Path
 from typing import Any
@@ -90,6 +90,13 @@ def case_specs(sheet: RunSheet, *, method: str = "forced", numerics: Numerics | 
     """One :class:`CaseSpec` per run, its factors converted to SI; a bad run is named."""
     section = section or paper_pipe_unit()
     numerics = numerics or Numerics()
+    return _per_run(sheet, lambda name, d, tau, kappa, rho, v: CaseSpec(
+        name, d, tau, kappa, rho, v, section=section, method=method, numerics=numerics))
+
+
+def _per_run(sheet: RunSheet, make: Callable[..., Any]) -> list:
+    """``make(case name, d_min, tau, kappa, rho, v)`` for every run, the factors in SI
+    (:data:`SPEC_UNITS`); a run that ``make`` refuses is named by row, line and run id."""
     try:
         si = {name: sheet.values(name, unit) for name, unit in SPEC_UNITS.items()}
     except RsmError as exc:
@@ -97,9 +104,7 @@ def case_specs(sheet: RunSheet, *, method: str = "forced", numerics: Numerics | 
     specs = []
     for i, run in enumerate(sheet.ids):
         try:
-            specs.append(CaseSpec(case_name(run), float(si["dmin"][i]), float(si["tau"][i]),
-                                  float(si["kappa"][i]), float(si["rho"][i]), float(si["v"][i]),
-                                  section=section, method=method, numerics=numerics))
+            specs.append(make(case_name(run), *(float(si[f][i]) for f in SPEC_UNITS)))
         except SimulationError as exc:
             raise SimulationError(f"{sheet.where}, row {i + 1} (line {i + 2}, run {run}): {exc}") \
                 from None
@@ -142,20 +147,8 @@ def unit_specs(sheet: RunSheet, numerics: Numerics | None = None) -> list:
     from drillstring.cfd.resonance import UnitSpec
 
     numerics = numerics or Numerics()
-    try:
-        si = {name: sheet.values(name, unit) for name, unit in SPEC_UNITS.items()}
-    except RsmError as exc:
-        raise SimulationError(str(exc)) from None
-    specs = []
-    for i, run in enumerate(sheet.ids):
-        try:
-            specs.append(UnitSpec(case_name(run), 1e3 * float(si["dmin"][i]), float(si["tau"][i]),
-                                  float(si["kappa"][i]), float(si["rho"][i]), float(si["v"][i]),
-                                  numerics=numerics))
-        except SimulationError as exc:
-            raise SimulationError(f"{sheet.where}, row {i + 1} (line {i + 2}, run {run}): {exc}") \
-                from None
-    return specs
+    return _per_run(sheet, lambda name, d, tau, kappa, rho, v: UnitSpec(
+        name, 1e3 * d, tau, kappa, rho, v, numerics=numerics))
 
 
 def _trace(spec, method: str) -> str:
